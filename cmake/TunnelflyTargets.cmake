@@ -1,0 +1,26 @@
+# Small helpers so every module and test is declared the same way.
+
+# tunnelfly_module(<name> SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
+# Creates static library tunnelfly_<name> with alias tunnelfly::<name>; include root is the repo root.
+function(tunnelfly_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  add_library(tunnelfly_${name} STATIC ${ARG_SOURCES})
+  add_library(tunnelfly::${name} ALIAS tunnelfly_${name})
+  target_include_directories(tunnelfly_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_compile_features(tunnelfly_${name} PUBLIC cxx_std_20)
+  target_link_libraries(tunnelfly_${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+endfunction()
+
+# tunnelfly_gtest(<name> LABELS unit|integration SOURCES ... LIBS ... [TIMEOUT s] [ENV k=v ...])
+# One GoogleTest executable registered as one ctest entry (so labels and timeouts stay simple).
+function(tunnelfly_gtest name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "LABELS;SOURCES;LIBS;ENV" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+    ENVIRONMENT "TUNNELFLY_SOURCE_DIR=${PROJECT_SOURCE_DIR};TUNNELFLY_BINARY_DIR=${PROJECT_BINARY_DIR};${ARG_ENV}")
+endfunction()

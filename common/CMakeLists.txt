@@ -1,0 +1,12 @@
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+
+tunnelfly_module(common
+  SOURCES
+    math/bspline.cpp
+    math/min_jerk.cpp
+    math/plane_fit.cpp
+    params/param_set.cpp
+    log/log.cpp
+  PUBLIC_LIBS Eigen3::Eigen
+  PRIVATE_LIBS yaml-cpp spdlog::spdlog)

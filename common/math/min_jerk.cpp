@@ -1,0 +1,1 @@
+#include "common/math/min_jerk.h"

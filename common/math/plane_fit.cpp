@@ -1,0 +1,1 @@
+#include "common/math/plane_fit.h"

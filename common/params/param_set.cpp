@@ -1,0 +1,180 @@
+#include "common/params/param_set.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace tunnelfly {
+namespace {
+
+std::string format_number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.6g", v);
+  return buf;
+}
+
+// Flattens nested YAML maps into dotted keys; leaves must be scalars.
+void flatten(const YAML::Node& node, const std::string& prefix, const std::string& source,
+             std::vector<std::pair<std::string, YAML::Node>>* out) {
+  if (!node.IsMap()) {
+    throw std::invalid_argument(source + ": expected a map of parameters" +
+                                (prefix.empty() ? "" : " under '" + prefix + "'"));
+  }
+  for (const auto& kv : node) {
+    const std::string key = prefix.empty() ? kv.first.as<std::string>()
+                                           : prefix + "." + kv.first.as<std::string>();
+    if (kv.second.IsMap()) {
+      flatten(kv.second, key, source, out);
+    } else if (kv.second.IsScalar()) {
+      out->emplace_back(key, kv.second);
+    } else {
+      throw std::invalid_argument(source + ": parameter '" + key + "' must be a number");
+    }
+  }
+}
+
+double parse_number(const std::string& text, const std::string& key, const std::string& source) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) {
+    throw std::invalid_argument(source + ": parameter '" + key + "' = '" + text +
+                                "' is not a number");
+  }
+  return v;
+}
+
+}  // namespace
+
+void ParamSet::add(double* field, ParamSpec spec) {
+  if (index_of(spec.key) >= 0) throw std::logic_error("parameter declared twice: " + spec.key);
+  if (!(spec.min_value <= spec.default_value && spec.default_value <= spec.max_value)) {
+    throw std::logic_error("default of " + spec.key + " outside its own range");
+  }
+  *field = spec.default_value;
+  specs_.push_back(std::move(spec));
+  bindings_.push_back({field, nullptr});
+}
+
+void ParamSet::add_int(int* field, ParamSpec spec) {
+  spec.integer = true;
+  double scratch = 0.0;
+  add(&scratch, spec);
+  bindings_.back() = {nullptr, field};
+  *field = static_cast<int>(spec.default_value);
+}
+
+int ParamSet::index_of(const std::string& key) const {
+  for (std::size_t i = 0; i < specs_.size(); ++i) {
+    if (specs_[i].key == key) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void ParamSet::check(const ParamSpec& spec, double value, const std::string& source) const {
+  if (!std::isfinite(value) || value < spec.min_value || value > spec.max_value) {
+    throw std::invalid_argument(source + ": parameter '" + spec.key + "' = " +
+                                format_number(value) + " is outside [" +
+                                format_number(spec.min_value) + ", " +
+                                format_number(spec.max_value) + "] " + spec.unit);
+  }
+  if (spec.integer && std::floor(value) != value) {
+    throw std::invalid_argument(source + ": parameter '" + spec.key + "' = " +
+                                format_number(value) + " must be a whole number");
+  }
+}
+
+void ParamSet::write(int index, double value) {
+  const Binding& b = bindings_[static_cast<std::size_t>(index)];
+  if (b.as_int) {
+    *b.as_int = static_cast<int>(value);
+  } else {
+    *b.as_double = value;
+  }
+}
+
+void ParamSet::set(const std::string& key, double value) {
+  const int i = index_of(key);
+  if (i < 0) throw std::invalid_argument("unknown parameter '" + key + "' (see --help-params)");
+  check(specs_[static_cast<std::size_t>(i)], value, "--param");
+  write(i, value);
+}
+
+double ParamSet::get(const std::string& key) const {
+  const int i = index_of(key);
+  if (i < 0) throw std::invalid_argument("unknown parameter '" + key + "'");
+  const Binding& b = bindings_[static_cast<std::size_t>(i)];
+  return b.as_int ? static_cast<double>(*b.as_int) : *b.as_double;
+}
+
+void ParamSet::apply_yaml_text(const std::string& yaml_text, const std::string& source_name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(source_name + ": not valid YAML: " + e.what());
+  }
+  if (root.IsNull()) return;  // an empty file changes nothing
+  std::vector<std::pair<std::string, YAML::Node>> leaves;
+  flatten(root, "", source_name, &leaves);
+  // Validate everything first so a bad file changes nothing.
+  std::vector<std::pair<int, double>> staged;
+  for (const auto& [key, node] : leaves) {
+    const int i = index_of(key);
+    if (i < 0) {
+      throw std::invalid_argument(source_name + ": unknown parameter '" + key +
+                                  "' (see --help-params)");
+    }
+    const double v = parse_number(node.Scalar(), key, source_name);
+    check(specs_[static_cast<std::size_t>(i)], v, source_name);
+    staged.emplace_back(i, v);
+  }
+  for (const auto& [i, v] : staged) write(i, v);
+}
+
+void ParamSet::apply_yaml_file(const std::string& path) {
+  std::ostringstream text;
+  try {
+    text << YAML::Dump(YAML::LoadFile(path));
+  } catch (const YAML::BadFile&) {
+    throw std::invalid_argument("cannot read parameter file '" + path + "'");
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(path + ": not valid YAML: " + e.what());
+  }
+  apply_yaml_text(text.str(), path);
+}
+
+void ParamSet::apply_override(const std::string& key_equals_value) {
+  const auto eq = key_equals_value.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw std::invalid_argument("--param expects key=value, got '" + key_equals_value + "'");
+  }
+  const std::string key = key_equals_value.substr(0, eq);
+  set(key, parse_number(key_equals_value.substr(eq + 1), key, "--param"));
+}
+
+std::string ParamSet::help_table() const {
+  std::ostringstream out;
+  char line[512];
+  std::snprintf(line, sizeof(line), "%-44s %12s %12s %25s %-8s %s\n", "key", "default", "value",
+                "range", "unit", "description");
+  out << line;
+  for (std::size_t i = 0; i < specs_.size(); ++i) {
+    const ParamSpec& s = specs_[i];
+    const std::string range = "[" + format_number(s.min_value) + ", " + format_number(s.max_value) + "]";
+    std::snprintf(line, sizeof(line), "%-44s %12s %12s %25s %-8s ", s.key.c_str(),
+                  format_number(s.default_value).c_str(), format_number(get(s.key)).c_str(),
+                  range.c_str(), s.unit.c_str());
+    out << line << s.description << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace tunnelfly

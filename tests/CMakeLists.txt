@@ -1,0 +1,19 @@
+# unit/<module> holds GoogleTest suites labelled "unit"; integration/ multi-process and closed-loop
+# suites labelled "integration"; bench/ benchmarks, built but never run by ctest.
+set(TUNNELFLY_TEST_DIRS
+  unit/common unit/sim_world unit/sim_physics unit/sim_sensors unit/control
+  unit/estimation unit/mapping unit/planning unit/mission unit/transport unit/ground
+  integration e2e)
+foreach(dir IN LISTS TUNNELFLY_TEST_DIRS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+if(TUNNELFLY_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  foreach(dir common sim_world sim_physics sim_sensors control mapping planning estimation mission app ground)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/${dir}/CMakeLists.txt)
+      add_subdirectory(bench/${dir})
+    endif()
+  endforeach()
+endif()

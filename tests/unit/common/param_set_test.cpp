@@ -1,0 +1,114 @@
+#include "common/params/param_set.h"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+namespace tunnelfly {
+namespace {
+
+struct Demo {
+  double mass = 0.0;
+  double speed = 0.0;
+  int count = 0;
+};
+
+ParamSet make(Demo* d) {
+  ParamSet ps;
+  ps.add(&d->mass, {"physics.mass", 1.23, 0.1, 10.0, "kg", "vehicle mass"});
+  ps.add(&d->speed, {"mission.speed", 1.0, 0.1, 2.5, "m/s", "desired speed"});
+  ps.add_int(&d->count, {"planning.samples", 32, 8, 64, "1", "sphere samples"});
+  return ps;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ParamSet, DeclarationSetsDefaults) {
+  Demo d;
+  ParamSet ps = make(&d);
+  EXPECT_DOUBLE_EQ(d.mass, 1.23);
+  EXPECT_DOUBLE_EQ(d.speed, 1.0);
+  EXPECT_EQ(d.count, 32);
+}
+
+TEST(ParamSet, NestedYamlSetsFields) {
+  Demo d;
+  ParamSet ps = make(&d);
+  ps.apply_yaml_text("physics:\n  mass: 2.0\nplanning:\n  samples: 16\n", "test.yaml");
+  EXPECT_DOUBLE_EQ(d.mass, 2.0);
+  EXPECT_EQ(d.count, 16);
+  EXPECT_DOUBLE_EQ(d.speed, 1.0);
+}
+
+TEST(ParamSet, OutOfRangeNamesKeyValueAndLimit) {
+  Demo d;
+  ParamSet ps = make(&d);
+  const std::string msg = error_of([&] { ps.apply_yaml_text("mission:\n  speed: 3.0\n", "f.yaml"); });
+  EXPECT_NE(msg.find("mission.speed"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("2.5"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("f.yaml"), std::string::npos) << msg;
+}
+
+TEST(ParamSet, UnknownKeyRejected) {
+  Demo d;
+  ParamSet ps = make(&d);
+  const std::string msg = error_of([&] { ps.apply_yaml_text("physics:\n  masss: 1.0\n", "f.yaml"); });
+  EXPECT_NE(msg.find("physics.masss"), std::string::npos) << msg;
+}
+
+TEST(ParamSet, BadFileChangesNothing) {
+  Demo d;
+  ParamSet ps = make(&d);
+  EXPECT_THROW(ps.apply_yaml_text("physics:\n  mass: 2.0\nmission:\n  speed: -1\n", "f.yaml"),
+               std::invalid_argument);
+  EXPECT_DOUBLE_EQ(d.mass, 1.23);
+}
+
+TEST(ParamSet, NonNumberAndNonIntegerRejected) {
+  Demo d;
+  ParamSet ps = make(&d);
+  EXPECT_NE(error_of([&] { ps.apply_yaml_text("physics:\n  mass: heavy\n", "f"); }).find("not a number"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { ps.set("planning.samples", 16.5); }).find("whole number"),
+            std::string::npos);
+}
+
+TEST(ParamSet, CommandLineOverride) {
+  Demo d;
+  ParamSet ps = make(&d);
+  ps.apply_override("mission.speed=1.5");
+  EXPECT_DOUBLE_EQ(d.speed, 1.5);
+  EXPECT_THROW(ps.apply_override("mission.speed"), std::invalid_argument);
+  EXPECT_THROW(ps.apply_override("nothing=1"), std::invalid_argument);
+}
+
+TEST(ParamSet, HelpTableListsEveryParameterWithUnitAndRange) {
+  Demo d;
+  ParamSet ps = make(&d);
+  const std::string table = ps.help_table();
+  for (const auto& s : ps.specs()) {
+    EXPECT_NE(table.find(s.key), std::string::npos);
+    EXPECT_NE(table.find(s.description), std::string::npos);
+  }
+  EXPECT_NE(table.find("[0.1, 2.5]"), std::string::npos);
+  EXPECT_NE(table.find("m/s"), std::string::npos);
+}
+
+TEST(ParamSet, DuplicateDeclarationIsAProgrammingError) {
+  Demo d;
+  ParamSet ps = make(&d);
+  EXPECT_THROW(ps.add(&d.mass, {"physics.mass", 1.0, 0.0, 2.0, "kg", "again"}), std::logic_error);
+}
+
+}  // namespace
+}  // namespace tunnelfly

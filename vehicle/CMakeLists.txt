@@ -1,0 +1,11 @@
+# Onboard libraries (estimation, mapping, planning, control, mission) never link the simulator,
+# DDS or Civetweb; the app and the transport adapter wire them to drivers.
+set(TUNNELFLY_VEHICLE_MODULES
+  sim/world sim/physics sim/sensors
+  control estimation mapping planning mission transport
+  app)
+foreach(dir IN LISTS TUNNELFLY_VEHICLE_MODULES)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
