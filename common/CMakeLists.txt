@@ -10,3 +10,5 @@ tunnelfly_module(common
     log/log.cpp
   PUBLIC_LIBS Eigen3::Eigen
   PRIVATE_LIBS yaml-cpp spdlog::spdlog)
+add_subdirectory(messages)
+add_subdirectory(map_codec)

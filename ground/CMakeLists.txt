@@ -1,1 +1,25 @@
-# The ground station (issue 5): DDS subscriber, map decode for the browser, Civetweb HTTP/WebSocket.
+# The ground station: DDS subscriber (GroundLink), logic (StationCore: telemetry cache, map decode,
+# command validation, link tracking) and Civetweb HTTP/WebSocket (WebServer). The library is what
+# tests link; tunnelfly-ground is main.cpp on top of it.
+find_package(civetweb CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+tunnelfly_module(ground
+  SOURCES
+    command_parser.cpp
+    map_frame.cpp
+    voxel_map.cpp
+    station_core.cpp
+    ground_link.cpp
+    web_server.cpp
+    ground_station.cpp
+  PUBLIC_LIBS tunnelfly::common
+  PRIVATE_LIBS tunnelfly::messages tunnelfly::map_codec civetweb::civetweb
+    nlohmann_json::nlohmann_json)
+
+add_executable(tunnelfly-ground main.cpp)
+target_link_libraries(tunnelfly-ground PRIVATE tunnelfly::ground CLI11::CLI11)
+# The dashboard as web/CMakeLists.txt assembles it in the build tree; --web-root overrides.
+target_compile_definitions(tunnelfly-ground PRIVATE
+  TUNNELFLY_WEB_ROOT="${PROJECT_BINARY_DIR}/web/www")

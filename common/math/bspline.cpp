@@ -16,9 +16,9 @@ constexpr int kMaxCachedDegree = 10;
 
 // Weight of the second-difference smoothness term in fit(). The position rows alone leave
 // degree - 1 control-point combinations free (N = M + p - 1 unknowns, M rows); this term picks the
-// smoothest of the interpolants and keeps the normal equations positive definite. It is a row weight
-// (1e-6 in the squared cost) on rows in metres, like the position rows, so the waypoint error it
-// causes is ~1e-6 of the local second difference of the control points.
+// smoothest of the interpolants and keeps the normal equations positive definite. It is a row
+// weight (1e-6 in the squared cost) on rows in metres, like the position rows, so the waypoint
+// error it causes is ~1e-6 of the local second difference of the control points.
 constexpr double kSmoothnessWeight = 1e-3;
 
 double binomial(int n, int k) {
@@ -94,7 +94,8 @@ void check_knot_span(double dt) {
   }
 }
 
-// The basis matrix for degree p, from the cache when possible (storage owned by the caller otherwise).
+// The basis matrix for degree p, from the cache when possible (storage owned by the caller
+// otherwise).
 const Eigen::MatrixXd& basis_matrix(int p, Eigen::MatrixXd& scratch) {
   if (p <= kMaxCachedDegree) return cached_basis_matrix(p);
   scratch = build_basis_matrix(p);
@@ -145,7 +146,8 @@ std::vector<double> UniformBSpline::basis_weights(int degree, double u, int deri
                                                   double knot_span_s) {
   check_degree(degree);
   check_knot_span(knot_span_s);
-  if (derivative < 0) throw std::invalid_argument(describe("derivative", derivative, "must be >= 0"));
+  if (derivative < 0)
+    throw std::invalid_argument(describe("derivative", derivative, "must be >= 0"));
   Eigen::MatrixXd scratch;
   std::vector<double> w(degree + 1);
   fill_weights(basis_matrix(degree, scratch), u, derivative, knot_span_s, w.data());
@@ -153,7 +155,8 @@ std::vector<double> UniformBSpline::basis_weights(int degree, double u, int deri
 }
 
 Vec3 UniformBSpline::evaluate(double t, int derivative) const {
-  if (derivative < 0) throw std::invalid_argument(describe("derivative", derivative, "must be >= 0"));
+  if (derivative < 0)
+    throw std::invalid_argument(describe("derivative", derivative, "must be >= 0"));
   const double t_clamped = std::clamp(t, 0.0, duration());
   const int segment = std::min(static_cast<int>(std::floor(t_clamped / dt_)), num_segments() - 1);
   const double u = t_clamped / dt_ - segment;
@@ -173,7 +176,8 @@ FlatState UniformBSpline::sample(double t) const {
   return s;
 }
 
-UniformBSpline UniformBSpline::fit(int degree, double knot_span_s, const std::vector<Vec3>& waypoints,
+UniformBSpline UniformBSpline::fit(int degree, double knot_span_s,
+                                   const std::vector<Vec3>& waypoints,
                                    const FitBoundary& boundary) {
   check_degree(degree);
   check_knot_span(knot_span_s);
@@ -200,8 +204,8 @@ UniformBSpline UniformBSpline::fit(int degree, double knot_span_s, const std::ve
   auto add = [&](int segment, double u, int derivative, double weight, const Vec3& target) {
     // Derivative rows are scaled by dt^d so every row is in metres and conditioning stays even.
     const double row_scale = weight * std::pow(dt, derivative);
-    add_row(static_cast<int>(b.size()), segment,
-            basis_weights(degree, u, derivative, dt), row_scale, a);
+    add_row(static_cast<int>(b.size()), segment, basis_weights(degree, u, derivative, dt),
+            row_scale, a);
     b.push_back(row_scale * target);
   };
   for (int i = 0; i < m - 1; ++i) add(i, 0.0, 0, 1.0, waypoints[i]);

@@ -28,7 +28,9 @@ class UniformBSpline : public Trajectory {
 
   // Least-squares control points so that the spline passes near waypoints sampled at t_i = i * dt
   // (waypoint i at the start of segment i), with optional start/end velocity and acceleration rows
-  // weighted by boundary_weight. degree+ waypoints count; throws std::invalid_argument otherwise.
+  // weighted by boundary_weight (derivative rows are scaled by dt^d so all rows are in metres); a
+  // tiny second-difference smoothness term keeps it well posed. Result: waypoints.size() + degree - 1
+  // control points. Needs >= 2 finite waypoints; throws std::invalid_argument otherwise.
   struct FitBoundary {
     Vec3 v_start = Vec3::Zero(), a_start = Vec3::Zero();
     Vec3 v_end = Vec3::Zero(), a_end = Vec3::Zero();

@@ -1,10 +1,11 @@
 #pragma once
-// Geometric tracking controller on SE(3) (Lee, Leok & McClamroch 2010) with the differential-flatness
-// feed-forward of Mellinger & Kumar 2011 and the rotor-drag compensation of Faessler, Franchi &
-// Scaramuzza 2018. The outer loop turns a position/velocity error into a desired acceleration; the
-// attitude is then built so that thrust plus the nominal rotor drag at the reference velocity
-// produce that acceleration. Pitch at constant speed therefore comes from the drag model, not from a
-// tracking error. The output goes to a FlightController (attitude + collective thrust).
+// Geometric tracking controller on SE(3) (Lee, Leok & McClamroch 2010) with the
+// differential-flatness feed-forward of Mellinger & Kumar 2011 and the rotor-drag compensation of
+// Faessler, Franchi & Scaramuzza 2018. The outer loop turns a position/velocity error into a
+// desired acceleration; the attitude is then built so that thrust plus the nominal rotor drag at
+// the reference velocity produce that acceleration. Pitch at constant speed therefore comes from
+// the drag model, not from a tracking error. The output goes to a FlightController (attitude +
+// collective thrust).
 //
 // Pure function of its inputs plus the integral state; knows nothing of the simulator.
 #include "common/math/types.h"
@@ -24,7 +25,10 @@ struct Se3ControllerConfig {
   // Anti-windup: bound on the integral's acceleration contribution [m/s^2].
   double integral_limit_xy = 0.0;
   double integral_limit_z = 0.0;
-  double max_tilt_rad = 0.0;      // angle between body z and world z
+  // The integral only accumulates while an axis' position error is inside this window: it is for
+  // steady offsets (mass, thrust constant), not for the transient of a large step [m].
+  double integral_window_m = 0.0;
+  double max_tilt_rad = 0.0;  // angle between body z and world z
   double thrust_min_N = 0.0;
   double thrust_max_N = 0.0;
   double mass_kg = 0.0;

@@ -1,0 +1,9 @@
+# Closed-loop reference flights (physics + aero + control, true state) and the vehicle CLI contract.
+tunnelfly_gtest(reference_flight_test LABELS integration TIMEOUT 900
+  SOURCES reference_flight_test.cpp
+  LIBS tunnelfly::app)
+tunnelfly_gtest(vehicle_cli_test LABELS integration TIMEOUT 300
+  SOURCES vehicle_cli_test.cpp
+  LIBS tunnelfly::common
+  ENV "TUNNELFLY_VEHICLE_BIN=$<TARGET_FILE:tunnelfly-vehicle>")
+add_dependencies(vehicle_cli_test tunnelfly-vehicle)

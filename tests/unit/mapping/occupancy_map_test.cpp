@@ -1,0 +1,100 @@
+#include "vehicle/mapping/occupancy_map.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace tunnelfly::mapping {
+namespace {
+
+// A 1 m x 1 m wall patch at x = 2.0 m sampled every 2 cm, seen from the origin.
+std::vector<Vec3> wall_points(double x) {
+  std::vector<Vec3> points;
+  for (int i = -25; i <= 25; ++i)
+    for (int j = -25; j <= 25; ++j) points.emplace_back(x, 0.02 * i, 0.02 * j);
+  return points;
+}
+
+TEST(OccupancyMap, RayCastingMarksEndpointsOccupiedAndRaysFree) {
+  OccupancyMap map(OccupancyMapConfig{});
+  const std::vector<VoxelChange> changes = map.insert(Vec3::Zero(), wall_points(2.02));
+  EXPECT_FALSE(changes.empty());
+  EXPECT_EQ(map.state_at(Vec3(2.02, 0.01, 0.01)), VoxelState::kOccupied);
+  EXPECT_EQ(map.state_at(Vec3(1.0, 0.01, 0.01)), VoxelState::kFree);
+  EXPECT_EQ(map.state_at(Vec3(0.3, 0.0, 0.0)), VoxelState::kFree);
+  EXPECT_EQ(map.state_at(Vec3(2.5, 0.0, 0.0)), VoxelState::kUnknown);  // behind the wall
+  EXPECT_EQ(map.state_at(Vec3(0.0, 3.0, 0.0)), VoxelState::kUnknown);  // never observed
+  EXPECT_TRUE(map.is_occupied(Vec3(2.02, 0.1, -0.1)));
+  EXPECT_FALSE(map.is_known(Vec3(-1.0, 0.0, 0.0)));
+  // Every reported change agrees with the map.
+  for (const VoxelChange& c : changes) EXPECT_EQ(map.state(c.index), c.state);
+}
+
+TEST(OccupancyMap, RaysBeyondMaxRangeOnlyClearSpace) {
+  OccupancyMapConfig config;
+  config.max_insert_range_m = 1.5;
+  OccupancyMap map(config);
+  map.insert(Vec3::Zero(), wall_points(2.02));
+  EXPECT_EQ(map.state_at(Vec3(2.02, 0.01, 0.01)), VoxelState::kUnknown);
+  EXPECT_EQ(map.state_at(Vec3(1.2, 0.01, 0.01)), VoxelState::kFree);
+  EXPECT_EQ(map.state_at(Vec3(1.7, 0.01, 0.01)), VoxelState::kUnknown);
+  EXPECT_TRUE(map.occupied_centers().empty());
+}
+
+TEST(OccupancyMap, RepeatedInsertReportsNoNewChangesAndEmptyInsertNothing) {
+  OccupancyMap map(OccupancyMapConfig{});
+  EXPECT_TRUE(map.insert(Vec3::Zero(), {}).empty());
+  map.insert(Vec3::Zero(), wall_points(2.02));
+  EXPECT_TRUE(map.insert(Vec3::Zero(), wall_points(2.02)).empty());
+}
+
+TEST(OccupancyMap, RemovedWallFlipsToFreeAfterEnoughMisses) {
+  OccupancyMap map(OccupancyMapConfig{});
+  map.insert(Vec3::Zero(), wall_points(2.02));
+  ASSERT_TRUE(map.is_occupied(Vec3(2.02, 0.01, 0.01)));
+  bool flipped = false;
+  for (int i = 0; i < 6 && !flipped; ++i) {
+    for (const VoxelChange& c : map.insert(Vec3::Zero(), wall_points(3.02))) {
+      if (c.index == map.index_of(Vec3(2.02, 0.01, 0.01)) && c.state == VoxelState::kFree) flipped = true;
+    }
+  }
+  EXPECT_TRUE(flipped);
+  EXPECT_EQ(map.state_at(Vec3(2.02, 0.01, 0.01)), VoxelState::kFree);
+}
+
+TEST(OccupancyMap, OccupiedCentersAreVoxelCentresOfTheWall) {
+  OccupancyMap map(OccupancyMapConfig{});
+  map.insert(Vec3::Zero(), wall_points(2.02));
+  const std::vector<Vec3> centers = map.occupied_centers();
+  ASSERT_FALSE(centers.empty());
+  for (const Vec3& c : centers) {
+    EXPECT_NEAR(c.x(), 2.025, 1e-9);
+    EXPECT_TRUE(map.is_occupied(c));
+  }
+}
+
+TEST(OccupancyMap, TransportChangesAccumulateUntilTaken) {
+  OccupancyMap map(OccupancyMapConfig{});
+  const auto first = map.insert(Vec3::Zero(), wall_points(2.02));
+  const auto taken = map.take_changes_since_last_take();
+  EXPECT_EQ(taken.size(), first.size());
+  EXPECT_TRUE(map.take_changes_since_last_take().empty());
+}
+
+TEST(OccupancyMap, RejectsInconsistentConfig) {
+  OccupancyMapConfig config;
+  config.clamp_min = 0.9;
+  config.clamp_max = 0.8;
+  try {
+    OccupancyMap map(config);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("clamp_min"), std::string::npos);
+  }
+  config = {};
+  config.bound_half_extent_m = 5000.0;  // beyond the 16-bit key range at 0.05 m
+  EXPECT_THROW(OccupancyMap{config}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tunnelfly::mapping

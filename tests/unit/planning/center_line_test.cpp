@@ -1,0 +1,280 @@
+// Algorithm 1 on analytic tunnels: the centre line must lie on the true axis, and the search must
+// stop for the right reason where the tunnel ends, the map ends or the geometry gives no direction.
+#include "vehicle/planning/center_line.h"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "tests/unit/planning/analytic_tube.h"
+
+namespace tunnelfly::planning {
+namespace {
+
+using testing::AnalyticTube;
+constexpr double kPi = std::numbers::pi;
+constexpr double kVoxel = 0.05;
+
+CenterLineInput input_at(const Vec3& p, const Vec3& v, double dimension = 0.6) {
+  return {p, v, dimension, 1.0};
+}
+
+double max_axis_error(const CenterLine& line, const AnalyticTube& tube, size_t from = 1) {
+  double worst = 0.0;
+  for (size_t i = from; i < line.waypoints_world.size(); ++i) {
+    worst = std::max(worst, tube.distance_to_axis(line.waypoints_world[i]));
+  }
+  return worst;
+}
+
+TEST(CenterLine, StraightSquareTubeFollowsAxisToPlanRange) {
+  const AnalyticTube tube = AnalyticTube::straight_square(-0.5, 6.0, 0.3);
+  CenterLineExtractor extractor({});
+  const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), tube);
+  EXPECT_EQ(line.stop, CenterLineStop::kRangeReached) << line.detail;
+  ASSERT_GE(line.waypoints_world.size(), 30u);
+  EXPECT_LT(max_axis_error(line, tube, 0), kVoxel);
+  EXPECT_GT(line.length_m, 1.85);
+  EXPECT_LE(line.length_m, 1.9);
+  for (size_t i = 1; i < line.waypoints_world.size(); ++i) {
+    EXPECT_NEAR((line.waypoints_world[i] - line.waypoints_world[i - 1]).norm(), 0.05, 1e-3);
+    EXPECT_NEAR(line.distance_m[i], 0.3, 1e-3);
+  }
+  ASSERT_TRUE(line.spline.has_value());
+  EXPECT_DOUBLE_EQ(line.spline->knot_span(), 0.05);  // S / v_des
+  EXPECT_NEAR(line.spline->duration(), 0.05 * (line.waypoints_world.size() - 1), 1e-12);
+  EXPECT_EQ(line.samples_drawn, 32 * static_cast<int>(line.waypoints_world.size() - 1));
+}
+
+TEST(CenterLine, OffCentreSkewedStartIsPulledOntoTheAxis) {
+  const AnalyticTube tube = AnalyticTube::straight_square(-0.5, 6.0, 0.3);
+  CenterLineExtractor extractor({});
+  const CenterLine line =
+      extractor.extract(input_at(Vec3(0.0, 0.12, -0.08), Vec3(1.0, 0.25, 0.1)), tube);
+  EXPECT_EQ(line.stop, CenterLineStop::kRangeReached) << line.detail;
+  EXPECT_NEAR(line.waypoints_world.front().y(), 0.12, 1e-12);  // W_0 is P itself
+  EXPECT_LT(max_axis_error(line, tube), kVoxel);
+  EXPECT_LT(line.end_direction_world.cross(Vec3::UnitX()).norm(), 0.05);
+}
+
+TEST(CenterLine, CircularPipeFollowsAxis) {
+  const AnalyticTube pipe = AnalyticTube::straight_pipe(-0.5, 6.0, 0.35);
+  CenterLineExtractor extractor({});
+  const CenterLine line =
+      extractor.extract(input_at(Vec3(0.0, -0.1, 0.05), Vec3(1, 0, 0), 0.7), pipe);
+  EXPECT_EQ(line.stop, CenterLineStop::kRangeReached) << line.detail;
+  EXPECT_LT(max_axis_error(line, pipe), kVoxel);
+}
+
+void expect_follows_bend(const AnalyticTube& tube, double range) {
+  CenterLineConfig config;
+  config.plan_range_m = range;
+  CenterLineExtractor extractor(config);
+  const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), tube);
+  EXPECT_EQ(line.stop, CenterLineStop::kRangeReached) << line.detail;
+  EXPECT_GT(line.length_m, range - 0.1);
+  EXPECT_LT(max_axis_error(line, tube), kVoxel);
+  // Every fitted direction is the axis tangent at its waypoint (the paper's arrows).
+  ASSERT_EQ(line.direction_world.size(), line.waypoints_world.size());
+  for (size_t i = 0; i < line.waypoints_world.size(); ++i) {
+    const testing::AxisPoint ap = tube.closest_axis_point(line.waypoints_world[i]);
+    EXPECT_GT(line.direction_world[i].dot(ap.tangent), std::cos(0.05)) << "waypoint " << i;
+  }
+  EXPECT_EQ(line.end_direction_world, line.direction_world.back());
+}
+
+TEST(CenterLine, TorusSectionBendFollowsAxis) {
+  // 90 deg lateral bend of radius 1.5 m after 0.5 m straight: the 3 m range covers all of it.
+  expect_follows_bend(AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5, 0.5,
+                                                 1.5, kPi / 2, 2.0),
+                      3.0);
+}
+
+TEST(CenterLine, SquareDuctBendFollowsAxis) {
+  expect_follows_bend(AnalyticTube::lateral_bend(AnalyticTube::Section::kSquare, 0.3, -0.5, 0.5,
+                                                 1.5, kPi / 2, 2.0),
+                      3.0);
+}
+
+TEST(CenterLine, AltitudeChangeBendFollowsAxis) {
+  expect_follows_bend(AnalyticTube::vertical_bend(AnalyticTube::Section::kCircle, 0.3, -0.5, 0.5,
+                                                  1.2, kPi / 4, 2.0),
+                      2.5);
+}
+
+TEST(CenterLine, ExitIsDetectedWhereTheTubeEnds) {
+  const AnalyticTube tube = AnalyticTube::straight_square(-0.5, 1.2, 0.3);
+  CenterLineExtractor extractor({});
+  const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), tube);
+  EXPECT_EQ(line.stop, CenterLineStop::kExitReached) << line.detail;
+  // Exit when EDF > 0.325 m: hypot(e, 0.3) > 0.325 beyond the end, e > 0.125 m, within a step.
+  EXPECT_GT(line.waypoints_world.back().x(), 1.2);
+  EXPECT_LT(line.waypoints_world.back().x(), 1.2 + 0.125 + 0.001);
+  for (const Vec3& w : line.waypoints_world) EXPECT_LT(std::hypot(w.y(), w.z()), kVoxel);
+}
+
+TEST(CenterLine, ExitOfABendIsDetected) {
+  const AnalyticTube tube = AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5,
+                                                       0.3, 1.5, kPi / 3, 0.3);
+  CenterLineConfig config;
+  config.plan_range_m = 4.0;
+  CenterLineExtractor extractor(config);
+  const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), tube);
+  EXPECT_EQ(line.stop, CenterLineStop::kExitReached) << line.detail;
+  const testing::AxisPiece& last = tube.axis().back();
+  const double beyond = (line.waypoints_world.back() - last.end).dot(last.tangent(1.0));
+  EXPECT_GT(beyond, 0.0);
+  EXPECT_LT(beyond, 0.13);
+}
+
+TEST(CenterLine, MapFrontierStopsTheSearch) {
+  AnalyticTube tube = AnalyticTube::straight_square(-0.5, 6.0, 0.3);
+  tube.set_frontier(Vec3(1.0, 0, 0), Vec3::UnitX());
+  CenterLineExtractor extractor({});
+  const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), tube);
+  EXPECT_EQ(line.stop, CenterLineStop::kMapFrontier) << line.detail;
+  for (const Vec3& w : line.waypoints_world) EXPECT_LE(w.x(), 1.0);
+  // It goes as far as the known samples allow: within a sphere radius plus a step of the frontier.
+  EXPECT_GT(line.waypoints_world.back().x(), 1.0 - 0.35);
+  EXPECT_LT(max_axis_error(line, tube), kVoxel);
+}
+
+TEST(CenterLine, SlotBetweenTwoWallsIsDegenerate) {
+  const testing::SlotField slot(0.3);
+  CenterLineExtractor extractor({});
+  const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), slot);
+  // The sphere touches the two walls at two points only: the descended points are collinear.
+  EXPECT_EQ(line.stop, CenterLineStop::kDegenerate);
+  EXPECT_NE(line.detail.find("collinear"), std::string::npos) << line.detail;
+  EXPECT_EQ(line.waypoints_world.size(), 2u);
+}
+
+TEST(CenterLine, FieldWithoutGradientIsDegenerate) {
+  const testing::ConstantField flat(0.2);
+  CenterLineExtractor extractor({});
+  const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), flat);
+  EXPECT_EQ(line.stop, CenterLineStop::kDegenerate);
+  EXPECT_NE(line.detail.find("reached a wall"), std::string::npos) << line.detail;
+}
+
+TEST(CenterLine, StandingStartHasNoDirection) {
+  const AnalyticTube tube = AnalyticTube::straight_square(-0.5, 6.0, 0.3);
+  CenterLineExtractor extractor({});
+  const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(0.01, 0, 0)), tube);
+  EXPECT_EQ(line.stop, CenterLineStop::kDegenerate);
+  EXPECT_NE(line.detail.find("start speed"), std::string::npos) << line.detail;
+  EXPECT_FALSE(line.spline.has_value());
+}
+
+TEST(CenterLine, StartInUnknownSpaceIsAFrontier) {
+  AnalyticTube tube = AnalyticTube::straight_square(-0.5, 6.0, 0.3);
+  tube.set_frontier(Vec3(-0.1, 0, 0), Vec3::UnitX());
+  CenterLineExtractor extractor({});
+  const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), tube);
+  EXPECT_EQ(line.stop, CenterLineStop::kMapFrontier);
+  EXPECT_TRUE(line.waypoints_world.empty());
+}
+
+TEST(CenterLine, SameSeedSameLineOtherSeedOtherSamples) {
+  const AnalyticTube tube = AnalyticTube::lateral_bend(AnalyticTube::Section::kSquare, 0.3, -0.5,
+                                                       0.5, 1.5, kPi / 2, 2.0);
+  CenterLineConfig config;
+  config.seed = 42;
+  CenterLineExtractor a(config), b(config);
+  config.seed = 43;
+  CenterLineExtractor c(config);
+  const CenterLineInput in = input_at(Vec3::Zero(), Vec3(1, 0, 0));
+  const CenterLine la = a.extract(in, tube), lb = b.extract(in, tube), lc = c.extract(in, tube);
+  ASSERT_EQ(la.waypoints_world.size(), lb.waypoints_world.size());
+  bool differs = la.waypoints_world.size() != lc.waypoints_world.size();
+  for (size_t i = 0; i < la.waypoints_world.size(); ++i) {
+    EXPECT_EQ(la.waypoints_world[i], lb.waypoints_world[i]);
+    if (!differs && i < lc.waypoints_world.size()) {
+      differs = la.waypoints_world[i] != lc.waypoints_world[i];
+    }
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(CenterLineSteps, GradientAscentStaysInTheNormalPlaneAndCentres) {
+  const AnalyticTube pipe = AnalyticTube::straight_pipe(-0.5, 6.0, 0.35);
+  CenterLineExtractor extractor({});
+  const auto ascent = extractor.gradient_ascend(Vec3(1.0, 0.2, -0.15), Vec3::UnitX(), pipe);
+  EXPECT_TRUE(ascent.known);
+  EXPECT_DOUBLE_EQ(ascent.p_world.x(), 1.0);
+  EXPECT_LT(pipe.distance_to_axis(ascent.p_world), 1e-3);
+  EXPECT_NEAR(ascent.distance_m, pipe.distance(ascent.p_world), 1e-15);
+}
+
+TEST(CenterLineSteps, SphereSamplesOnePerOctantPerRound) {
+  for (int min_samples : {8, 32, 33}) {
+    CenterLineConfig config;
+    config.min_samples = min_samples;
+    CenterLineExtractor extractor(config);
+    const Vec3 p(1, 2, 3), dir = Vec3(1, 1, 0).normalized();
+    const std::vector<Vec3> s = extractor.sphere_random_sample(p, dir, 0.3);
+    EXPECT_EQ(static_cast<int>(s.size()), 8 * ((min_samples + 7) / 8));
+    for (size_t round = 0; round < s.size() / 8; ++round) {
+      int ahead = 0;
+      for (int k = 0; k < 8; ++k) {
+        const Vec3& q = s[8 * round + k];
+        EXPECT_NEAR((q - p).norm(), 0.3, 1e-12);
+        EXPECT_NEAR(std::abs((q - p).dot(dir)), 0.3 / std::sqrt(3.0), 1e-12);
+        ahead += (q - p).dot(dir) > 0.0;
+      }
+      EXPECT_EQ(ahead, 4);
+    }
+  }
+}
+
+TEST(CenterLineSteps, OnSphereDescentGathersSamplesOnTheCrossSection) {
+  const AnalyticTube bend = AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5,
+                                                       0.5, 1.5, kPi / 2, 2.0);
+  CenterLineExtractor extractor({});
+  // A sphere on the axis a quarter of the way round the bend, touching the walls.
+  const testing::AxisPiece& arc = bend.axis()[1];
+  const Vec3 c = arc.point(0.25), t = arc.tangent(0.25);
+  const double r = bend.distance(c);
+  ASSERT_NEAR(r, 0.3, 1e-9);
+  for (const Vec3& start : extractor.sphere_random_sample(c, t, r)) {
+    Vec3 q = start;
+    ASSERT_EQ(extractor.sphere_gradient_descend(&q, c, r, bend),
+              CenterLineExtractor::Descent::kOnSurface);
+    EXPECT_NEAR((q - c).norm(), r, 1e-12);     // stayed on the sphere
+    EXPECT_LT(bend.distance(q), 1e-3);          // where it touches the wall
+    EXPECT_LT(std::abs((q - c).dot(t)), 0.03);  // which is the cross-section through c
+  }
+}
+
+TEST(CenterLineSteps, FreeDescentLandsOnTheNearestWall) {
+  const AnalyticTube bend = AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5,
+                                                       0.5, 1.5, kPi / 2, 2.0);
+  CenterLineConfig config;
+  config.descent_on_sphere = 0;
+  CenterLineExtractor extractor(config);
+  Vec3 q(1.2, 0.35, 0.1);
+  ASSERT_GT(bend.distance(q), 0.05);
+  EXPECT_EQ(extractor.sphere_gradient_descend(&q, Vec3::Zero(), 1.0, bend),
+            CenterLineExtractor::Descent::kOnSurface);
+  EXPECT_LT(bend.distance(q), 0.025);
+  EXPECT_NEAR(bend.distance_to_axis(q), 0.3, 0.025);
+}
+
+TEST(CenterLineConfigTest, BadInputAndConfigNameTheKey) {
+  CenterLineConfig config;
+  config.step_length_m = 0.0;
+  try {
+    CenterLineExtractor bad(config);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("planning.center_line.step_length"), std::string::npos)
+        << e.what();
+  }
+  CenterLineExtractor extractor({});
+  const AnalyticTube tube = AnalyticTube::straight_square(-0.5, 6.0, 0.3);
+  EXPECT_THROW(extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0), 0.0), tube),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tunnelfly::planning

@@ -1,0 +1,10 @@
+tunnelfly_gtest(sim_world_test LABELS unit
+  SOURCES
+    catalogue_test.cpp
+    section_test.cpp
+    distance_test.cpp
+    mesh_test.cpp
+    markers_test.cpp
+    validation_test.cpp
+    texture_test.cpp
+  LIBS tunnelfly::sim_world)

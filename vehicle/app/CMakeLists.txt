@@ -1,0 +1,20 @@
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# The app library: wires the simulated airframe (today's driver) to the onboard modules.
+tunnelfly_module(app
+  SOURCES
+    flight_log.cpp
+    flight_metrics.cpp
+    reference_flight.cpp
+    reference_trajectory.cpp
+    simulated_vehicle.cpp
+    summary.cpp
+    vehicle_config.cpp
+  PUBLIC_LIBS
+    tunnelfly::common tunnelfly::control tunnelfly::sim_world tunnelfly::sim_physics
+    tunnelfly::sim_flight_controller
+  PRIVATE_LIBS nlohmann_json::nlohmann_json)
+
+add_executable(tunnelfly-vehicle main.cpp)
+target_link_libraries(tunnelfly-vehicle PRIVATE tunnelfly::app CLI11::CLI11)

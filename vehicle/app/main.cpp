@@ -1,0 +1,95 @@
+// tunnelfly-vehicle: the onboard executable. Until a real airframe is attached it flies the
+// simulated quadrotor. Exit status: 0 flight succeeded, 1 flight failed, 2 bad input.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "common/log/log.h"
+#include "vehicle/app/reference_flight.h"
+#include "vehicle/app/summary.h"
+#include "vehicle/app/vehicle_config.h"
+#include "vehicle/sim/world/world.h"
+
+namespace {
+
+struct CliOptions {
+  std::string world = "straight";
+  bool reference = false;
+  bool help_params = false;
+  std::string params_file;
+  std::vector<std::string> overrides;
+  std::string log_level = "info";
+  tunnelfly::app::FlightOptions flight;
+};
+
+constexpr int kExitFlightFailed = 1;
+constexpr int kExitBadInput = 2;
+
+void write_summary_file(const std::string& dir, const std::string& json) {
+  std::ofstream out(dir + "/summary.json");
+  if (!out) throw std::runtime_error("cannot write '" + dir + "/summary.json'");
+  out << json << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace tunnelfly;
+  CliOptions cli;
+  CLI::App app{"tunnelfly vehicle: flies a quadrotor through narrow tunnels (simulated airframe)"};
+  app.add_option("--world", cli.world, "built-in world name or path to a world YAML file");
+  app.add_flag("--reference", cli.reference,
+               "fly the true centre line with the true state (physics + control only)");
+  app.add_option("--speed", cli.flight.speed_mps, "desired speed in the tunnel [m/s]")
+      ->check(CLI::Range(0.05, 3.0));
+  app.add_option("--seed", cli.flight.seed, "simulation seed (same seed, same flight)");
+  app.add_option("--log-dir", cli.flight.log_dir, "write summary.json and flight.csv here");
+  app.add_flag("--realtime", cli.flight.realtime, "pace simulated time to the wall clock");
+  app.add_option("--params", cli.params_file, "YAML file of parameter overrides");
+  app.add_option("--param", cli.overrides, "override one parameter: key=value (repeatable)");
+  app.add_flag("--help-params", cli.help_params, "print every parameter and exit");
+  app.add_option("--log-level", cli.log_level, "debug|info|warn|error");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+
+  app::VehicleConfig config;
+  ParamSet params;
+  try {
+    log::set_level(log::parse_level(cli.log_level));
+    app::declare_all_params(params, config);
+    if (cli.help_params) {
+      std::cout << params.help_table();
+      return 0;
+    }
+    if (!cli.params_file.empty()) params.apply_yaml_file(cli.params_file);
+    for (const auto& kv : cli.overrides) params.apply_override(kv);
+    if (!cli.reference) {
+      throw std::invalid_argument("only --reference flights exist in this build");
+    }
+    const sim::World world(sim::resolve_world(cli.world));
+    if (!cli.flight.log_dir.empty()) std::filesystem::create_directories(cli.flight.log_dir);
+    log::info("flying '" + world.spec().name + "' at " + std::to_string(cli.flight.speed_mps) +
+              " m/s, seed " + std::to_string(cli.flight.seed));
+    const app::FlightResult result = app::fly_reference(world, config, cli.flight);
+    const std::string json = app::summary_json(world.spec().name, cli.flight, result);
+    std::cout << json << std::endl;
+    if (!cli.flight.log_dir.empty()) write_summary_file(cli.flight.log_dir, json);
+    return result.outcome == "success" ? 0 : kExitFlightFailed;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "tunnelfly-vehicle: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "tunnelfly-vehicle: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}

@@ -1,0 +1,36 @@
+#include "vehicle/app/simulated_vehicle.h"
+
+#include <cmath>
+
+namespace tunnelfly::app {
+
+RigidBodyState start_hover_state(const sim::World& world) {
+  RigidBodyState s;
+  s.p_world_body = world.spec().start_position;
+  s.q_world_body = Quat(Eigen::AngleAxisd(world.spec().start_yaw_rad, Vec3::UnitZ()));
+  return s;
+}
+
+SimulatedVehicle::SimulatedVehicle(const sim::World& world, const VehicleConfig& config,
+                                   uint64_t seed)
+    : quad_(config.quad, config.aero, &world, seed),
+      imu_model_(config.imu, seed ^ 0x9e3779b97f4a7c15ULL),
+      flight_controller_(config.flight_controller, config.quad),
+      dt_s_(1.0 / config.run.physics_rate_hz),
+      imu_period_s_(1.0 / config.imu.rate_hz) {
+  quad_.reset(start_hover_state(world));
+}
+
+void SimulatedVehicle::step() {
+  const sim::MotorCommand cmd = flight_controller_.update(quad_.state(), dt_s_);
+  quad_.step(dt_s_, cmd);
+  imu_sample_.reset();
+  imu_accumulator_s_ += dt_s_;
+  if (imu_accumulator_s_ + 1e-12 >= imu_period_s_) {
+    imu_accumulator_s_ -= imu_period_s_;
+    const RigidBodyState& s = quad_.state();
+    imu_sample_ = imu_model_.sample(s.t_s, quad_.specific_force_body(), s.w_body);
+  }
+}
+
+}  // namespace tunnelfly::app

@@ -1,0 +1,42 @@
+#pragma once
+// Every parameter of the vehicle executable in one table: each module declares its own fields
+// (declare_params next to its config struct); this gathers them so --help-params, --params FILE and
+// --param key=value see one consistent set.
+#include "common/params/param_set.h"
+#include "vehicle/app/reference_trajectory.h"
+#include "vehicle/control/se3_controller.h"
+#include "vehicle/control/trajectory_server.h"
+#include "vehicle/sim/flight_controller/sim_flight_controller.h"
+#include "vehicle/sim/physics/aero.h"
+#include "vehicle/sim/physics/imu.h"
+#include "vehicle/sim/physics/quadrotor_params.h"
+
+namespace tunnelfly::app {
+
+// The scheduler's rates and the flight's time limits.
+struct RunConfig {
+  double physics_rate_hz = 0.0;  // rigid-body integration (RK4)
+  double control_rate_hz = 0.0;  // SE(3) controller + trajectory server sampling
+  double log_rate_hz = 0.0;      // per-step CSV rows
+  double settle_time_s = 0.0;    // hover after the trajectory ends before the flight is judged
+  double timeout_margin_s = 0.0; // extra time beyond the plan before a flight counts as timed out
+};
+void declare_params(ParamSet& params, RunConfig& config);
+void declare_params(ParamSet& params, ReferencePlanConfig& config);
+
+struct VehicleConfig {
+  sim::QuadrotorParams quad;
+  sim::AeroParams aero;
+  sim::ImuParams imu;
+  sim::SimFlightControllerConfig flight_controller;
+  control::Se3ControllerConfig se3;
+  control::TrajectoryServerConfig trajectory;
+  RunConfig run;
+  ReferencePlanConfig reference;
+};
+
+// Declares every parameter of `config` into `params` (which keeps pointers into `config`: keep both
+// alive together).
+void declare_all_params(ParamSet& params, VehicleConfig& config);
+
+}  // namespace tunnelfly::app

@@ -1,0 +1,22 @@
+#pragma once
+// Point cloud clean-up before ray casting: a VoxelGrid (one point per map voxel, which bounds the
+// ray count) followed by an optional outlier filter against isolated flying pixels. PCL stays in
+// the .cpp.
+#include <vector>
+
+#include "common/math/types.h"
+#include "vehicle/mapping/mapping_config.h"
+
+namespace tunnelfly::mapping {
+
+class CloudFilter {
+ public:
+  explicit CloudFilter(const CloudFilterConfig& config);
+  // Returns the filtered points (order is PCL's voxel order, deterministic for the same input).
+  std::vector<Vec3> filter(const std::vector<Vec3>& points_world) const;
+
+ private:
+  CloudFilterConfig config_;
+};
+
+}  // namespace tunnelfly::mapping

@@ -1,0 +1,284 @@
+#include "vehicle/mapping/local_edf.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace tunnelfly::mapping {
+namespace {
+
+using Vec3i = Eigen::Vector3i;
+
+constexpr std::array<std::array<int, 3>, 26> make_neighbours() {
+  std::array<std::array<int, 3>, 26> n{};
+  int k = 0;
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz)
+        if (dx != 0 || dy != 0 || dz != 0) n[k++] = {dx, dy, dz};
+  return n;
+}
+constexpr auto kNeighbours = make_neighbours();
+constexpr std::array<std::array<int, 3>, 6> kFaces = {
+    {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
+
+int positive_mod(int a, int n) { return ((a % n) + n) % n; }
+
+Vec3i to_vec(const std::array<int, 3>& a) { return {a[0], a[1], a[2]}; }
+
+}  // namespace
+
+LocalEdf::LocalEdf(const LocalEdfConfig& config, double resolution_m)
+    : config_(config), resolution_m_(resolution_m) {
+  validate(config, resolution_m);
+  max_voxels_ = static_cast<int>(std::floor(config.max_distance_m / resolution_m + 1e-9));
+  max_dsq_ = max_voxels_ * max_voxels_;
+  const double diagonal_m =
+      std::hypot(config.ahead_m + config.behind_m, 2.0 * config.lateral_m);
+  // +1 voxel: the window origin is rounded to the voxel grid.
+  const int n_xy = static_cast<int>(std::ceil(diagonal_m / resolution_m)) + 1;
+  const int n_z = static_cast<int>(std::ceil(2.0 * config.vertical_m / resolution_m)) + 1;
+  dims_ = Vec3i(n_xy, n_xy, n_z);
+  cells_.resize(static_cast<std::size_t>(n_xy) * n_xy * n_z);
+  lower_buckets_.resize(static_cast<std::size_t>(max_dsq_) + 1);
+  lower_min_bucket_ = max_dsq_ + 1;
+}
+
+std::size_t LocalEdf::slot(const Vec3i& local) const {
+  std::array<int, 3> s{};
+  for (int a = 0; a < 3; ++a) {
+    s[a] = local[a] + ring_[a];
+    if (s[a] >= dims_[a]) s[a] -= dims_[a];
+  }
+  return (static_cast<std::size_t>(s[0]) * dims_[1] + s[1]) * dims_[2] + s[2];
+}
+
+bool LocalEdf::obstacle_valid(const Vec3i& local, const Cell& c) const {
+  if (c.dsq > max_dsq_) return false;
+  const Vec3i obstacle = local + Vec3i(c.obst[0], c.obst[1], c.obst[2]);
+  return inside(obstacle) && cell(obstacle).state == VoxelState::kOccupied;
+}
+
+void LocalEdf::clear_cell(Cell& c) {
+  c.dsq = max_dsq_ + 1;
+  c.obst[0] = c.obst[1] = c.obst[2] = 0;
+}
+
+void LocalEdf::set_obstacle(const Vec3i& local, Cell& c) {
+  c.dsq = 0;
+  c.obst[0] = c.obst[1] = c.obst[2] = 0;
+  c.raise = 0;
+  push_lower(local, 0);
+}
+
+void LocalEdf::push_lower(const Vec3i& local, std::int32_t dsq) {
+  lower_buckets_[static_cast<std::size_t>(dsq)].push_back(local.cast<std::int16_t>());
+  lower_min_bucket_ = std::min<int>(lower_min_bucket_, dsq);
+}
+
+Vec3i LocalEdf::ideal_origin(const Vec3& p_world_body, const Quat& q_world_body) const {
+  const Mat3 R_world_body = q_world_body.normalized().toRotationMatrix();
+  const double yaw = std::atan2(R_world_body(1, 0), R_world_body(0, 0));
+  const double centre_ahead_m = 0.5 * (config_.ahead_m - config_.behind_m);
+  const Vec3 centre_world =
+      p_world_body + centre_ahead_m * Vec3(std::cos(yaw), std::sin(yaw), 0.0);
+  const Vec3 origin = centre_world / resolution_m_ - 0.5 * dims_.cast<double>();
+  return {static_cast<int>(std::lround(origin.x())), static_cast<int>(std::lround(origin.y())),
+          static_cast<int>(std::lround(origin.z()))};
+}
+
+EdfUpdateStats LocalEdf::update(const OccupancyMap& map, const std::vector<VoxelChange>& changes,
+                                const Vec3& p_world_body, const Quat& q_world_body) {
+  EdfUpdateStats stats;
+  const Vec3i target = ideal_origin(p_world_body, q_world_body);
+  const int moved_voxels = (target - origin_).cwiseAbs().maxCoeff();
+  if (!initialised_ ||
+      (moved_voxels > 0 && moved_voxels * resolution_m_ >= config_.recentre_threshold_m - 1e-12)) {
+    shift_to(map, target, &stats);
+  }
+  for (const VoxelChange& change : changes) apply_change(change);
+  run_raise(&stats);
+  run_lower(&stats);
+  return stats;
+}
+
+void LocalEdf::shift_to(const OccupancyMap& map, const Vec3i& origin, EdfUpdateStats* stats) {
+  const Vec3i old_origin = origin_;
+  const bool had_window = initialised_;
+  origin_ = origin;
+  for (int a = 0; a < 3; ++a) ring_[a] = positive_mod(origin_[a], dims_[a]);
+  initialised_ = true;
+  stats->shifted = true;
+  auto stayed = [&](const Vec3i& local) {
+    return had_window && inside(local + origin_ - old_origin);
+  };
+  Vec3i l;
+  for (l.x() = 0; l.x() < dims_.x(); ++l.x()) {
+    for (l.y() = 0; l.y() < dims_.y(); ++l.y()) {
+      for (l.z() = 0; l.z() < dims_.z(); ++l.z()) {
+        Cell& c = cell(l);
+        if (stayed(l)) {
+          // Its nearest obstacle may have left with the slab behind: raise it.
+          const Vec3i obstacle = l + Vec3i(c.obst[0], c.obst[1], c.obst[2]);
+          if (c.dsq <= max_dsq_ && !inside(obstacle)) {
+            clear_cell(c);
+            c.raise = 1;
+            raise_queue_.push_back(l.cast<std::int16_t>());
+          }
+          continue;
+        }
+        ++stats->cells_loaded;
+        c.raise = 0;
+        c.state = map.state(origin_ + l);
+        clear_cell(c);
+        if (c.state == VoxelState::kOccupied) set_obstacle(l, c);
+        // Staying face neighbours carry their distances into the new slab.
+        for (const auto& f : kFaces) {
+          const Vec3i n = l + to_vec(f);
+          if (inside(n) && stayed(n) && cell(n).dsq <= max_dsq_) push_lower(n, cell(n).dsq);
+        }
+      }
+    }
+  }
+}
+
+void LocalEdf::apply_change(const VoxelChange& change) {
+  const Vec3i l = change.index - origin_;
+  if (!inside(l)) return;
+  Cell& c = cell(l);
+  const bool was_own_obstacle = c.dsq == 0;
+  c.state = change.state;
+  if (change.state == VoxelState::kOccupied) {
+    if (!was_own_obstacle) set_obstacle(l, c);
+  } else if (was_own_obstacle) {
+    clear_cell(c);
+    c.raise = 1;
+    raise_queue_.push_back(l.cast<std::int16_t>());
+  }
+}
+
+void LocalEdf::run_raise(EdfUpdateStats* stats) {
+  while (!raise_queue_.empty()) {
+    const Vec3i l = raise_queue_.back().cast<int>();
+    raise_queue_.pop_back();
+    cell(l).raise = 0;
+    ++stats->cells_raised;
+    for (const auto& off : kNeighbours) {
+      const Vec3i n = l + to_vec(off);
+      if (!inside(n)) continue;
+      Cell& nc = cell(n);
+      if (nc.raise || nc.dsq > max_dsq_) continue;
+      if (obstacle_valid(n, nc)) {
+        push_lower(n, nc.dsq);  // border of the raised region: re-lowers it
+      } else {
+        clear_cell(nc);
+        nc.raise = 1;
+        raise_queue_.push_back(n.cast<std::int16_t>());
+      }
+    }
+  }
+}
+
+void LocalEdf::run_lower(EdfUpdateStats* stats) {
+  int bucket = lower_min_bucket_;
+  while (bucket <= max_dsq_) {
+    auto& queue = lower_buckets_[static_cast<std::size_t>(bucket)];
+    if (queue.empty()) {
+      ++bucket;
+      lower_min_bucket_ = bucket;
+      continue;
+    }
+    const Vec3i l = queue.back().cast<int>();
+    queue.pop_back();
+    const Cell& c = cell(l);
+    if (c.dsq != bucket || !obstacle_valid(l, c)) continue;  // stale entry
+    ++stats->cells_lowered;
+    const Vec3i obstacle = l + Vec3i(c.obst[0], c.obst[1], c.obst[2]);
+    for (const auto& off : kNeighbours) {
+      const Vec3i n = l + to_vec(off);
+      if (!inside(n)) continue;
+      const Vec3i to_obstacle = obstacle - n;
+      const std::int32_t dsq = to_obstacle.squaredNorm();
+      Cell& nc = cell(n);
+      if (dsq > max_dsq_ || dsq >= nc.dsq) continue;
+      nc.dsq = dsq;
+      for (int a = 0; a < 3; ++a) nc.obst[a] = static_cast<std::int8_t>(to_obstacle[a]);
+      push_lower(n, dsq);
+    }
+    bucket = std::min(bucket, lower_min_bucket_);
+  }
+  lower_min_bucket_ = max_dsq_ + 1;
+}
+
+double LocalEdf::cell_distance(const Vec3i& local) const {
+  const std::int32_t dsq = cell(local).dsq;
+  if (dsq > max_dsq_) return max_distance();
+  return std::sqrt(static_cast<double>(dsq)) * resolution_m_;
+}
+
+Vec3 LocalEdf::local_coords(const Vec3& p_world) const {
+  Vec3 u = p_world / resolution_m_ - Vec3::Constant(0.5) - origin_.cast<double>();
+  for (int a = 0; a < 3; ++a) u[a] = std::clamp(u[a], 0.0, dims_[a] - 1.0);
+  return u;
+}
+
+double LocalEdf::distance(const Vec3& p_world) const {
+  if (!initialised_) return max_distance();
+  const Vec3 u = local_coords(p_world);
+  Vec3i i0;
+  Vec3 t;
+  for (int a = 0; a < 3; ++a) {
+    i0[a] = std::min(static_cast<int>(std::floor(u[a])), dims_[a] - 2);
+    t[a] = u[a] - i0[a];
+  }
+  double d = 0.0;
+  for (int dx = 0; dx < 2; ++dx)
+    for (int dy = 0; dy < 2; ++dy)
+      for (int dz = 0; dz < 2; ++dz) {
+        const double w = (dx ? t.x() : 1.0 - t.x()) * (dy ? t.y() : 1.0 - t.y()) *
+                         (dz ? t.z() : 1.0 - t.z());
+        d += w * cell_distance(i0 + Vec3i(dx, dy, dz));
+      }
+  return d;
+}
+
+Vec3 LocalEdf::gradient(const Vec3& p_world) const {
+  if (!initialised_) return Vec3::Zero();
+  const Vec3 u = local_coords(p_world);
+  Vec3i i0;
+  Vec3 t;
+  for (int a = 0; a < 3; ++a) {
+    i0[a] = std::min(static_cast<int>(std::floor(u[a])), dims_[a] - 2);
+    t[a] = u[a] - i0[a];
+  }
+  double d[2][2][2];
+  for (int dx = 0; dx < 2; ++dx)
+    for (int dy = 0; dy < 2; ++dy)
+      for (int dz = 0; dz < 2; ++dz) d[dx][dy][dz] = cell_distance(i0 + Vec3i(dx, dy, dz));
+  // Weights of the lower (0) and upper (1) corner along each axis.
+  const double wx[2] = {1.0 - t.x(), t.x()}, wy[2] = {1.0 - t.y(), t.y()},
+               wz[2] = {1.0 - t.z(), t.z()};
+  Vec3 g = Vec3::Zero();
+  for (int j = 0; j < 2; ++j)
+    for (int k = 0; k < 2; ++k) {
+      g.x() += wy[j] * wz[k] * (d[1][j][k] - d[0][j][k]);
+      g.y() += wx[j] * wz[k] * (d[j][1][k] - d[j][0][k]);
+      g.z() += wx[j] * wy[k] * (d[j][k][1] - d[j][k][0]);
+    }
+  return g / resolution_m_;
+}
+
+bool LocalEdf::is_known(const Vec3& p_world) const {
+  if (!initialised_) return false;
+  const Vec3 v = p_world / resolution_m_;
+  const Vec3i l(static_cast<int>(std::floor(v.x())) - origin_.x(),
+                static_cast<int>(std::floor(v.y())) - origin_.y(),
+                static_cast<int>(std::floor(v.z())) - origin_.z());
+  return inside(l) && cell(l).state != VoxelState::kUnknown;
+}
+
+Vec3 LocalEdf::box_min_world() const { return origin_.cast<double>() * resolution_m_; }
+
+Vec3 LocalEdf::box_max_world() const { return (origin_ + dims_).cast<double>() * resolution_m_; }
+
+}  // namespace tunnelfly::mapping

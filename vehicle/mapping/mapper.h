@@ -1,0 +1,56 @@
+#pragma once
+// The mapping pipeline per depth frame: lift -> VoxelGrid + outlier filter -> OctoMap ray casting
+// -> local EDF update. Owns the map, the EDF and the transport encoder.
+#include <cstddef>
+#include <vector>
+
+#include "common/map_codec/map_encoder.h"
+#include "common/math/types.h"
+#include "common/types/sensor.h"
+#include "vehicle/mapping/cloud_filter.h"
+#include "vehicle/mapping/local_edf.h"
+#include "vehicle/mapping/mapping_config.h"
+#include "vehicle/mapping/occupancy_map.h"
+
+namespace tunnelfly::mapping {
+
+// Wall time per stage [ms], for the run summary (measurement only, never fed back).
+struct MapperTimings {
+  double lift_ms = 0.0;
+  double filter_ms = 0.0;
+  double octomap_ms = 0.0;
+  double edf_ms = 0.0;
+  double total_ms = 0.0;
+  std::size_t points_lifted = 0;
+  std::size_t points_filtered = 0;
+  std::size_t voxels_changed = 0;
+  EdfUpdateStats edf;
+};
+
+class Mapper {
+ public:
+  // Validates the whole config (std::invalid_argument naming the key and limit).
+  explicit Mapper(const MapperConfig& config);
+
+  // p_world_body, q_world_body: the estimated body pose at the frame's sample time.
+  MapperTimings insert(const DepthFrame& frame, const Vec3& p_world_body, const Quat& q_world_body);
+
+  const DistanceField& distance_field() const { return edf_; }
+  const LocalEdf& local_edf() const { return edf_; }
+  const OccupancyMap& occupancy() const { return map_; }
+  std::vector<Vec3> occupied_centers() const { return map_.occupied_centers(); }
+
+  // Next transport update: a full snapshot when asked (late joiner, periodic refresh) or before
+  // any was sent, else the voxels changed since the previous update.
+  map_codec::MapUpdate next_map_update(bool force_full);
+
+ private:
+  MapperConfig config_;
+  CloudFilter filter_;
+  OccupancyMap map_;
+  LocalEdf edf_;
+  map_codec::MapEncoder encoder_;
+  bool sent_full_ = false;
+};
+
+}  // namespace tunnelfly::mapping

@@ -1,0 +1,149 @@
+#include "vehicle/mapping/mapping_config.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace tunnelfly::mapping {
+namespace {
+
+[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
+
+std::string num(double v) { return std::to_string(v); }
+
+}  // namespace
+
+void declare_params(ParamSet& params, DepthToCloudConfig& config) {
+  params.add(&config.min_depth_m,
+             {"mapping.cloud.min_depth_m", 0.25, 0.0, 5.0, "m",
+              "Depth below this is invalid; 0.25 m is the L515 minimum range (paper)."});
+  params.add(&config.max_depth_m,
+             {"mapping.cloud.max_depth_m", 9.0, 0.5, 20.0, "m",
+              "Depth above this is invalid; ~9 m is the L515 usable range indoors."});
+  params.add_int(&config.pixel_stride,
+                 {"mapping.cloud.pixel_stride", 2, 1, 16, "px",
+                  "Use every n-th pixel in u and v; 2 keeps ~1 point per 0.05 m voxel at 1 m on a "
+                  "320x240 image and quarters the lifting and filter cost."});
+}
+
+void declare_params(ParamSet& params, CloudFilterConfig& config) {
+  params.add(&config.voxel_leaf_m,
+             {"mapping.filter.voxel_leaf_m", 0.05, 0.005, 0.5, "m",
+              "PCL VoxelGrid leaf; equal to the map resolution so each ray ends in its own voxel."});
+  params.add_int(&config.outlier_filter,
+                 {"mapping.filter.outlier_filter", 1, 0, 2, "1",
+                  "0 none, 1 RadiusOutlierRemoval, 2 StatisticalOutlierRemoval; radius is the "
+                  "default: after the voxel grid it is cheaper than statistical (bench_mapping)."});
+  params.add(&config.radius_m,
+             {"mapping.filter.radius_m", 0.12, 0.01, 1.0, "m",
+              "Radius filter search radius: ~2.4 voxels, so a wall voxel sees its wall neighbours."});
+  params.add_int(&config.radius_min_neighbors,
+                 {"mapping.filter.radius_min_neighbors", 2, 1, 50, "1",
+                  "Radius filter: points with fewer neighbours are dropped (isolated flying pixels)."});
+  params.add_int(&config.statistical_mean_k,
+                 {"mapping.filter.statistical_mean_k", 8, 2, 100, "1",
+                  "Statistical filter: neighbours used for each point's mean distance."});
+  params.add(&config.statistical_stddev,
+             {"mapping.filter.statistical_stddev", 2.0, 0.1, 10.0, "1",
+              "Statistical filter: points beyond mean + this many std devs are dropped."});
+}
+
+void declare_params(ParamSet& params, OccupancyMapConfig& config) {
+  params.add(&config.resolution_m,
+             {"mapping.map.resolution_m", 0.05, 0.01, 0.5, "m",
+              "OctoMap leaf size; the follow-up system uses 0.04 m, 0.05 m keeps the EDF box "
+              "within the per-frame budget."});
+  params.add(&config.prob_hit, {"mapping.map.prob_hit", 0.7, 0.5, 0.99, "1",
+                                "Occupancy probability of a ray endpoint (OctoMap default)."});
+  params.add(&config.prob_miss, {"mapping.map.prob_miss", 0.4, 0.01, 0.5, "1",
+                                 "Occupancy probability of a traversed voxel (OctoMap default)."});
+  params.add(&config.clamp_min, {"mapping.map.clamp_min", 0.12, 0.001, 0.5, "1",
+                                 "Lower clamping probability (OctoMap default 0.1192)."});
+  params.add(&config.clamp_max, {"mapping.map.clamp_max", 0.97, 0.5, 0.999, "1",
+                                 "Upper clamping probability (OctoMap default 0.971)."});
+  params.add(&config.occupancy_threshold,
+             {"mapping.map.occupancy_threshold", 0.5, 0.1, 0.9, "1",
+              "A voxel above this probability is occupied."});
+  params.add(&config.max_insert_range_m,
+             {"mapping.map.max_insert_range_m", 4.0, 0.5, 20.0, "m",
+              "Rays are cast at most this far: the planner looks ~3 m ahead and ray cost grows "
+              "with length; longer returns only clear space up to this range."});
+  params.add(&config.bound_half_extent_m,
+             {"mapping.map.bound_half_extent_m", 200.0, 1.0, 1000.0, "m",
+              "The map only grows within this half-extent around the world origin."});
+}
+
+void declare_params(ParamSet& params, LocalEdfConfig& config) {
+  params.add(&config.ahead_m, {"mapping.edf.ahead_m", 3.0, 0.5, 10.0, "m",
+                               "Heading box reach ahead; ~3.0 m in the follow-up system."});
+  params.add(&config.behind_m, {"mapping.edf.behind_m", 0.5, 0.0, 5.0, "m",
+                                "Heading box reach behind; 0.5 m in the follow-up system."});
+  params.add(&config.lateral_m, {"mapping.edf.lateral_m", 1.2, 0.2, 5.0, "m",
+                                 "Heading box half-width; 1.2 m in the follow-up system."});
+  params.add(&config.vertical_m, {"mapping.edf.vertical_m", 1.0, 0.2, 5.0, "m",
+                                  "Box half-height around the vehicle."});
+  params.add(&config.max_distance_m,
+             {"mapping.edf.max_distance_m", 1.0, 0.1, 4.0, "m",
+              "Distances saturate here; twice the widest tunnel half-width of interest (0.5 m)."});
+  params.add(&config.recentre_threshold_m,
+             {"mapping.edf.recentre_threshold_m", 0.1, 0.0, 1.0, "m",
+              "The window shifts once its ideal origin moved this far, batching slab loads."});
+}
+
+void declare_params(ParamSet& params, MapperConfig& config) {
+  declare_params(params, config.cloud);
+  declare_params(params, config.filter);
+  declare_params(params, config.map);
+  declare_params(params, config.edf);
+}
+
+void validate(const OccupancyMapConfig& c) {
+  if (!(c.resolution_m > 0.0)) fail("mapping.map.resolution_m = " + num(c.resolution_m) + " <= 0");
+  if (!(c.clamp_min < c.clamp_max)) {
+    fail("mapping.map.clamp_min = " + num(c.clamp_min) + " must be < mapping.map.clamp_max = " +
+         num(c.clamp_max));
+  }
+  if (!(c.prob_miss < c.occupancy_threshold && c.occupancy_threshold < c.prob_hit)) {
+    fail("mapping.map.occupancy_threshold = " + num(c.occupancy_threshold) +
+         " must lie between prob_miss = " + num(c.prob_miss) + " and prob_hit = " +
+         num(c.prob_hit));
+  }
+  if (!(c.max_insert_range_m > 0.0)) {
+    fail("mapping.map.max_insert_range_m = " + num(c.max_insert_range_m) + " <= 0");
+  }
+  // OctoMap keys are 16 bit: the tree spans 2^15 voxels each side of the origin.
+  const double tree_half_extent_m = 32767.0 * c.resolution_m;
+  if (!(c.bound_half_extent_m > 0.0 && c.bound_half_extent_m < tree_half_extent_m)) {
+    fail("mapping.map.bound_half_extent_m = " + num(c.bound_half_extent_m) +
+         " must be in (0, " + num(tree_half_extent_m) + ") for resolution " +
+         num(c.resolution_m));
+  }
+}
+
+void validate(const LocalEdfConfig& c, double resolution_m) {
+  // Obstacle offsets are stored as int8 voxel counts.
+  const double max_voxels = c.max_distance_m / resolution_m;
+  if (!(max_voxels >= 1.0 && max_voxels <= 100.0)) {
+    fail("mapping.edf.max_distance_m = " + num(c.max_distance_m) + " is " + num(max_voxels) +
+         " voxels at resolution " + num(resolution_m) + "; limit is [1, 100] voxels");
+  }
+  if (!(c.ahead_m > -c.behind_m)) {
+    fail("mapping.edf.ahead_m = " + num(c.ahead_m) + " must exceed -behind_m = " +
+         num(-c.behind_m));
+  }
+  if (!(c.lateral_m > 0.0 && c.vertical_m > 0.0)) {
+    fail("mapping.edf.lateral_m = " + num(c.lateral_m) + " and vertical_m = " +
+         num(c.vertical_m) + " must be > 0");
+  }
+}
+
+void validate(const DepthToCloudConfig& c) {
+  if (!(c.min_depth_m < c.max_depth_m)) {
+    fail("mapping.cloud.min_depth_m = " + num(c.min_depth_m) +
+         " must be < mapping.cloud.max_depth_m = " + num(c.max_depth_m));
+  }
+  if (c.pixel_stride < 1) {
+    fail("mapping.cloud.pixel_stride = " + std::to_string(c.pixel_stride) + " < 1");
+  }
+}
+
+}  // namespace tunnelfly::mapping

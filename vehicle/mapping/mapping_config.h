@@ -1,0 +1,64 @@
+#pragma once
+// Configuration of the onboard mapping pipeline: depth lifting, cloud filter, OctoMap, local EDF.
+// Every tunable is declared once in declare_params() with its default, range, unit and reasoning.
+#include "common/params/param_set.h"
+
+namespace tunnelfly::mapping {
+
+struct DepthToCloudConfig {
+  double min_depth_m = 0.25;  // L515 minimum range
+  double max_depth_m = 9.0;   // L515 usable maximum range
+  int pixel_stride = 2;       // use every n-th pixel in u and v
+};
+
+enum class OutlierFilter : int { kNone = 0, kRadius = 1, kStatistical = 2 };
+
+struct CloudFilterConfig {
+  double voxel_leaf_m = 0.05;  // VoxelGrid leaf; ~ map resolution
+  int outlier_filter = static_cast<int>(OutlierFilter::kRadius);
+  double radius_m = 0.12;       // RadiusOutlierRemoval search radius
+  int radius_min_neighbors = 2;  // RadiusOutlierRemoval: fewer neighbours -> outlier
+  int statistical_mean_k = 8;    // StatisticalOutlierRemoval: neighbours for the mean distance
+  double statistical_stddev = 2.0;
+};
+
+struct OccupancyMapConfig {
+  double resolution_m = 0.05;
+  double prob_hit = 0.7;
+  double prob_miss = 0.4;
+  double clamp_min = 0.12;
+  double clamp_max = 0.97;
+  double occupancy_threshold = 0.5;
+  double max_insert_range_m = 4.0;     // rays longer than this only clear space up to it
+  double bound_half_extent_m = 200.0;  // map limited to |x|,|y|,|z| <= this around the world origin
+};
+
+struct LocalEdfConfig {
+  double ahead_m = 3.0;     // box reach ahead of the vehicle along its heading
+  double behind_m = 0.5;    // box reach behind the vehicle
+  double lateral_m = 1.2;   // half-width of the heading box
+  double vertical_m = 1.0;  // half-height of the box around the vehicle
+  double max_distance_m = 1.0;
+  double recentre_threshold_m = 0.1;  // shift the window once its ideal origin moved this far
+};
+
+struct MapperConfig {
+  DepthToCloudConfig cloud;
+  CloudFilterConfig filter;
+  OccupancyMapConfig map;
+  LocalEdfConfig edf;
+};
+
+void declare_params(ParamSet& params, DepthToCloudConfig& config);
+void declare_params(ParamSet& params, CloudFilterConfig& config);
+void declare_params(ParamSet& params, OccupancyMapConfig& config);
+void declare_params(ParamSet& params, LocalEdfConfig& config);
+void declare_params(ParamSet& params, MapperConfig& config);
+
+// Cross-field checks the ranges cannot express (clamp_min < clamp_max, ...): throws
+// std::invalid_argument naming the fields and their values.
+void validate(const OccupancyMapConfig& config);
+void validate(const LocalEdfConfig& config, double resolution_m);
+void validate(const DepthToCloudConfig& config);
+
+}  // namespace tunnelfly::mapping

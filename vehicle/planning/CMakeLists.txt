@@ -1,0 +1,14 @@
+# Intra-tunnel planning: centre line (Algorithm 1), B-spline optimisation (Ceres), mini-jerk.
+# Depends on common and on the header-only mapping::DistanceField interface, never on the mapping
+# library, the simulator, DDS or Civetweb. Ceres stays private (its headers only in .cpp files).
+find_package(Ceres 2.1 REQUIRED CONFIG)
+
+tunnelfly_module(planning
+  SOURCES
+    center_line.cpp
+    bspline_cost_terms.cpp
+    bspline_optimizer.cpp
+    final_trajectory.cpp
+    tunnel_planner.cpp
+  PUBLIC_LIBS tunnelfly::common
+  PRIVATE_LIBS Ceres::ceres)

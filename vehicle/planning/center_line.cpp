@@ -1,0 +1,342 @@
+#include "vehicle/planning/center_line.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/math/plane_fit.h"
+#include "vehicle/planning/param_table.h"
+
+namespace tunnelfly::planning {
+namespace {
+
+using C = CenterLineConfig;
+
+const std::vector<ParamField<C>>& table() {
+  static const std::vector<ParamField<C>> fields = {
+      {&C::step_length_m, nullptr, "step_length", 0.01, 0.5, "m",
+       "Search step S between centre-line waypoints; 0.05 m (about one map voxel) in the authors' "
+       "follow-up system."},
+      {&C::plan_range_m, nullptr, "plan_range", 0.2, 5.0, "m",
+       "Plan range R_p: the search stops after this much centre line; 1.8-2.0 m in the follow-up "
+       "system, inside its ~3 m local EDF box."},
+      {&C::voxel_size_m, nullptr, "voxel_size", 0.005, 0.5, "m",
+       "Map voxel size: the first gradient-ascent step (one voxel, as in the follow-up system)."},
+      {&C::ascent_min_step_m, nullptr, "ascent_min_step", 1e-5, 0.01, "m",
+       "Gradient ascent stops once its halved step falls below this (~4e-4 m in the follow-up "
+       "system): far below the voxel, so the centre is as good as the map allows."},
+      {nullptr, &C::ascent_max_iterations, "ascent_max_iterations", 5, 1000, "1",
+       "Safety cap on ascent iterations; a 0.3 m offset needs ~6 accepted steps plus ~7 halvings."},
+      {nullptr, &C::min_samples, "min_samples", 8, 256, "1",
+       "Sphere samples per waypoint, drawn 8 (one per octant) per round: 8 is the paper, >= 32 the "
+       "follow-up system, which averages out map noise in the plane fit."},
+      {nullptr, &C::descent_on_sphere, "descent_on_sphere", 0, 1, "1",
+       "1: samples descend the EDF along the sphere (Algorithm 1's SphereGradientDescend) and "
+       "gather on the sphere's contact with the walls, the cross-section; 0: free descent to the "
+       "nearest wall, whose plane fit lags ~0.5 rad in a 1.5 m-radius circular bend."},
+      {&C::descent_tolerance_m, nullptr, "descent_tolerance", 1e-4, 0.25, "m",
+       "A descended sample counts as touching a wall when its EDF ends below this: half a voxel, "
+       "the resolution of the map's surface."},
+      {&C::descent_min_step_m, nullptr, "descent_min_step", 1e-5, 0.01, "m",
+       "On-sphere descent stops once its halved step falls below this, like the ascent (4e-4 m)."},
+      {nullptr, &C::descent_max_steps, "descent_max_steps", 1, 200, "1",
+       "Cap on descent steps per sample: an octant sample travels at most ~55 deg of arc to the "
+       "contact circle, ~6 voxel steps plus ~7 halvings."},
+      {&C::min_plane_conditioning, nullptr, "min_plane_conditioning", 0.0, 1.0, "1",
+       "Degenerate when the descended points are nearly collinear (smallest/largest in-plane "
+       "singular value below this), e.g. a slot where the sphere touches only two walls."},
+      {&C::min_valid_sample_fraction, nullptr, "min_valid_sample_fraction", 0.1, 1.0, "1",
+       "Fraction of the samples that must reach a wall for the plane fit to be trusted; 0.5 keeps "
+       "the rear half-sphere enough near a frontier."},
+      {&C::direction_blend_new, nullptr, "direction_blend_new", 0.0, 1.0, "1",
+       "Weight of the fitted normal in the new direction (rest: previous direction); 0.85 in the "
+       "follow-up system, damping sampling noise."},
+      {&C::max_normal_ambiguity, nullptr, "max_normal_ambiguity", 0.5, 1.0, "1",
+       "Degenerate when the smallest/middle singular values of the fit exceed this: no direction "
+       "stands out (a tube's contact ring gives ~0, free descent in a pipe ~0.82)."},
+      {&C::max_turn_per_step_rad, nullptr, "max_turn_per_step", 0.01, 1.57, "rad",
+       "Degenerate when the fitted normal turns more than this from the previous direction in one "
+       "step: 0.35 rad per 0.05 m is a bend radius of 0.14 m, sharper than any flyable tunnel."},
+      {&C::exit_margin_m, nullptr, "exit_margin", 0.0, 0.5, "m",
+       "Exit when EDF(p) > D/2 + this: half a voxel of map quantisation so the centre of a tunnel "
+       "of exactly D does not read as its exit."},
+      {&C::min_start_speed_mps, nullptr, "min_start_speed", 1e-4, 1.0, "m/s",
+       "Below this start speed V has no reliable direction and the search reports degenerate."},
+      {nullptr, &C::spline_degree, "spline_degree", 3, 7, "1",
+       "Degree of the centre-line B-spline; 3 (cubic) as in Fast-Planner, the paper's base."},
+      {nullptr, &C::seed, "seed", 0, 2147483647, "1",
+       "Seed of the sphere sampler's random rotations (std::mt19937_64): same seed, same line."},
+  };
+  return fields;
+}
+
+std::string describe(const std::string& what, double value, const std::string& limit) {
+  std::ostringstream os;
+  os << what << " = " << value << " " << limit;
+  return os.str();
+}
+
+// Orthonormal e1, e2 completing the unit vector dir to a right-handed frame (dir, e1, e2).
+void complete_frame(const Vec3& dir, Vec3* e1, Vec3* e2) {
+  const Vec3 helper = std::abs(dir.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
+  *e1 = helper.cross(dir).normalized();
+  *e2 = dir.cross(*e1);
+}
+
+void check_input(const CenterLineInput& input) {
+  if (!input.p_start_world.allFinite() || !input.v_start_world.allFinite()) {
+    throw std::invalid_argument("CenterLineExtractor: p_start_world / v_start_world not finite");
+  }
+  if (!(input.tunnel_dimension_m > 0.0) || !std::isfinite(input.tunnel_dimension_m)) {
+    throw std::invalid_argument(
+        describe("CenterLineExtractor: tunnel_dimension_m", input.tunnel_dimension_m, "must be > 0"));
+  }
+  if (!(input.v_des_mps > 0.0) || !std::isfinite(input.v_des_mps)) {
+    throw std::invalid_argument(
+        describe("CenterLineExtractor: v_des_mps", input.v_des_mps, "must be > 0"));
+  }
+}
+
+}  // namespace
+
+void declare_params(ParamSet& params, CenterLineConfig& config, const std::string& prefix) {
+  declare_fields(params, config, prefix, table());
+}
+
+void validate(const CenterLineConfig& config, const std::string& prefix) {
+  validate_fields(config, prefix, table());
+}
+
+const char* to_string(CenterLineStop stop) {
+  switch (stop) {
+    case CenterLineStop::kExitReached: return "exit_reached";
+    case CenterLineStop::kRangeReached: return "range_reached";
+    case CenterLineStop::kMapFrontier: return "map_frontier";
+    case CenterLineStop::kDegenerate: return "degenerate";
+  }
+  return "unknown";
+}
+
+CenterLineExtractor::CenterLineExtractor(const CenterLineConfig& config)
+    : config_(config), rng_(static_cast<std::uint64_t>(config.seed)) {
+  validate(config_);
+}
+
+CenterLineExtractor::Ascent CenterLineExtractor::gradient_ascend(
+    const Vec3& p_world, const Vec3& dir, const mapping::DistanceField& field) const {
+  Ascent out{p_world, 0.0, field.is_known(p_world)};
+  if (!out.known) return out;
+  out.distance_m = field.distance(p_world);
+  double step = config_.voxel_size_m;
+  for (int it = 0; it < config_.ascent_max_iterations && step >= config_.ascent_min_step_m; ++it) {
+    const Vec3 g = field.gradient(out.p_world);
+    const Vec3 g_plane = g - g.dot(dir) * dir;  // stay in the plane normal to the travel direction
+    const double norm = g_plane.norm();
+    if (norm < 1e-9) break;  // a ridge or flat field: no direction left to climb
+    const Vec3 candidate = out.p_world + (step / norm) * g_plane;
+    if (field.is_known(candidate)) {
+      const double d = field.distance(candidate);
+      if (d > out.distance_m) {
+        out.p_world = candidate;
+        out.distance_m = d;
+        continue;
+      }
+    }
+    step *= 0.5;  // overshot the ridge (or left the map): retry closer
+  }
+  return out;
+}
+
+std::vector<Vec3> CenterLineExtractor::sphere_random_sample(const Vec3& p_world, const Vec3& dir,
+                                                            double radius) {
+  Vec3 e1, e2;
+  complete_frame(dir, &e1, &e2);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * std::numbers::pi);
+  const double c = 1.0 / std::sqrt(3.0);  // octant diagonal (+-1, +-1, +-1) / sqrt(3)
+  std::vector<Vec3> points;
+  points.reserve(static_cast<size_t>(config_.min_samples) + 7);
+  while (static_cast<int>(points.size()) < config_.min_samples) {
+    const double theta = angle(rng_);
+    // Rotate the octant frame about dir: lateral axes at theta and theta + 90 deg.
+    const Vec3 a1 = std::cos(theta) * e1 + std::sin(theta) * e2;
+    const Vec3 a2 = -std::sin(theta) * e1 + std::cos(theta) * e2;
+    for (int octant = 0; octant < 8; ++octant) {
+      const double s0 = (octant & 1) ? 1.0 : -1.0;
+      const double s1 = (octant & 2) ? 1.0 : -1.0;
+      const double s2 = (octant & 4) ? 1.0 : -1.0;
+      points.push_back(p_world + radius * c * (s0 * dir + s1 * a1 + s2 * a2));
+    }
+  }
+  return points;
+}
+
+CenterLineExtractor::Descent CenterLineExtractor::sphere_gradient_descend(
+    Vec3* p_world, const Vec3& center_world, double radius,
+    const mapping::DistanceField& field) const {
+  return config_.descent_on_sphere ? descend_on_sphere(p_world, center_world, radius, field)
+                                   : descend_freely(p_world, field);
+}
+
+CenterLineExtractor::Descent CenterLineExtractor::descend_on_sphere(
+    Vec3* p_world, const Vec3& center_world, double radius,
+    const mapping::DistanceField& field) const {
+  Vec3& q = *p_world;
+  if (!field.is_known(q)) return Descent::kUnknownSpace;
+  double d = field.distance(q);
+  double step = std::max(d, config_.descent_min_step_m);  // the wall is at least d away
+  for (int it = 0; it < config_.descent_max_steps && step >= config_.descent_min_step_m; ++it) {
+    const Vec3 normal = (q - center_world) / radius;
+    const Vec3 g = field.gradient(q);
+    const Vec3 g_tangent = g - g.dot(normal) * normal;  // descent direction along the sphere
+    const double norm = g_tangent.norm();
+    if (norm < 1e-9) break;  // a minimum of the EDF on the sphere
+    const Vec3 moved = q - (step / norm) * g_tangent;
+    const Vec3 candidate = center_world + radius * (moved - center_world).normalized();
+    if (field.is_known(candidate)) {
+      const double dc = field.distance(candidate);
+      if (dc < d) {
+        q = candidate;
+        d = dc;
+        continue;
+      }
+    }
+    step *= 0.5;
+  }
+  if (d <= config_.descent_tolerance_m) return Descent::kOnSurface;
+  return field.gradient(q).norm() < 1e-6 ? Descent::kFlatField : Descent::kStepCap;
+}
+
+CenterLineExtractor::Descent CenterLineExtractor::descend_freely(
+    Vec3* p_world, const mapping::DistanceField& field) const {
+  for (int step = 0; step <= config_.descent_max_steps; ++step) {
+    if (!field.is_known(*p_world)) return Descent::kUnknownSpace;
+    const double d = field.distance(*p_world);
+    if (d <= config_.descent_tolerance_m) return Descent::kOnSurface;
+    if (step == config_.descent_max_steps) break;
+    const Vec3 g = field.gradient(*p_world);
+    const double norm = g.norm();
+    if (norm < 1e-6) return Descent::kFlatField;
+    // On a distance field the nearest surface is d away along -gradient: one step of length d.
+    *p_world -= (d / norm) * g;
+  }
+  return Descent::kStepCap;
+}
+
+struct CenterLineExtractor::StepResult {
+  bool ok = false;
+  CenterLineStop stop = CenterLineStop::kDegenerate;
+  std::string detail;
+  Vec3 dir = Vec3::UnitX();
+  int samples = 0;
+};
+
+CenterLineExtractor::StepResult CenterLineExtractor::next_direction(
+    const Vec3& p_world, const Vec3& dir, double radius, const mapping::DistanceField& field) {
+  StepResult r;
+  std::vector<Vec3> points = sphere_random_sample(p_world, dir, radius);
+  r.samples = static_cast<int>(points.size());
+  std::vector<Vec3> on_wall;
+  on_wall.reserve(points.size());
+  int unknown = 0;
+  for (Vec3& q : points) {
+    const Descent outcome = sphere_gradient_descend(&q, p_world, radius, field);
+    if (outcome == Descent::kOnSurface) on_wall.push_back(q);
+    if (outcome == Descent::kUnknownSpace) ++unknown;
+  }
+  const int needed = static_cast<int>(std::ceil(config_.min_valid_sample_fraction * r.samples));
+  if (static_cast<int>(on_wall.size()) < std::max(needed, 3)) {
+    r.stop = unknown > 0 ? CenterLineStop::kMapFrontier : CenterLineStop::kDegenerate;
+    std::ostringstream os;
+    os << on_wall.size() << " of " << r.samples << " sphere samples reached a wall (" << unknown
+       << " in unknown space), need " << std::max(needed, 3);
+    r.detail = os.str();
+    return r;
+  }
+  const PlaneFit fit = fit_plane(on_wall);
+  const double ambiguity =
+      fit.singular_values[1] > 0.0 ? fit.singular_values[2] / fit.singular_values[1] : 1.0;
+  if (!fit.ok || fit.conditioning < config_.min_plane_conditioning) {
+    r.detail = describe("plane fit ill-defined: descended points nearly collinear, conditioning",
+                        fit.conditioning,
+                        "< min_plane_conditioning " + std::to_string(config_.min_plane_conditioning));
+    return r;
+  }
+  if (ambiguity > config_.max_normal_ambiguity) {
+    r.detail = describe("plane fit normal ill-defined: singular value ratio", ambiguity,
+                        "> max_normal_ambiguity " + std::to_string(config_.max_normal_ambiguity));
+    return r;
+  }
+  Vec3 normal = fit.normal.dot(dir) < 0.0 ? Vec3(-fit.normal) : fit.normal;
+  const double turn = std::acos(std::clamp(normal.dot(dir), -1.0, 1.0));
+  if (turn > config_.max_turn_per_step_rad) {
+    r.detail = describe("fitted direction turns", turn,
+                        "rad > max_turn_per_step " + std::to_string(config_.max_turn_per_step_rad));
+    return r;
+  }
+  const double blend = config_.direction_blend_new;
+  r.dir = (blend * normal + (1.0 - blend) * dir).normalized();
+  r.ok = true;
+  return r;
+}
+
+CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
+                                        const mapping::DistanceField& field) {
+  check_input(input);
+  CenterLine line;
+  const Vec3& p_start = input.p_start_world;
+  const double speed = input.v_start_world.norm();
+  auto finish = [&](CenterLineStop stop, std::string detail) {
+    line.stop = stop;
+    line.detail = std::move(detail);
+    if (line.waypoints_world.size() >= 2) {
+      line.spline = UniformBSpline::fit(config_.spline_degree,
+                                        config_.step_length_m / input.v_des_mps,
+                                        line.waypoints_world);
+    }
+    return line;
+  };
+  if (!field.is_known(p_start)) {
+    return finish(CenterLineStop::kMapFrontier, "start point is in unknown space");
+  }
+  line.waypoints_world.push_back(p_start);
+  line.distance_m.push_back(field.distance(p_start));
+  line.direction_world.push_back(speed > 0.0 ? Vec3(input.v_start_world / speed) : Vec3::UnitX());
+  if (speed < config_.min_start_speed_mps) {
+    return finish(CenterLineStop::kDegenerate,
+                  describe("start speed", speed,
+                           "m/s < min_start_speed " + std::to_string(config_.min_start_speed_mps)));
+  }
+  Vec3 dir = input.v_start_world / speed;
+  line.end_direction_world = dir;
+  const double exit_distance = 0.5 * input.tunnel_dimension_m + config_.exit_margin_m;
+  // Enough steps for the range even if the ascent shortens some; a cap, never the normal exit.
+  const int max_steps = static_cast<int>(std::ceil(4.0 * config_.plan_range_m / config_.step_length_m));
+  Ascent next = gradient_ascend(p_start + config_.step_length_m * dir, dir, field);
+  for (int step = 0; step < max_steps; ++step) {
+    if (!next.known) return finish(CenterLineStop::kMapFrontier, "next step lies in unknown space");
+    if (next.distance_m > exit_distance) {
+      return finish(CenterLineStop::kExitReached,
+                    describe("EDF", next.distance_m, "m > D/2 + margin " + std::to_string(exit_distance)));
+    }
+    const double length = line.length_m + (next.p_world - line.waypoints_world.back()).norm();
+    if (length > config_.plan_range_m) {
+      return finish(CenterLineStop::kRangeReached, describe("plan distance", length, "m > R_p"));
+    }
+    line.length_m = length;
+    line.waypoints_world.push_back(next.p_world);
+    line.distance_m.push_back(next.distance_m);
+    line.direction_world.push_back(dir);  // replaced by the fitted one below when it succeeds
+    const StepResult turn = next_direction(next.p_world, dir, next.distance_m, field);
+    line.samples_drawn += turn.samples;
+    if (!turn.ok) return finish(turn.stop, turn.detail);
+    dir = turn.dir;
+    line.direction_world.back() = dir;
+    line.end_direction_world = dir;
+    next = gradient_ascend(next.p_world + config_.step_length_m * dir, dir, field);
+  }
+  return finish(CenterLineStop::kRangeReached, "step cap reached before the plan range");
+}
+
+}  // namespace tunnelfly::planning

@@ -1,0 +1,119 @@
+#pragma once
+// Tunnel centre-line extraction, Algorithm 1 of the paper (Sec. III-B-1): from the start point P and
+// start velocity V of the executing trajectory, step S along the tunnel, re-centre each step by
+// gradient ascent of the EDF in the plane normal to the travel direction, and turn the direction to
+// the normal of a plane fitted to points pushed from the maximal inscribed sphere onto the walls.
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "common/math/bspline.h"
+#include "common/math/types.h"
+#include "common/params/param_set.h"
+#include "vehicle/mapping/distance_field.h"
+
+namespace tunnelfly::planning {
+
+struct CenterLineConfig {
+  double step_length_m = 0.05;           // S
+  double plan_range_m = 1.9;             // R_p
+  double voxel_size_m = 0.05;            // first ascent step
+  double ascent_min_step_m = 4e-4;       // ascent stops when its step halves below this
+  int ascent_max_iterations = 100;
+  int min_samples = 32;                  // sphere samples drawn, 8 (one per octant) per round
+  int descent_on_sphere = 1;             // 1: descend along the sphere; 0: free descent
+  double descent_tolerance_m = 0.025;    // a descended sample counts as on the wall below this EDF
+  double descent_min_step_m = 4e-4;      // on-sphere descent stops when its step halves below this
+  int descent_max_steps = 40;
+  double min_plane_conditioning = 0.1;   // in-plane spread of the fit (0 = collinear points)
+  double min_valid_sample_fraction = 0.5;
+  double direction_blend_new = 0.85;     // dir <- blend * fitted + (1 - blend) * previous
+  double max_normal_ambiguity = 0.95;    // smallest / middle singular value of the fit
+  double max_turn_per_step_rad = 0.35;
+  double exit_margin_m = 0.025;          // exit when EDF(p) > D / 2 + margin
+  double min_start_speed_mps = 0.05;     // below this V gives no direction
+  int spline_degree = 3;
+  int seed = 1;                          // of the sampler's std::mt19937_64
+};
+
+// Declares every field under `prefix` (default "planning.center_line").
+void declare_params(ParamSet& params, CenterLineConfig& config,
+                    const std::string& prefix = "planning.center_line");
+// Throws std::invalid_argument naming the key, value and range of an out-of-range field.
+void validate(const CenterLineConfig& config, const std::string& prefix = "planning.center_line");
+
+enum class CenterLineStop {
+  kExitReached,   // EDF(p) > D / 2: the walls fell away, the tunnel ends here
+  kRangeReached,  // plan distance d_p > R_p
+  kMapFrontier,   // the search (or too many of its samples) reached unobserved space
+  kDegenerate,    // no usable direction: too few samples on walls, ill-defined plane, sharp turn
+};
+const char* to_string(CenterLineStop stop);
+
+struct CenterLineInput {
+  Vec3 p_start_world = Vec3::Zero();  // P [m]
+  Vec3 v_start_world = Vec3::Zero();  // V [m/s]; its direction starts the search
+  double tunnel_dimension_m = 0.6;    // D [m]
+  double v_des_mps = 1.0;             // desired speed [m/s]: the spline's knot span is S / v_des
+};
+
+struct CenterLine {
+  std::vector<Vec3> waypoints_world;  // W; [0] is P itself, then one point per step
+  std::vector<double> distance_m;     // EDF at each waypoint (radius of its inscribed sphere)
+  std::vector<Vec3> direction_world;  // travel direction leaving each waypoint (unit; the arrows)
+  CenterLineStop stop = CenterLineStop::kDegenerate;
+  std::string detail;                 // why the search stopped, with the numbers
+  double length_m = 0.0;              // polyline length of W (the plan distance d_p)
+  Vec3 end_direction_world = Vec3::UnitX();  // direction_world.back(), V's direction if empty
+  int samples_drawn = 0;              // total sphere samples, for timing and diagnostics
+  // Waypoint i at t = i * S / v_des (one waypoint per knot); empty for fewer than 2 waypoints.
+  std::optional<UniformBSpline> spline;
+};
+
+class CenterLineExtractor {
+ public:
+  // Validates the config (std::invalid_argument) and seeds the sampler.
+  explicit CenterLineExtractor(const CenterLineConfig& config);
+
+  // Algorithm 1. Bad input (non-finite point, D <= 0, v_des <= 0) throws std::invalid_argument;
+  // everything the map can cause is reported in the returned stop reason.
+  CenterLine extract(const CenterLineInput& input, const mapping::DistanceField& field);
+
+  // The steps, public for tests.
+  struct Ascent {
+    Vec3 p_world = Vec3::Zero();
+    double distance_m = 0.0;
+    bool known = true;  // false: the start of the ascent lies in unobserved space
+  };
+  // Gradient ascent of the EDF restricted to the plane through p normal to dir (unit).
+  Ascent gradient_ascend(const Vec3& p_world, const Vec3& dir, const mapping::DistanceField& field) const;
+  // Points on the sphere of `radius` around p: rounds of one sample per octant of a frame aligned
+  // with dir, each round rotated about dir by a random angle, until >= min_samples points.
+  std::vector<Vec3> sphere_random_sample(const Vec3& p_world, const Vec3& dir, double radius);
+  enum class Descent { kOnSurface, kUnknownSpace, kFlatField, kStepCap };
+  // Moves a sample of the sphere (centre, radius) down the EDF to where the sphere touches the
+  // walls; *p_world is updated in place. With descent_on_sphere the sample stays on the sphere
+  // (projected gradient, step halved on failure, as the ascent): samples gather on the contact
+  // set of the inscribed sphere, which is the tunnel's cross-section, so its plane's normal is
+  // the tunnel direction. Otherwise it descends freely along -gradient (step = EDF) to the
+  // nearest wall. kOnSurface when it ends within descent_tolerance of a wall.
+  Descent sphere_gradient_descend(Vec3* p_world, const Vec3& center_world, double radius,
+                                  const mapping::DistanceField& field) const;
+
+  const CenterLineConfig& config() const { return config_; }
+
+ private:
+  struct StepResult;
+  Descent descend_on_sphere(Vec3* p_world, const Vec3& center_world, double radius,
+                            const mapping::DistanceField& field) const;
+  Descent descend_freely(Vec3* p_world, const mapping::DistanceField& field) const;
+  StepResult next_direction(const Vec3& p_world, const Vec3& dir, double radius,
+                            const mapping::DistanceField& field);
+
+  CenterLineConfig config_;
+  std::mt19937_64 rng_;
+};
+
+}  // namespace tunnelfly::planning

@@ -1,0 +1,147 @@
+#include "vehicle/sim/physics/aero.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "vehicle/sim/world/world.h"
+
+namespace tunnelfly::sim {
+namespace {
+
+double smoothstep01(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+
+double confinement_from_section(const WorldSpec& spec, const SectionQuery& sec,
+                                double outside_decay_over_D) {
+  if (spec.cross_section == CrossSection::kNone || spec.size_m <= 0.0) return 0.0;
+  const double half = 0.5 * spec.size_m;
+  const double radial = spec.cross_section == CrossSection::kCircle
+                            ? std::hypot(sec.lateral, sec.vertical)
+                            : std::max(std::abs(sec.lateral), std::abs(sec.vertical));
+  const double outside = std::hypot(sec.along, std::max(0.0, radial - half));
+  if (outside <= 0.0) return 1.0;
+  return smoothstep01(1.0 - outside / (outside_decay_over_D * spec.size_m));
+}
+
+}  // namespace
+
+void declare_params(ParamSet& params, AeroParams& c) {
+  const AeroParams d{};
+  const std::string p = "aero.";
+  params.add_int(&c.enabled, {p + "enabled", static_cast<double>(d.enabled), 0, 1, "1",
+                              "1 simulates proximity effects and turbulence, 0 flies in still "
+                              "free air (for comparisons with open-air flights).",
+                              true});
+  params.add(&c.min_clearance_m,
+             {p + "min_clearance", d.min_clearance_m, 0.005, 0.2, "m",
+              "Clearances below this (~R/2) are clamped in the proximity formulas: Cheeseman-"
+              "Bennett diverges at z = R/4 and measured gains saturate near the surface."});
+  params.add(&c.cutoff_m,
+             {p + "cutoff", d.cutoff_m, 0.1, 100.0, "m",
+              "Surfaces farther than this have no steady effect (the formulas give < 0.01% of "
+              "thrust there), so open air is exactly free of proximity forces."});
+  params.add(&c.ceiling_k,
+             {p + "ceiling_k", d.ceiling_k, 1.0, 1000.0, "1",
+              "Ceiling effect T/T0 = 1/(1 - (1/k)(R/(z+c))^2), the Conyers et al. 2019 form; k=8 "
+              "with c=R/4 gives +9% at z=R, +0.5% at the centre of a 0.6 m tunnel, in the range "
+              "measured for small rotors (Powers 2013, Conyers 2019)."});
+  params.add(&c.ceiling_offset_over_R,
+             {p + "ceiling_offset_over_R", d.ceiling_offset_over_R, 0.0, 5.0, "1",
+              "Offset c/R of the ceiling-effect fit: keeps the gain finite (+31% at 3 cm) "
+              "when the prop nearly touches."});
+  params.add(&c.wall_k,
+             {p + "wall_k", d.wall_k, 0.0, 1.0, "1",
+              "Near-wall attraction per rotor = k T (R/d)^2 toward each side wall (net of both): "
+              "3% of the rotor thrust with the hub one radius from the wall, the few-percent "
+              "lateral pull reported near walls (Conyers 2019, Wang 2021)."});
+  params.add(&c.wall_blockage_speed_mps,
+             {p + "wall_blockage_speed", d.wall_blockage_speed_mps, 0.05, 100.0, "m/s",
+              "The wall pull grows as 1 + (v/this)^2 with the axial airflow: the swept wake "
+              "blocks the rotor-wall gap and the gap flow's suction scales with dynamic "
+              "pressure; 1.2 m/s puts the pull at ~3.8x by 2 m/s, where the paper's vehicle "
+              "starts to divert laterally."});
+  declare_params(params, c.turbulence);
+}
+
+double ground_effect_factor(double z_m, double R_m, double min_clearance_m) {
+  const double z = std::max(z_m, min_clearance_m);
+  const double r = R_m / (4.0 * z);
+  return 1.0 / (1.0 - r * r);
+}
+
+double ceiling_effect_factor(double z_m, double R_m, double k, double c_m,
+                             double min_clearance_m) {
+  const double z = std::max(z_m, min_clearance_m);
+  const double r = R_m / (z + c_m);
+  return 1.0 / (1.0 - r * r / k);
+}
+
+double wall_proximity_shape(double d_m, double R_m, double min_clearance_m, double cutoff_m) {
+  if (!(d_m < cutoff_m)) return 0.0;  // also +inf / NaN: no wall
+  const double r = R_m / std::max(d_m, min_clearance_m);
+  return r * r;
+}
+
+double tunnel_confinement(const World& world, const Vec3& p_world, double outside_decay_over_D) {
+  return confinement_from_section(world.spec(), world.section(p_world), outside_decay_over_D);
+}
+
+AeroModel::AeroModel(const QuadrotorParams& quad, const AeroParams& aero, const World* world,
+                     uint64_t seed)
+    : quad_(quad), aero_(aero), world_(world), seed_(seed), turbulence_(seed) {}
+
+void AeroModel::reset() {
+  turbulence_.reset(seed_);
+  last_ = AeroForces{};
+}
+
+const AeroForces& AeroModel::update(const RigidBodyState& state,
+                                    const std::array<double, 4>& w_rotor_rad_s, double dt_s) {
+  last_ = AeroForces{};
+  if (!aero_.enabled || world_ == nullptr) return last_;
+  const SectionQuery sec = world_->section(state.p_world_body);
+  const double v_axial = state.v_world.dot(sec.tangent);
+  last_.axial_speed_mps = v_axial;
+  update_proximity(state, w_rotor_rad_s, sec.left, v_axial);
+
+  const TurbulenceParams& tp = aero_.turbulence;
+  const double D = world_->spec().size_m;
+  last_.confinement = confinement_from_section(world_->spec(), sec, tp.outside_decay_over_D);
+  const double n = normalised_disturbance(v_axial, D, tp.large_tunnel_decay_m);
+  const double sigma_N = tp.force_ref_over_weight * quad_.mass_kg * kGravity * n * last_.confinement;
+  last_.turbulence_intensity_N = sigma_N;
+  Vec3 f_unit, tau_unit;
+  turbulence_.step(turbulence_time_scale(tp, D, v_axial), dt_s, &f_unit, &tau_unit);
+  last_.f_world_turbulence = sigma_N * f_unit;
+  last_.tau_body_turbulence = sigma_N * tp.torque_arm_m * tau_unit;
+  return last_;
+}
+
+void AeroModel::update_proximity(const RigidBodyState& state, const std::array<double, 4>& w_rotor,
+                                 const Vec3& left_world, double v_axial) {
+  const Mat3 R_world_body = state.q_world_body.toRotationMatrix();
+  const double R = quad_.rotor_radius_m;
+  const double airflow = 1.0 + std::pow(v_axial / aero_.wall_blockage_speed_mps, 2);
+  for (int i = 0; i < kNumRotors; ++i) {
+    const Vec3 p_hub = state.p_world_body + R_world_body * rotor_position_body(quad_, i);
+    const Clearances cl = world_->clearances(p_hub);
+    double factor = 1.0;
+    if (cl.ground < aero_.cutoff_m) factor *= ground_effect_factor(cl.ground, R, aero_.min_clearance_m);
+    if (cl.ceiling < aero_.cutoff_m) {
+      factor *= ceiling_effect_factor(cl.ceiling, R, aero_.ceiling_k,
+                                      aero_.ceiling_offset_over_R * R, aero_.min_clearance_m);
+    }
+    last_.thrust_factor[i] = factor;
+    const double thrust_N = factor * quad_.thrust_coefficient * w_rotor[i] * w_rotor[i];
+    const double net_left =
+        wall_proximity_shape(cl.wall_left, R, aero_.min_clearance_m, aero_.cutoff_m) -
+        wall_proximity_shape(cl.wall_right, R, aero_.min_clearance_m, aero_.cutoff_m);
+    last_.f_world_proximity += aero_.wall_k * thrust_N * airflow * net_left * left_world;
+  }
+}
+
+}  // namespace tunnelfly::sim

@@ -1,0 +1,36 @@
+#pragma once
+// A per-triangle texture atlas: each selected triangle gets a texel grid over its barycentric
+// parameters (u along b - a, v along c - a) holding a precomputed value, sampled bilinearly.
+// It caches an expensive albedo function of the world point (World::wall_albedo costs ~150 ns,
+// ~140 ms over three 640x480 sub-frames; a lookup costs a few ns).
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "common/math/types.h"
+#include "vehicle/sim/world/world.h"
+
+namespace tunnelfly::sim {
+
+class TriangleAtlas {
+ public:
+  // Fills texels of about texel_m for triangles where `selected(triangle)`; others stay empty.
+  TriangleAtlas(const std::vector<Triangle>& mesh, double texel_m,
+                const std::function<bool(const Triangle&)>& selected,
+                const std::function<double(const Vec3&)>& value);
+
+  bool has(int triangle) const { return tiles_[size_t(triangle)].nu > 0; }
+  // Bilinear value at barycentrics (u, v) of a triangle that has() a tile.
+  double sample(int triangle, float u, float v) const;
+  size_t texel_count() const { return texels_.size(); }
+
+ private:
+  struct Tile {
+    uint32_t offset = 0;
+    uint16_t nu = 0, nv = 0;
+  };
+  std::vector<Tile> tiles_;
+  std::vector<float> texels_;
+};
+
+}  // namespace tunnelfly::sim

@@ -1,0 +1,171 @@
+// World file parsing: the YAML schema below is a contract other tools rely on. Unknown keys are
+// rejected at every level so a typo never silently falls back to a default.
+//
+//   name: text                     cross_section: square | circle | none
+//   size: [m] (square/circle)      wall_thickness: [m], optional (0.05)
+//   centerline: >= 2 points [x, y, z] [m]
+//   markers: {dictionary, ids: [4 ids], side [m]}   optional, not with none
+//   start: {position: [x, y, z] [m], yaw_deg: [deg] optional (0)}
+//   texture_seed: integer >= 0, optional (1)
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "vehicle/sim/world/world_geometry.h"
+
+namespace tunnelfly::sim {
+namespace {
+
+using detail::fail;
+
+std::string at_line(const YAML::Node& node) {
+  return node.Mark().is_null() ? "" : " (line " + std::to_string(node.Mark().line + 1) + ")";
+}
+
+void check_keys(const YAML::Node& map, const std::set<std::string>& allowed,
+                const std::string& prefix, const std::string& source) {
+  for (const auto& entry : map) {
+    const std::string key = entry.first.as<std::string>();
+    if (allowed.count(key) == 0) {
+      std::string list;
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(source, prefix + key, "unknown key" + at_line(entry.first) + " (allowed: " + list + ")");
+    }
+  }
+}
+
+YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& path,
+                   const std::string& source) {
+  const YAML::Node node = map[key];
+  if (!node) fail(source, path, "missing required key");
+  return node;
+}
+
+double read_number(const YAML::Node& node, const std::string& path, const std::string& source) {
+  double value = 0.0;
+  try {
+    if (!node.IsScalar()) throw YAML::Exception(node.Mark(), "not a scalar");
+    value = node.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(source, path, "must be a number" + at_line(node));
+  }
+  if (!std::isfinite(value)) fail(source, path, "must be finite (got " + node.Scalar() + ")");
+  return value;
+}
+
+std::string read_text(const YAML::Node& node, const std::string& path, const std::string& source) {
+  if (!node.IsScalar()) fail(source, path, "must be text" + at_line(node));
+  return node.Scalar();
+}
+
+long long read_integer(const YAML::Node& node, const std::string& path, const std::string& source) {
+  try {
+    if (node.IsScalar()) return node.as<long long>();
+  } catch (const YAML::Exception&) {
+  }
+  fail(source, path, "must be an integer" + at_line(node));
+}
+
+Vec3 read_point(const YAML::Node& node, const std::string& path, const std::string& source) {
+  if (!node.IsSequence() || node.size() != 3) {
+    fail(source, path, "must be a point [x, y, z] of 3 numbers" + at_line(node));
+  }
+  return {read_number(node[0], path, source), read_number(node[1], path, source),
+          read_number(node[2], path, source)};
+}
+
+CrossSection read_cross_section(const YAML::Node& node, const std::string& source) {
+  const std::string text = read_text(node, "cross_section", source);
+  if (text == "square") return CrossSection::kSquare;
+  if (text == "circle") return CrossSection::kCircle;
+  if (text == "none") return CrossSection::kNone;
+  fail(source, "cross_section", "unknown value '" + text + "' (expected square, circle or none)");
+}
+
+std::vector<Vec3> read_centerline(const YAML::Node& node, const std::string& source) {
+  if (!node.IsSequence()) fail(source, "centerline", "must be a list of points" + at_line(node));
+  std::vector<Vec3> points;
+  for (size_t i = 0; i < node.size(); ++i) {
+    points.push_back(read_point(node[i], "centerline[" + std::to_string(i) + "]", source));
+  }
+  return points;
+}
+
+MarkerSpec read_markers(const YAML::Node& node, const std::string& source) {
+  if (!node.IsMap()) fail(source, "markers", "must be a map" + at_line(node));
+  check_keys(node, {"dictionary", "ids", "side"}, "markers.", source);
+  MarkerSpec m;
+  m.dictionary = read_text(require(node, "dictionary", "markers.dictionary", source),
+                           "markers.dictionary", source);
+  const YAML::Node ids = require(node, "ids", "markers.ids", source);
+  if (!ids.IsSequence()) fail(source, "markers.ids", "must be a list of integers" + at_line(ids));
+  for (const auto& id : ids) m.ids.push_back(static_cast<int>(read_integer(id, "markers.ids", source)));
+  m.side_m = read_number(require(node, "side", "markers.side", source), "markers.side", source);
+  return m;
+}
+
+void read_start(const YAML::Node& node, const std::string& source, WorldSpec* spec) {
+  if (!node.IsMap()) fail(source, "start", "must be a map" + at_line(node));
+  check_keys(node, {"position", "yaw_deg"}, "start.", source);
+  spec->start_position =
+      read_point(require(node, "position", "start.position", source), "start.position", source);
+  if (node["yaw_deg"]) {
+    spec->start_yaw_rad = read_number(node["yaw_deg"], "start.yaw_deg", source) * M_PI / 180.0;
+  }
+}
+
+}  // namespace
+
+WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& source_name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    fail(source_name, "(document)", std::string("YAML syntax error: ") + e.what());
+  }
+  if (!root.IsMap()) fail(source_name, "(document)", "a world file must be a map of keys");
+  check_keys(root,
+             {"name", "cross_section", "size", "wall_thickness", "centerline", "markers", "start",
+              "texture_seed"},
+             "", source_name);
+  WorldSpec spec;
+  spec.name = read_text(require(root, "name", "name", source_name), "name", source_name);
+  spec.cross_section =
+      read_cross_section(require(root, "cross_section", "cross_section", source_name), source_name);
+  const bool tube = spec.cross_section != CrossSection::kNone;
+  if (tube || root["size"]) {
+    spec.size_m = read_number(require(root, "size", "size", source_name), "size", source_name);
+  }
+  if (root["wall_thickness"]) {
+    spec.wall_thickness_m = read_number(root["wall_thickness"], "wall_thickness", source_name);
+  }
+  spec.centerline =
+      read_centerline(require(root, "centerline", "centerline", source_name), source_name);
+  if (root["markers"]) spec.markers = read_markers(root["markers"], source_name);
+  read_start(require(root, "start", "start", source_name), source_name, &spec);
+  if (root["texture_seed"]) {
+    const long long seed = read_integer(root["texture_seed"], "texture_seed", source_name);
+    if (seed < 0 || seed > 0xFFFFFFFFll) {
+      fail(source_name, "texture_seed",
+           "must be in 0..4294967295 (got " + std::to_string(seed) + ")");
+    }
+    spec.texture_seed = static_cast<uint32_t>(seed);
+  }
+  detail::validate_spec_values(spec, source_name);
+  detail::validate_geometry(spec, detail::WorldGeometry(spec), source_name);
+  return spec;
+}
+
+WorldSpec load_world_spec_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("world file '" + path + "': cannot be opened");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_world_spec(text.str(), path);
+}
+
+}  // namespace tunnelfly::sim

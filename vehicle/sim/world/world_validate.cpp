@@ -1,0 +1,204 @@
+// Checks a WorldSpec before anything flies in it: values first, then the geometry they make.
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "vehicle/sim/world/world_geometry.h"
+
+namespace tunnelfly::sim::detail {
+namespace {
+
+constexpr double kDuplicatePointDistance = 1e-6;  // [m] consecutive points closer are duplicates
+constexpr double kMinHorizontalTangent = 0.2;     // |t_xy| limit: ~78 deg slope keeps l defined
+constexpr double kSelfIntersectionStep = 0.02;    // [m] axis sampling of the self-intersection test
+
+std::string num(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+std::string vec(const Vec3& v) {
+  std::ostringstream out;
+  out << '[' << v.x() << ", " << v.y() << ", " << v.z() << ']';
+  return out.str();
+}
+
+// Number of markers in each predefined OpenCV dictionary (ids must be below it).
+const std::map<std::string, int>& dictionary_sizes() {
+  static const std::map<std::string, int> sizes = {
+      {"DICT_4X4_50", 50},          {"DICT_4X4_100", 100},         {"DICT_4X4_250", 250},
+      {"DICT_4X4_1000", 1000},      {"DICT_5X5_50", 50},           {"DICT_5X5_100", 100},
+      {"DICT_5X5_250", 250},        {"DICT_5X5_1000", 1000},       {"DICT_6X6_50", 50},
+      {"DICT_6X6_100", 100},        {"DICT_6X6_250", 250},         {"DICT_6X6_1000", 1000},
+      {"DICT_7X7_50", 50},          {"DICT_7X7_100", 100},         {"DICT_7X7_250", 250},
+      {"DICT_7X7_1000", 1000},      {"DICT_ARUCO_ORIGINAL", 1024}, {"DICT_APRILTAG_16h5", 30},
+      {"DICT_APRILTAG_25h9", 35},   {"DICT_APRILTAG_36h10", 2320}, {"DICT_APRILTAG_36h11", 587}};
+  return sizes;
+}
+
+void check_positive(double value, const std::string& source, const std::string& key) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    fail(source, key, "must be a finite number > 0 [m] (got " + num(value) + ")");
+  }
+}
+
+void validate_markers(const MarkerSpec& m, const std::string& source) {
+  const auto dict = dictionary_sizes().find(m.dictionary);
+  if (dict == dictionary_sizes().end()) {
+    fail(source, "markers.dictionary",
+         "unknown ArUco dictionary '" + m.dictionary + "' (expected an OpenCV predefined name such "
+         "as DICT_4X4_50)");
+  }
+  if (m.ids.size() != 4) {
+    fail(source, "markers.ids",
+         "needs exactly 4 ids (top-left, top-right, bottom-right, bottom-left), got " +
+             std::to_string(m.ids.size()));
+  }
+  std::set<int> seen;
+  for (int id : m.ids) {
+    if (id < 0 || id >= dict->second) {
+      fail(source, "markers.ids",
+           "id " + std::to_string(id) + " is outside " + m.dictionary + " (0.." +
+               std::to_string(dict->second - 1) + ")");
+    }
+    if (!seen.insert(id).second) fail(source, "markers.ids", "duplicate id " + std::to_string(id));
+  }
+  check_positive(m.side_m, source, "markers.side");
+}
+
+void check_steepness(const WorldGeometry& g, const std::string& source) {
+  const TunnelAxis& axis = g.axis;
+  for (size_t i = 0; i < axis.samples().size(); ++i) {
+    const double s = std::min(i * axis.sample_step(), axis.length());
+    const Vec3 t = axis.tangent(s);
+    if (t.head<2>().norm() < kMinHorizontalTangent) {
+      fail(source, "centerline",
+           "axis is too steep at s = " + num(s) + " m (horizontal part of the tangent " +
+               num(t.head<2>().norm()) + " < " + num(kMinHorizontalTangent) +
+               "): the level section frame needs a slope below ~78 deg");
+    }
+  }
+}
+
+void check_curvature(const WorldSpec& spec, const WorldGeometry& g, const std::string& source) {
+  if (g.axis.min_radius() < spec.size_m) {
+    fail(source, "centerline",
+         "minimum radius of curvature " + num(g.axis.min_radius()) + " m at s = " +
+             num(g.axis.min_radius_s()) + " m is below the limit size = " + num(spec.size_m) +
+             " m (the inner wall would fold)");
+  }
+}
+
+// The axis must not come back within size + 2 * wall_thickness (where two tubes would touch) of a
+// part of itself more than twice that far away along the axis.
+void check_self_intersection(const WorldSpec& spec, const WorldGeometry& g,
+                             const std::string& source) {
+  const double clearance = spec.size_m + 2.0 * spec.wall_thickness_m;
+  const double window = 2.0 * clearance;
+  const int n = static_cast<int>(std::ceil(g.axis.length() / kSelfIntersectionStep));
+  std::vector<Vec3> p(n + 1);
+  for (int i = 0; i <= n; ++i) p[i] = g.axis.point(g.axis.length() * i / n);
+  const double ds = g.axis.length() / n;
+  const int skip = static_cast<int>(std::ceil(window / ds));
+  for (int i = 0; i <= n; ++i) {
+    for (int j = i + skip + 1; j <= n; ++j) {
+      const double d = (p[i] - p[j]).norm();
+      if (d < clearance) {
+        fail(source, "centerline",
+             "axis self-intersects: s = " + num(i * ds) + " m and s = " + num(j * ds) +
+                 " m are " + num(d) + " m apart, below size + 2 * wall_thickness = " +
+                 num(clearance) + " m");
+      }
+    }
+  }
+}
+
+void check_above_ground(const WorldGeometry& g, const std::string& source) {
+  const TunnelAxis& axis = g.axis;
+  for (size_t i = 0; i < axis.samples().size(); ++i) {
+    const double s = std::min(i * axis.sample_step(), axis.length());
+    Vec3 t, l, u;
+    axis.frame(s, &t, &l, &u);
+    const double lowest = axis.point(s).z() - g.outer_half * u.z();
+    if (lowest < -1e-9) {
+      fail(source, "centerline",
+           "the tube's outer wall goes below the ground plane z = 0 (z = " + num(lowest) +
+               " m at s = " + num(s) + " m); raise the centre line");
+    }
+  }
+}
+
+void check_markers_fit(const WorldSpec& spec, const WorldGeometry& g, const std::string& source) {
+  const EntranceFace& f = g.face;
+  for (const auto& corners : marker_corners_of(g, *spec.markers)) {
+    for (const Vec3& corner : corners) {
+      const Vec3 q = f.local(corner);
+      if (std::abs(q.y()) > f.half_width + 1e-9 || q.z() > f.v_top + 1e-9 ||
+          q.z() < f.v_bottom - 1e-9) {
+        fail(source, "markers.side",
+             "markers of side " + num(spec.markers->side_m) + " m do not fit on the entrance face "
+             "(a marker corner is at lateral " + num(q.y()) + " m, vertical " + num(q.z()) +
+             " m; the face spans lateral +-" + num(f.half_width) + " m, vertical " +
+             num(f.v_bottom) + ".." + num(f.v_top) + " m, cut by the ground); raise the centre "
+             "line or use smaller markers");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void fail(const std::string& source, const std::string& key, const std::string& what) {
+  throw std::invalid_argument(source + ": key '" + key + "': " + what);
+}
+
+void validate_spec_values(const WorldSpec& spec, const std::string& source) {
+  if (spec.name.empty()) fail(source, "name", "must not be empty");
+  if (spec.cross_section != CrossSection::kNone) {
+    check_positive(spec.size_m, source, "size");
+    check_positive(spec.wall_thickness_m, source, "wall_thickness");
+  }
+  if (spec.centerline.size() < 2) {
+    fail(source, "centerline",
+         "needs at least 2 points, got " + std::to_string(spec.centerline.size()));
+  }
+  for (size_t i = 0; i < spec.centerline.size(); ++i) {
+    const std::string key = "centerline[" + std::to_string(i) + "]";
+    if (!spec.centerline[i].allFinite()) fail(source, key, "non-finite point " + vec(spec.centerline[i]));
+    if (i > 0 && (spec.centerline[i] - spec.centerline[i - 1]).norm() < kDuplicatePointDistance) {
+      fail(source, key, "duplicates the previous point " + vec(spec.centerline[i]));
+    }
+  }
+  if (spec.markers) {
+    if (spec.cross_section == CrossSection::kNone) {
+      fail(source, "markers", "not allowed with cross_section none (there is no entrance face)");
+    }
+    validate_markers(*spec.markers, source);
+  }
+  if (!spec.start_position.allFinite()) {
+    fail(source, "start.position", "non-finite position " + vec(spec.start_position));
+  }
+  if (!std::isfinite(spec.start_yaw_rad)) fail(source, "start.yaw_deg", "must be finite");
+}
+
+void validate_geometry(const WorldSpec& spec, const WorldGeometry& g, const std::string& source) {
+  check_steepness(g, source);
+  if (g.has_tube()) {
+    check_curvature(spec, g, source);
+    check_self_intersection(spec, g, source);
+    check_above_ground(g, source);
+    if (spec.markers) check_markers_fit(spec, g, source);
+  }
+  const double clearance = signed_distance_at(g, spec.start_position, nullptr);
+  if (clearance <= 0.0) {
+    fail(source, "start.position",
+         "start " + vec(spec.start_position) + " is inside a solid (signed distance " +
+             num(clearance) + " m, must be > 0)");
+  }
+}
+
+}  // namespace tunnelfly::sim::detail
