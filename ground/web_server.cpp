@@ -169,6 +169,7 @@ WebServer::WebServer(const WebServerConfig& config, WebHandlers handlers, std::s
                            "websocket_timeout_ms", "3600000",
                            "enable_websocket_ping_pong", "yes",
                            "additional_header", "X-Content-Type-Options: nosniff",
+                           "static_file_max_age", "0",
                            nullptr};
   mg_init_library(0);
   mg_callbacks callbacks{};

@@ -102,8 +102,8 @@ ApplyResult MapDecoder::apply_region(const MapUpdate& update) {
   }
   if (update.sequence != last_sequence_ + 1) {
     need_full_ = true;
-    return {ApplyStatus::kNeedFullSnapshot, "region update " + seq(update.sequence) +
-                                                " after " + seq(last_sequence_) +
+    return {ApplyStatus::kNeedFullSnapshot, "region update " + seq(update.sequence) + " after " +
+                                                seq(last_sequence_) +
                                                 ": updates were lost, need a full snapshot"};
   }
   if (!same_resolution(tree_->getResolution(), update.resolution_m)) {

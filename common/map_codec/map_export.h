@@ -1,6 +1,7 @@
 #pragma once
 // Map files for offline tools. write_bt is in tunnelfly::map_codec (OctoMap only);
-// write_pcd/read_pcd are in tunnelfly::map_export (PCL io, which drags VTK: link only where needed).
+// write_pcd/read_pcd are in tunnelfly::map_export (PCL io, which drags VTK: link only where
+// needed).
 #include <string>
 
 #include "common/map_codec/map_update.h"

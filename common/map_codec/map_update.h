@@ -12,9 +12,9 @@
 namespace tunnelfly::map_codec {
 
 struct MapUpdate {
-  std::uint64_t sequence = 0;  // 1, 2, 3, ... per encoder
-  bool full = false;           // true: replaces the receiver's map
-  double resolution_m = 0.0;   // leaf size of the encoded tree
+  std::uint64_t sequence = 0;   // 1, 2, 3, ... per encoder
+  bool full = false;            // true: replaces the receiver's map
+  double resolution_m = 0.0;    // leaf size of the encoded tree
   Vec3 box_min = Vec3::Zero();  // world-frame bounds of the region's voxels [m] (region only)
   Vec3 box_max = Vec3::Zero();
   std::vector<std::uint8_t> zstd_bytes;

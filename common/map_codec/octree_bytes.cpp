@@ -4,6 +4,7 @@
 #include <zstd.h>
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -13,7 +14,7 @@ namespace tunnelfly::map_codec {
 namespace {
 
 constexpr std::size_t kMaxTreeBytes = std::size_t{512} << 20;  // 512 MiB decompressed
-constexpr int kTreeDepth = 16;                                  // OctoMap's fixed depth
+constexpr int kTreeDepth = 16;                                 // OctoMap's fixed depth
 constexpr int kKeyOffset = 32768;
 
 struct Header {
@@ -145,8 +146,13 @@ bool decompress(const std::vector<std::uint8_t>& bytes, std::string* out, std::s
 }  // namespace
 
 std::vector<std::uint8_t> compress_tree(const octomap::OcTree& tree, int zstd_level) {
+  // The stream writeBinaryConst() produces, with the header written here: the library's
+  // writeBinaryConst logs every call to stderr, the inlined writeBinaryData does not (NDEBUG).
   std::ostringstream stream;
-  tree.writeBinaryConst(stream);
+  stream << "# Octomap OcTree binary file\n# written by tunnelfly map_codec\n#\n"
+         << "id " << tree.getTreeType() << "\nsize " << tree.size() << "\nres "
+         << std::setprecision(17) << tree.getResolution() << "\ndata\n";
+  tree.writeBinaryData(stream);
   const std::string raw = stream.str();
   std::vector<std::uint8_t> out(ZSTD_compressBound(raw.size()));
   ZSTD_CCtx* ctx = ZSTD_createCCtx();

@@ -111,6 +111,11 @@ class FakeVehicle {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
+    const transport::LinkStats& st = link_.stats();
+    std::printf("fake_vehicle_fixture: summary map_bytes=%zu writes_ok=%llu write_failures=%llu\n",
+                map_bytes_, static_cast<unsigned long long>(st.writes_ok),
+                static_cast<unsigned long long>(st.write_failures));
+    std::fflush(stdout);
   }
 
  private:
@@ -148,6 +153,7 @@ class FakeVehicle {
     const map_codec::MapUpdate u =
         full ? encoder_.encode_full(map_.tree()) : encoder_.encode_region(map_.tree(), changed);
     // The encoder numbers every update; a full snapshot keeps the chain contiguous.
+    map_bytes_ += u.zstd_bytes.size();
     if (!link_.publish_map(u, now)) {
       std::fprintf(stderr, "fake_vehicle_fixture: map write failed: %s\n",
                    link_.stats().last_write_error.c_str());
@@ -215,7 +221,7 @@ class FakeVehicle {
     const double progress = std::clamp(elapsed / options_.await_after_s, 0.0, 1.0);
     for (int& c : markers_.counts) c += 1;
     markers_.t_s = now;
-    if (now - last_localise_pub_s_ > 0.2) {
+    if (now - last_localise_pub_s_ > 0.2 || progress >= 1.0) {  // the final estimate always goes out
       link_.publish_markers(markers_);
       link_.publish_entrance({now, Vec3(0, 0, kAxisZ), Vec3::UnitX(), 0.5 + 0.45 * progress,
                               progress < 1.0 ? "localising from 4 markers" : "localised from 4 markers"});
@@ -249,6 +255,7 @@ class FakeVehicle {
   messages::MarkerSample markers_;
   std::vector<Vec3> executed_;
   uint64_t executed_id_ = 0;
+  std::size_t map_bytes_ = 0;
 };
 
 }  // namespace

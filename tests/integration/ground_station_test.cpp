@@ -154,8 +154,8 @@ TEST_F(GroundStationTest, TelemetryAndTheWholeMapReachTheBrowser) {
   for (const auto& v : voxels) {
     const double r = std::hypot(v[1] * 1e-3, v[2] * 1e-3 - 1.0);
     ASSERT_NEAR(r, 0.3, 0.05) << "voxel off the tube wall";
-    ASSERT_GE(v[0], 0);
-    ASSERT_LE(v[0], 6000);
+    ASSERT_GE(v[0], -40);  // within one 0.04 m voxel of the tunnel's ends
+    ASSERT_LE(v[0], 6040);
   }
   ASSERT_TRUE(c->wait_until(
       [](const std::vector<json>& ms) {
@@ -163,7 +163,8 @@ TEST_F(GroundStationTest, TelemetryAndTheWholeMapReachTheBrowser) {
         const json l = find_last(ms, "link");
         return has_type(ms, "state") && has_type(ms, "markers") && !e.is_null() &&
                e.value("confidence", 0.0) > 0.9 && !l.is_null() && l.value("vehicle_seen", false) &&
-               l.value("rtt_ms", -1.0) >= 0.0 && has_type(ms, "trajectory");
+               l.value("rtt_ms", -1.0) >= 0.0 && l.value("map_seq", 0) == 12 &&
+               has_type(ms, "trajectory");
       },
       10.0));
   const json link = find_last(c->messages(), "link");

@@ -25,6 +25,7 @@ class ChildProcess {
   void kill();       // SIGKILL and wait
   bool running();
   int exit_status() const { return exit_status_; }
+  pid_t pid() const { return pid_; }
   std::string output() const;
 
  private:

@@ -57,7 +57,13 @@ int WsTestClient::on_data(mg_connection*, int bits, char* data, std::size_t len,
   if (self->partial_binary_) {
     self->apply_frame(self->partial_);
   } else {
-    self->messages_.push_back(nlohmann::json::parse(self->partial_, nullptr, false));
+    nlohmann::json m = nlohmann::json::parse(self->partial_, nullptr, false);
+    if (m.is_object()) {
+      m["_rx_wall_s"] = std::chrono::duration<double>(
+                            std::chrono::system_clock::now().time_since_epoch())
+                            .count();
+    }
+    self->messages_.push_back(std::move(m));
   }
   self->cv_.notify_all();
   return 1;
@@ -82,6 +88,7 @@ void WsTestClient::apply_frame(const std::string& bytes) {
   }
   map_seq_ = frame->sequence;
   ++map_frames_;
+  map_bytes_ += bytes.size();
 }
 
 bool WsTestClient::wait_until(const std::function<bool(const std::vector<nlohmann::json>&)>& pred,
@@ -111,6 +118,11 @@ std::set<std::array<int, 3>> WsTestClient::map_voxels() const {
 uint64_t WsTestClient::map_sequence() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return map_seq_;
+}
+
+std::size_t WsTestClient::map_bytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return map_bytes_;
 }
 
 std::size_t WsTestClient::map_frames() const {

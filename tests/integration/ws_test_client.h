@@ -1,7 +1,8 @@
 #pragma once
 // Test harness: a WebSocket client (Civetweb's client API) that plays the browser: it keeps every
 // JSON message the ground sends and mirrors the voxel map from the binary frames exactly as the
-// dashboard does (full frame: replace all; delta: add, then remove).
+// dashboard does (full frame: replace all; delta: add, then remove). Each JSON message gets the
+// wall-clock time it arrived as "_rx_wall_s" (for latency figures).
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -36,6 +37,7 @@ class WsTestClient {
   std::set<std::array<int, 3>> map_voxels() const;
   uint64_t map_sequence() const;
   std::size_t map_frames() const;
+  std::size_t map_bytes() const;  // binary frame bytes received
   bool closed() const;
 
  private:
@@ -51,6 +53,7 @@ class WsTestClient {
   std::set<std::array<int, 3>> voxels_;  // centres quantised at 1 mm
   uint64_t map_seq_ = 0;
   std::size_t map_frames_ = 0;
+  std::size_t map_bytes_ = 0;
   bool closed_ = false;
   std::string partial_;  // fragments, touched only by Civetweb's client thread
   bool partial_binary_ = false;

@@ -143,62 +143,78 @@ void Se3Controller::update_integral(const Vec3& e_p, double dt_s) {
                                config_.integral_limit_xy, config_.integral_limit_z);
 }
 
-AttitudeThrustCommand Se3Controller::compute(const RigidBodyState& estimate,
-                                             const ReferenceState& ref, double dt_s) {
-  const Vec3 e_p = ref.p_world - estimate.p_world_body;
-  const Vec3 e_v = ref.v_world - estimate.v_world;
-  update_integral(e_p, dt_s);
-
-  // 1. Commanded acceleration and the thrust-direction vectors of the drag-aware flatness map.
-  const Vec3 a_cmd = ref.a_world + feedback_acceleration(e_p, e_v);
+Se3Controller::Attitude Se3Controller::desired_attitude(const Vec3& a_cmd,
+                                                        const ReferenceState& ref) const {
+  // Thrust-direction vectors of the drag-aware flatness map (Faessler 2018).
   const Vec3 g_e3(0.0, 0.0, kGravity);
   Vec3 alpha = a_cmd + g_e3 + config_.drag_x * ref.v_world;
   Vec3 beta = a_cmd + g_e3 + config_.drag_y * ref.v_world;
   alpha.z() = std::max(alpha.z(), kMinVerticalAccel);
   beta.z() = std::max(beta.z(), kMinVerticalAccel);
-  Mat3 R_des = attitude_from_flat_outputs(alpha, beta, ref.yaw_rad);
-
-  // 2. Tilt limit: keep the heading, lean no further than max_tilt.
-  const bool tilt_limited = tilt_of(R_des) > config_.max_tilt_rad;
-  if (tilt_limited) {
-    R_des = attitude_from_z_and_yaw(limit_tilt(R_des.col(2), config_.max_tilt_rad), ref.yaw_rad);
+  Attitude out{attitude_from_flat_outputs(alpha, beta, ref.yaw_rad), Mat3::Zero(), Vec3::Zero(),
+               false};
+  // Tilt limit: keep the heading, lean no further than max_tilt.
+  out.tilt_limited = tilt_of(out.R_world_body) > config_.max_tilt_rad;
+  if (out.tilt_limited) {
+    out.R_world_body = attitude_from_z_and_yaw(
+        limit_tilt(out.R_world_body.col(2), config_.max_tilt_rad), ref.yaw_rad);
   }
-
-  // 3. Thrust: the required force (gravity, acceleration, nominal drag in the commanded attitude)
-  //    projected on the current body z (Lee 2010), so a large attitude error does not push
-  //    sideways.
+  // Required mass-normalised thrust vector: gravity, acceleration and the nominal drag in the
+  // commanded attitude.
   const Vec3 drag_body(config_.drag_x, config_.drag_y, config_.drag_z);
-  const Mat3 D_world = R_des * drag_body.asDiagonal() * R_des.transpose();
-  const Vec3 f_required = a_cmd + g_e3 + D_world * ref.v_world;  // mass-normalised [m/s^2]
-  const Vec3 z_b_est = estimate.q_world_body.normalized() * Vec3::UnitZ();
-  const double thrust_raw = config_.mass_kg * f_required.dot(z_b_est);
-  const double thrust = std::clamp(thrust_raw, config_.thrust_min_N, config_.thrust_max_N);
+  out.D_world = out.R_world_body * drag_body.asDiagonal() * out.R_world_body.transpose();
+  out.f_required = a_cmd + g_e3 + out.D_world * ref.v_world;
+  if (out.tilt_limited) {
+    // Altitude first: keep the vertical part, shrink the horizontal part to the limited lean.
+    const double f_z = std::max(out.f_required.z(), kMinVerticalAccel);
+    out.f_required = out.R_world_body.col(2) * (f_z / out.R_world_body(2, 2));
+  }
+  return out;
+}
 
-  // 4. Body-rate feed-forward from jerk (Mellinger 2011, with d/dt of the drag term D*v = D*a).
+Vec3 Se3Controller::rate_feed_forward(const Attitude& att, const ReferenceState& ref) const {
+  // Mellinger 2011: the thrust axis turns with the jerk; with drag, d/dt (D v) = D a adds to it.
+  const Vec3 x_b = att.R_world_body.col(0), y_b = att.R_world_body.col(1),
+             z_b = att.R_world_body.col(2);
   Vec3 w_ff = Vec3::Zero();
-  const Vec3 x_b = R_des.col(0), y_b = R_des.col(1), z_b = R_des.col(2);
-  const double c_des = std::max(f_required.dot(z_b), kMinVerticalAccel);
-  if (!tilt_limited) {
-    const Vec3 j_eff = ref.j_world + D_world * ref.a_world;
-    const Vec3 h_w = (j_eff - z_b.dot(j_eff) * z_b) / c_des;
+  if (!att.tilt_limited) {  // a limited attitude does not follow the reference's derivatives
+    const double c = std::max(att.f_required.dot(z_b), kMinVerticalAccel);
+    const Vec3 j_eff = ref.j_world + att.D_world * ref.a_world;
+    const Vec3 h_w = (j_eff - z_b.dot(j_eff) * z_b) / c;
     w_ff.x() = -h_w.dot(y_b);
     w_ff.y() = h_w.dot(x_b);
   }
   w_ff.z() = ref.yaw_rate_rad_s * z_b.z();
+  return w_ff;
+}
 
-  diag_ = {e_p,
-           e_v,
-           a_cmd,
-           -D_world * ref.v_world,
-           integral_world_,
-           tilt_of(R_des),
-           tilt_limited,
-           thrust != thrust_raw};
+AttitudeThrustCommand Se3Controller::compute(const RigidBodyState& estimate,
+                                             const ReferenceState& ref, double dt_s) {
+  const Vec3 e_p = ref.p_world - estimate.p_world_body;
+  const Vec3 e_v = ref.v_world - estimate.v_world;
+  update_integral(e_p, dt_s);
+  const Vec3 a_cmd = ref.a_world + feedback_acceleration(e_p, e_v);
+  const Attitude att = desired_attitude(a_cmd, ref);
+
+  // Thrust: the required force projected on the current body z (Lee 2010), so a large attitude
+  // error does not push the vehicle sideways.
+  const Vec3 z_b_est = estimate.q_world_body.normalized() * Vec3::UnitZ();
+  const double thrust_raw = config_.mass_kg * att.f_required.dot(z_b_est);
+  const double thrust = std::clamp(thrust_raw, config_.thrust_min_N, config_.thrust_max_N);
+
+  diag_.e_p_world = e_p;
+  diag_.e_v_world = e_v;
+  diag_.a_cmd_world = a_cmd;
+  diag_.a_drag_ff_world = -att.D_world * ref.v_world;
+  diag_.integral_world = integral_world_;
+  diag_.tilt_rad = tilt_of(att.R_world_body);
+  diag_.tilt_limited = att.tilt_limited;
+  diag_.thrust_limited = thrust != thrust_raw;
 
   AttitudeThrustCommand cmd;
   cmd.t_s = estimate.t_s;
-  cmd.q_world_body_des = Quat(R_des).normalized();
-  cmd.w_body_ff = w_ff;
+  cmd.q_world_body_des = Quat(att.R_world_body).normalized();
+  cmd.w_body_ff = rate_feed_forward(att, ref);
   cmd.collective_thrust_N = thrust;
   return cmd;
 }

@@ -70,7 +70,15 @@ class Se3Controller {
   const Se3ControllerConfig& config() const { return config_; }
 
  private:
+  struct Attitude {
+    Mat3 R_world_body;  // commanded attitude
+    Mat3 D_world;       // nominal drag matrix rotated into world [1/s]
+    Vec3 f_required;    // mass-normalised thrust vector the attitude must carry [m/s^2]
+    bool tilt_limited;
+  };
   Vec3 feedback_acceleration(const Vec3& e_p, const Vec3& e_v) const;
+  Attitude desired_attitude(const Vec3& a_cmd, const ReferenceState& ref) const;
+  Vec3 rate_feed_forward(const Attitude& attitude, const ReferenceState& ref) const;
   void update_integral(const Vec3& e_p, double dt_s);
 
   Se3ControllerConfig config_;

@@ -52,8 +52,8 @@ Cloud::Ptr remove_outliers(const Cloud::Ptr& in, const CloudFilterConfig& c) {
 
 CloudFilter::CloudFilter(const CloudFilterConfig& config) : config_(config) {
   if (!(config.voxel_leaf_m > 0.0)) {
-    throw std::invalid_argument("mapping.filter.voxel_leaf_m = " +
-                                std::to_string(config.voxel_leaf_m) + " must be > 0");
+    throw std::invalid_argument(
+        "mapping.filter.voxel_leaf_m = " + std::to_string(config.voxel_leaf_m) + " must be > 0");
   }
   if (config.outlier_filter < 0 || config.outlier_filter > 2) {
     throw std::invalid_argument("mapping.filter.outlier_filter = " +
@@ -62,6 +62,15 @@ CloudFilter::CloudFilter(const CloudFilterConfig& config) : config_(config) {
 }
 
 std::vector<Vec3> CloudFilter::filter(const std::vector<Vec3>& points_world) const {
+  return run(points_world, config_.outlier_filter != static_cast<int>(OutlierFilter::kNone));
+}
+
+std::vector<Vec3> CloudFilter::voxelise(const std::vector<Vec3>& points_world) const {
+  return run(points_world, false);
+}
+
+std::vector<Vec3> CloudFilter::run(const std::vector<Vec3>& points_world,
+                                   bool remove_outliers_too) const {
   if (points_world.empty()) return {};
   const Vec3 origin = points_world.front();
   Cloud::Ptr cloud = to_pcl(points_world, origin);
@@ -73,9 +82,7 @@ std::vector<Vec3> CloudFilter::filter(const std::vector<Vec3>& points_world) con
   grid.setInputCloud(cloud);
   grid.filter(*voxelised);
 
-  if (config_.outlier_filter != static_cast<int>(OutlierFilter::kNone) && !voxelised->empty()) {
-    voxelised = remove_outliers(voxelised, config_);
-  }
+  if (remove_outliers_too && !voxelised->empty()) voxelised = remove_outliers(voxelised, config_);
   std::vector<Vec3> out;
   out.reserve(voxelised->size());
   for (const pcl::PointXYZ& p : voxelised->points) {

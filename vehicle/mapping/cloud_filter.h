@@ -14,8 +14,11 @@ class CloudFilter {
   explicit CloudFilter(const CloudFilterConfig& config);
   // Returns the filtered points (order is PCL's voxel order, deterministic for the same input).
   std::vector<Vec3> filter(const std::vector<Vec3>& points_world) const;
+  // VoxelGrid only (for clearing-ray endpoints, which are sparse by design).
+  std::vector<Vec3> voxelise(const std::vector<Vec3>& points_world) const;
 
  private:
+  std::vector<Vec3> run(const std::vector<Vec3>& points_world, bool remove_outliers_too) const;
   CloudFilterConfig config_;
 };
 

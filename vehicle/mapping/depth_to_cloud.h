@@ -13,12 +13,15 @@ namespace tunnelfly::mapping {
 
 struct WorldCloud {
   Vec3 p_world_sensor = Vec3::Zero();  // ray origin for free-space carving
-  std::vector<Vec3> points_world;
+  std::vector<Vec3> points_world;      // returns within [min_depth, max_depth]
+  // For pixels with no return (0, NaN, +inf or beyond max_depth): the point at range
+  // no_return_clear_m along the pixel's ray; only free space is carved towards it.
+  std::vector<Vec3> clear_endpoints_world;
 };
 
-// Skips NaN, 0, negative and out-of-[min, max]-range pixels; samples every pixel_stride-th
-// pixel in u and v. A frame whose depth buffer does not match width*height throws
-// std::invalid_argument naming the sizes.
+// Samples every pixel_stride-th pixel in u and v. Returns within [min, max] depth become points;
+// negative and too-close (< min_depth) pixels are skipped (too close is not free space). A frame
+// whose depth buffer does not match width*height throws std::invalid_argument naming the sizes.
 WorldCloud depth_to_world_cloud(const DepthFrame& frame, const Vec3& p_world_body,
                                 const Quat& q_world_body, const DepthToCloudConfig& config);
 

@@ -22,8 +22,6 @@ constexpr auto kNeighbours = make_neighbours();
 constexpr std::array<std::array<int, 3>, 6> kFaces = {
     {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
 
-int positive_mod(int a, int n) { return ((a % n) + n) % n; }
-
 Vec3i to_vec(const std::array<int, 3>& a) { return {a[0], a[1], a[2]}; }
 
 }  // namespace
@@ -33,24 +31,18 @@ LocalEdf::LocalEdf(const LocalEdfConfig& config, double resolution_m)
   validate(config, resolution_m);
   max_voxels_ = static_cast<int>(std::floor(config.max_distance_m / resolution_m + 1e-9));
   max_dsq_ = max_voxels_ * max_voxels_;
-  const double diagonal_m =
-      std::hypot(config.ahead_m + config.behind_m, 2.0 * config.lateral_m);
+  const double diagonal_m = std::hypot(config.ahead_m + config.behind_m, 2.0 * config.lateral_m);
   // +1 voxel: the window origin is rounded to the voxel grid.
   const int n_xy = static_cast<int>(std::ceil(diagonal_m / resolution_m)) + 1;
   const int n_z = static_cast<int>(std::ceil(2.0 * config.vertical_m / resolution_m)) + 1;
   dims_ = Vec3i(n_xy, n_xy, n_z);
   cells_.resize(static_cast<std::size_t>(n_xy) * n_xy * n_z);
+  scratch_.resize(cells_.size());
+  for (std::size_t k = 0; k < kNeighbours.size(); ++k) {
+    neighbour_delta_[k] = linear(to_vec(kNeighbours[k]));
+  }
   lower_buckets_.resize(static_cast<std::size_t>(max_dsq_) + 1);
   lower_min_bucket_ = max_dsq_ + 1;
-}
-
-std::size_t LocalEdf::slot(const Vec3i& local) const {
-  std::array<int, 3> s{};
-  for (int a = 0; a < 3; ++a) {
-    s[a] = local[a] + ring_[a];
-    if (s[a] >= dims_[a]) s[a] -= dims_[a];
-  }
-  return (static_cast<std::size_t>(s[0]) * dims_[1] + s[1]) * dims_[2] + s[2];
 }
 
 bool LocalEdf::obstacle_valid(const Vec3i& local, const Cell& c) const {
@@ -71,8 +63,18 @@ void LocalEdf::set_obstacle(const Vec3i& local, Cell& c) {
   push_lower(local, 0);
 }
 
+void LocalEdf::push_raise(const Vec3i& local, Cell& c) {
+  clear_cell(c);
+  c.raise = 1;
+  raise_queue_.push_back({static_cast<std::int16_t>(local.x()),
+                          static_cast<std::int16_t>(local.y()),
+                          static_cast<std::int16_t>(local.z())});
+}
+
 void LocalEdf::push_lower(const Vec3i& local, std::int32_t dsq) {
-  lower_buckets_[static_cast<std::size_t>(dsq)].push_back(local.cast<std::int16_t>());
+  lower_buckets_[static_cast<std::size_t>(dsq)].push_back({static_cast<std::int16_t>(local.x()),
+                                                           static_cast<std::int16_t>(local.y()),
+                                                           static_cast<std::int16_t>(local.z())});
   lower_min_bucket_ = std::min<int>(lower_min_bucket_, dsq);
 }
 
@@ -80,8 +82,7 @@ Vec3i LocalEdf::ideal_origin(const Vec3& p_world_body, const Quat& q_world_body)
   const Mat3 R_world_body = q_world_body.normalized().toRotationMatrix();
   const double yaw = std::atan2(R_world_body(1, 0), R_world_body(0, 0));
   const double centre_ahead_m = 0.5 * (config_.ahead_m - config_.behind_m);
-  const Vec3 centre_world =
-      p_world_body + centre_ahead_m * Vec3(std::cos(yaw), std::sin(yaw), 0.0);
+  const Vec3 centre_world = p_world_body + centre_ahead_m * Vec3(std::cos(yaw), std::sin(yaw), 0.0);
   const Vec3 origin = centre_world / resolution_m_ - 0.5 * dims_.cast<double>();
   return {static_cast<int>(std::lround(origin.x())), static_cast<int>(std::lround(origin.y())),
           static_cast<int>(std::lround(origin.z()))};
@@ -103,16 +104,30 @@ EdfUpdateStats LocalEdf::update(const OccupancyMap& map, const std::vector<Voxel
 }
 
 void LocalEdf::shift_to(const OccupancyMap& map, const Vec3i& origin, EdfUpdateStats* stats) {
-  const Vec3i old_origin = origin_;
+  const Vec3i shift = origin - origin_;  // new local = old local - shift
   const bool had_window = initialised_;
   origin_ = origin;
-  for (int a = 0; a < 3; ++a) ring_[a] = positive_mod(origin_[a], dims_[a]);
   initialised_ = true;
   stats->shifted = true;
-  auto stayed = [&](const Vec3i& local) {
-    return had_window && inside(local + origin_ - old_origin);
-  };
+  std::swap(cells_, scratch_);  // scratch_ holds the old grid
+  auto stayed = [&](const Vec3i& local) { return had_window && inside(local + shift); };
   Vec3i l;
+  for (l.x() = 0; l.x() < dims_.x(); ++l.x()) {
+    for (l.y() = 0; l.y() < dims_.y(); ++l.y()) {
+      for (l.z() = 0; l.z() < dims_.z(); ++l.z()) {
+        Cell& c = cell(l);
+        if (stayed(l)) {
+          c = scratch_[static_cast<std::size_t>(linear(l + shift))];
+          continue;
+        }
+        ++stats->cells_loaded;
+        c.raise = 0;
+        c.state = map.state(origin_ + l);
+        clear_cell(c);
+      }
+    }
+  }
+  // Second pass, now that every cell holds its new content.
   for (l.x() = 0; l.x() < dims_.x(); ++l.x()) {
     for (l.y() = 0; l.y() < dims_.y(); ++l.y()) {
       for (l.z() = 0; l.z() < dims_.z(); ++l.z()) {
@@ -120,17 +135,9 @@ void LocalEdf::shift_to(const OccupancyMap& map, const Vec3i& origin, EdfUpdateS
         if (stayed(l)) {
           // Its nearest obstacle may have left with the slab behind: raise it.
           const Vec3i obstacle = l + Vec3i(c.obst[0], c.obst[1], c.obst[2]);
-          if (c.dsq <= max_dsq_ && !inside(obstacle)) {
-            clear_cell(c);
-            c.raise = 1;
-            raise_queue_.push_back(l.cast<std::int16_t>());
-          }
+          if (c.dsq <= max_dsq_ && !inside(obstacle)) push_raise(l, c);
           continue;
         }
-        ++stats->cells_loaded;
-        c.raise = 0;
-        c.state = map.state(origin_ + l);
-        clear_cell(c);
         if (c.state == VoxelState::kOccupied) set_obstacle(l, c);
         // Staying face neighbours carry their distances into the new slab.
         for (const auto& f : kFaces) {
@@ -151,16 +158,15 @@ void LocalEdf::apply_change(const VoxelChange& change) {
   if (change.state == VoxelState::kOccupied) {
     if (!was_own_obstacle) set_obstacle(l, c);
   } else if (was_own_obstacle) {
-    clear_cell(c);
-    c.raise = 1;
-    raise_queue_.push_back(l.cast<std::int16_t>());
+    push_raise(l, c);
   }
 }
 
 void LocalEdf::run_raise(EdfUpdateStats* stats) {
   while (!raise_queue_.empty()) {
-    const Vec3i l = raise_queue_.back().cast<int>();
+    const Queued q = raise_queue_.back();
     raise_queue_.pop_back();
+    const Vec3i l(q.x, q.y, q.z);
     cell(l).raise = 0;
     ++stats->cells_raised;
     for (const auto& off : kNeighbours) {
@@ -171,11 +177,27 @@ void LocalEdf::run_raise(EdfUpdateStats* stats) {
       if (obstacle_valid(n, nc)) {
         push_lower(n, nc.dsq);  // border of the raised region: re-lowers it
       } else {
-        clear_cell(nc);
-        nc.raise = 1;
-        raise_queue_.push_back(n.cast<std::int16_t>());
+        push_raise(n, nc);
       }
     }
+  }
+}
+
+// Offers c's obstacle to every neighbour; interior cells skip the bounds checks.
+void LocalEdf::lower_from(const Vec3i& l, const Cell& c) {
+  const Vec3i obstacle = l + Vec3i(c.obst[0], c.obst[1], c.obst[2]);
+  const bool fast = interior(l);
+  const std::ptrdiff_t base = linear(l);
+  for (std::size_t k = 0; k < kNeighbours.size(); ++k) {
+    const Vec3i n = l + to_vec(kNeighbours[k]);
+    if (!fast && !inside(n)) continue;
+    const Vec3i to_obstacle = obstacle - n;
+    const std::int32_t dsq = to_obstacle.squaredNorm();
+    Cell& nc = cells_[static_cast<std::size_t>(base + neighbour_delta_[k])];
+    if (dsq > max_dsq_ || dsq >= nc.dsq) continue;
+    nc.dsq = dsq;
+    for (int a = 0; a < 3; ++a) nc.obst[a] = static_cast<std::int8_t>(to_obstacle[a]);
+    push_lower(n, dsq);
   }
 }
 
@@ -188,23 +210,13 @@ void LocalEdf::run_lower(EdfUpdateStats* stats) {
       lower_min_bucket_ = bucket;
       continue;
     }
-    const Vec3i l = queue.back().cast<int>();
+    const Queued q = queue.back();
     queue.pop_back();
+    const Vec3i l(q.x, q.y, q.z);
     const Cell& c = cell(l);
     if (c.dsq != bucket || !obstacle_valid(l, c)) continue;  // stale entry
     ++stats->cells_lowered;
-    const Vec3i obstacle = l + Vec3i(c.obst[0], c.obst[1], c.obst[2]);
-    for (const auto& off : kNeighbours) {
-      const Vec3i n = l + to_vec(off);
-      if (!inside(n)) continue;
-      const Vec3i to_obstacle = obstacle - n;
-      const std::int32_t dsq = to_obstacle.squaredNorm();
-      Cell& nc = cell(n);
-      if (dsq > max_dsq_ || dsq >= nc.dsq) continue;
-      nc.dsq = dsq;
-      for (int a = 0; a < 3; ++a) nc.obst[a] = static_cast<std::int8_t>(to_obstacle[a]);
-      push_lower(n, dsq);
-    }
+    lower_from(l, c);
     bucket = std::min(bucket, lower_min_bucket_);
   }
   lower_min_bucket_ = max_dsq_ + 1;
@@ -235,8 +247,8 @@ double LocalEdf::distance(const Vec3& p_world) const {
   for (int dx = 0; dx < 2; ++dx)
     for (int dy = 0; dy < 2; ++dy)
       for (int dz = 0; dz < 2; ++dz) {
-        const double w = (dx ? t.x() : 1.0 - t.x()) * (dy ? t.y() : 1.0 - t.y()) *
-                         (dz ? t.z() : 1.0 - t.z());
+        const double w =
+            (dx ? t.x() : 1.0 - t.x()) * (dy ? t.y() : 1.0 - t.y()) * (dz ? t.z() : 1.0 - t.z());
         d += w * cell_distance(i0 + Vec3i(dx, dy, dz));
       }
   return d;

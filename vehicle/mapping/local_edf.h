@@ -5,9 +5,10 @@
 // Window: an axis-aligned box of n_xy x n_xy x n_z voxels centred on p_body + R_yaw * (ahead -
 // behind) / 2 * x. n_xy covers the diagonal of the heading box [-behind, ahead] x [-lateral,
 // lateral], so the heading box fits at any yaw without reallocating: 4.25 x 4.25 x 2.0 m with the
-// defaults (86 x 86 x 40 voxels at 0.05 m). Re-centring is a ring-buffer shift: only the slabs that
-// enter are loaded from the map, cells whose nearest obstacle left are raised and re-lowered;
-// cost is proportional to the slab volume (bench_mapping reports it).
+// defaults (86 x 86 x 41 voxels at 0.05 m). Re-centring copies the overlapping part of the grid to
+// its new place (obstacle pointers are relative, so they stay valid), loads only the slabs that
+// enter from the map, and raises the cells whose nearest obstacle left; cost is one grid copy plus
+// work proportional to the slab volume (bench_mapping reports it).
 //
 // Unknown space: treated as free by the distance transform (so distances are not shortened by
 // unobserved space), but is_known() is false in unknown voxels and outside the window, so the
@@ -17,6 +18,8 @@
 // window are clamped to its outermost voxel centres. Not thread-safe: update and query from one
 // thread.
 #include <Eigen/Core>
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -29,9 +32,9 @@ namespace tunnelfly::mapping {
 
 struct EdfUpdateStats {
   bool shifted = false;
-  int cells_loaded = 0;    // entered the window and were read from the map
-  int cells_raised = 0;    // lost their nearest obstacle
-  int cells_lowered = 0;   // lower-wave pops
+  int cells_loaded = 0;   // entered the window and were read from the map
+  int cells_raised = 0;   // lost their nearest obstacle
+  int cells_lowered = 0;  // lower-wave pops
 };
 
 class LocalEdf final : public DistanceField {
@@ -55,12 +58,14 @@ class LocalEdf final : public DistanceField {
 
  private:
   struct Cell {
-    std::int32_t dsq;        // squared distance to the nearest obstacle [voxel^2]; > max: none
-    std::int8_t obst[3];     // offset to that obstacle [voxels]
+    std::int32_t dsq;     // squared distance to the nearest obstacle [voxel^2]; > max: none
+    std::int8_t obst[3];  // offset to that obstacle [voxels]
     VoxelState state;
-    std::uint8_t raise;      // queued in the raise wave
+    std::uint8_t raise;  // queued in the raise wave
   };
-  using Local = Eigen::Matrix<std::int16_t, 3, 1>;
+  struct Queued {
+    std::int16_t x, y, z;
+  };
 
   Eigen::Vector3i ideal_origin(const Vec3& p_world_body, const Quat& q_world_body) const;
   void shift_to(const OccupancyMap& map, const Eigen::Vector3i& origin, EdfUpdateStats* stats);
@@ -71,9 +76,20 @@ class LocalEdf final : public DistanceField {
   bool inside(const Eigen::Vector3i& local) const {
     return (local.array() >= 0).all() && (local.array() < dims_.array()).all();
   }
-  std::size_t slot(const Eigen::Vector3i& local) const;
-  Cell& cell(const Eigen::Vector3i& local) { return cells_[slot(local)]; }
-  const Cell& cell(const Eigen::Vector3i& local) const { return cells_[slot(local)]; }
+  bool interior(const Eigen::Vector3i& local) const {
+    return (local.array() >= 1).all() && (local.array() < dims_.array() - 1).all();
+  }
+  std::ptrdiff_t linear(const Eigen::Vector3i& local) const {
+    return (static_cast<std::ptrdiff_t>(local.x()) * dims_.y() + local.y()) * dims_.z() + local.z();
+  }
+  Cell& cell(const Eigen::Vector3i& local) {
+    return cells_[static_cast<std::size_t>(linear(local))];
+  }
+  const Cell& cell(const Eigen::Vector3i& local) const {
+    return cells_[static_cast<std::size_t>(linear(local))];
+  }
+  void push_raise(const Eigen::Vector3i& local, Cell& c);
+  void lower_from(const Eigen::Vector3i& local, const Cell& c);
   bool obstacle_valid(const Eigen::Vector3i& local, const Cell& c) const;
   void clear_cell(Cell& c);
   void set_obstacle(const Eigen::Vector3i& local, Cell& c);
@@ -88,11 +104,12 @@ class LocalEdf final : public DistanceField {
   std::int32_t max_dsq_;
   Eigen::Vector3i dims_;
   Eigen::Vector3i origin_ = Eigen::Vector3i::Zero();  // global index of the window's min voxel
-  Eigen::Vector3i ring_ = Eigen::Vector3i::Zero();    // origin_ mod dims_
+  std::array<std::ptrdiff_t, 26> neighbour_delta_{};  // linear offsets of the 26 neighbours
   bool initialised_ = false;
-  std::vector<Cell> cells_;
-  std::vector<Local> raise_queue_;
-  std::vector<std::vector<Local>> lower_buckets_;  // indexed by squared distance
+  std::vector<Cell> cells_;    // x-major, z fastest
+  std::vector<Cell> scratch_;  // the previous grid while shifting
+  std::vector<Queued> raise_queue_;
+  std::vector<std::vector<Queued>> lower_buckets_;  // indexed by squared distance
   int lower_min_bucket_ = 0;
 };
 

@@ -39,11 +39,14 @@ MapperTimings Mapper::insert(const DepthFrame& frame, const Vec3& p_world_body,
 
   stage = Clock::now();
   const std::vector<Vec3> points = filter_.filter(cloud.points_world);
+  const std::vector<Vec3> clear_endpoints = filter_.voxelise(cloud.clear_endpoints_world);
   t.filter_ms = ms_since(stage);
   t.points_filtered = points.size();
+  t.clear_rays = clear_endpoints.size();
 
   stage = Clock::now();
-  const std::vector<VoxelChange> changes = map_.insert(cloud.p_world_sensor, points);
+  const std::vector<VoxelChange> changes =
+      map_.insert(cloud.p_world_sensor, points, clear_endpoints);
   t.octomap_ms = ms_since(stage);
   t.voxels_changed = changes.size();
 

@@ -23,6 +23,7 @@ struct MapperTimings {
   double total_ms = 0.0;
   std::size_t points_lifted = 0;
   std::size_t points_filtered = 0;
+  std::size_t clear_rays = 0;  // no-return rays after the voxel grid
   std::size_t voxels_changed = 0;
   EdfUpdateStats edf;
 };

@@ -23,22 +23,31 @@ void declare_params(ParamSet& params, DepthToCloudConfig& config) {
                  {"mapping.cloud.pixel_stride", 2, 1, 16, "px",
                   "Use every n-th pixel in u and v; 2 keeps ~1 point per 0.05 m voxel at 1 m on a "
                   "320x240 image and quarters the lifting and filter cost."});
+  params.add(&config.no_return_clear_m,
+             {"mapping.cloud.no_return_clear_m", 3.0, 0.0, 20.0, "m",
+              "Pixels with no return (0, NaN, inf, beyond max depth) clear space this far along "
+              "their ray: down a straight tunnel the rays near the axis hit nothing within range, "
+              "and without this the centre line ahead stays unknown. 0 disables. Risk: a surface "
+              "that returns nothing is carved as free; 3 m covers the EDF box ahead."});
 }
 
 void declare_params(ParamSet& params, CloudFilterConfig& config) {
-  params.add(&config.voxel_leaf_m,
-             {"mapping.filter.voxel_leaf_m", 0.05, 0.005, 0.5, "m",
-              "PCL VoxelGrid leaf; equal to the map resolution so each ray ends in its own voxel."});
+  params.add(
+      &config.voxel_leaf_m,
+      {"mapping.filter.voxel_leaf_m", 0.05, 0.005, 0.5, "m",
+       "PCL VoxelGrid leaf; equal to the map resolution so each ray ends in its own voxel."});
   params.add_int(&config.outlier_filter,
                  {"mapping.filter.outlier_filter", 1, 0, 2, "1",
                   "0 none, 1 RadiusOutlierRemoval, 2 StatisticalOutlierRemoval; radius is the "
                   "default: after the voxel grid it is cheaper than statistical (bench_mapping)."});
-  params.add(&config.radius_m,
-             {"mapping.filter.radius_m", 0.12, 0.01, 1.0, "m",
-              "Radius filter search radius: ~2.4 voxels, so a wall voxel sees its wall neighbours."});
-  params.add_int(&config.radius_min_neighbors,
-                 {"mapping.filter.radius_min_neighbors", 2, 1, 50, "1",
-                  "Radius filter: points with fewer neighbours are dropped (isolated flying pixels)."});
+  params.add(
+      &config.radius_m,
+      {"mapping.filter.radius_m", 0.12, 0.01, 1.0, "m",
+       "Radius filter search radius: ~2.4 voxels, so a wall voxel sees its wall neighbours."});
+  params.add_int(
+      &config.radius_min_neighbors,
+      {"mapping.filter.radius_min_neighbors", 2, 1, 50, "1",
+       "Radius filter: points with fewer neighbours are dropped (isolated flying pixels)."});
   params.add_int(&config.statistical_mean_k,
                  {"mapping.filter.statistical_mean_k", 8, 2, 100, "1",
                   "Statistical filter: neighbours used for each point's mean distance."});
@@ -60,9 +69,8 @@ void declare_params(ParamSet& params, OccupancyMapConfig& config) {
                                  "Lower clamping probability (OctoMap default 0.1192)."});
   params.add(&config.clamp_max, {"mapping.map.clamp_max", 0.97, 0.5, 0.999, "1",
                                  "Upper clamping probability (OctoMap default 0.971)."});
-  params.add(&config.occupancy_threshold,
-             {"mapping.map.occupancy_threshold", 0.5, 0.1, 0.9, "1",
-              "A voxel above this probability is occupied."});
+  params.add(&config.occupancy_threshold, {"mapping.map.occupancy_threshold", 0.5, 0.1, 0.9, "1",
+                                           "A voxel above this probability is occupied."});
   params.add(&config.max_insert_range_m,
              {"mapping.map.max_insert_range_m", 4.0, 0.5, 20.0, "m",
               "Rays are cast at most this far: the planner looks ~3 m ahead and ray cost grows "
@@ -79,8 +87,8 @@ void declare_params(ParamSet& params, LocalEdfConfig& config) {
                                 "Heading box reach behind; 0.5 m in the follow-up system."});
   params.add(&config.lateral_m, {"mapping.edf.lateral_m", 1.2, 0.2, 5.0, "m",
                                  "Heading box half-width; 1.2 m in the follow-up system."});
-  params.add(&config.vertical_m, {"mapping.edf.vertical_m", 1.0, 0.2, 5.0, "m",
-                                  "Box half-height around the vehicle."});
+  params.add(&config.vertical_m,
+             {"mapping.edf.vertical_m", 1.0, 0.2, 5.0, "m", "Box half-height around the vehicle."});
   params.add(&config.max_distance_m,
              {"mapping.edf.max_distance_m", 1.0, 0.1, 4.0, "m",
               "Distances saturate here; twice the widest tunnel half-width of interest (0.5 m)."});
@@ -99,13 +107,13 @@ void declare_params(ParamSet& params, MapperConfig& config) {
 void validate(const OccupancyMapConfig& c) {
   if (!(c.resolution_m > 0.0)) fail("mapping.map.resolution_m = " + num(c.resolution_m) + " <= 0");
   if (!(c.clamp_min < c.clamp_max)) {
-    fail("mapping.map.clamp_min = " + num(c.clamp_min) + " must be < mapping.map.clamp_max = " +
-         num(c.clamp_max));
+    fail("mapping.map.clamp_min = " + num(c.clamp_min) +
+         " must be < mapping.map.clamp_max = " + num(c.clamp_max));
   }
   if (!(c.prob_miss < c.occupancy_threshold && c.occupancy_threshold < c.prob_hit)) {
     fail("mapping.map.occupancy_threshold = " + num(c.occupancy_threshold) +
-         " must lie between prob_miss = " + num(c.prob_miss) + " and prob_hit = " +
-         num(c.prob_hit));
+         " must lie between prob_miss = " + num(c.prob_miss) +
+         " and prob_hit = " + num(c.prob_hit));
   }
   if (!(c.max_insert_range_m > 0.0)) {
     fail("mapping.map.max_insert_range_m = " + num(c.max_insert_range_m) + " <= 0");
@@ -113,9 +121,8 @@ void validate(const OccupancyMapConfig& c) {
   // OctoMap keys are 16 bit: the tree spans 2^15 voxels each side of the origin.
   const double tree_half_extent_m = 32767.0 * c.resolution_m;
   if (!(c.bound_half_extent_m > 0.0 && c.bound_half_extent_m < tree_half_extent_m)) {
-    fail("mapping.map.bound_half_extent_m = " + num(c.bound_half_extent_m) +
-         " must be in (0, " + num(tree_half_extent_m) + ") for resolution " +
-         num(c.resolution_m));
+    fail("mapping.map.bound_half_extent_m = " + num(c.bound_half_extent_m) + " must be in (0, " +
+         num(tree_half_extent_m) + ") for resolution " + num(c.resolution_m));
   }
 }
 
@@ -127,12 +134,12 @@ void validate(const LocalEdfConfig& c, double resolution_m) {
          " voxels at resolution " + num(resolution_m) + "; limit is [1, 100] voxels");
   }
   if (!(c.ahead_m > -c.behind_m)) {
-    fail("mapping.edf.ahead_m = " + num(c.ahead_m) + " must exceed -behind_m = " +
-         num(-c.behind_m));
+    fail("mapping.edf.ahead_m = " + num(c.ahead_m) +
+         " must exceed -behind_m = " + num(-c.behind_m));
   }
   if (!(c.lateral_m > 0.0 && c.vertical_m > 0.0)) {
-    fail("mapping.edf.lateral_m = " + num(c.lateral_m) + " and vertical_m = " +
-         num(c.vertical_m) + " must be > 0");
+    fail("mapping.edf.lateral_m = " + num(c.lateral_m) + " and vertical_m = " + num(c.vertical_m) +
+         " must be > 0");
   }
 }
 

@@ -6,9 +6,10 @@
 namespace tunnelfly::mapping {
 
 struct DepthToCloudConfig {
-  double min_depth_m = 0.25;  // L515 minimum range
-  double max_depth_m = 9.0;   // L515 usable maximum range
-  int pixel_stride = 2;       // use every n-th pixel in u and v
+  double min_depth_m = 0.25;       // L515 minimum range
+  double max_depth_m = 9.0;        // L515 usable maximum range
+  int pixel_stride = 2;            // use every n-th pixel in u and v
+  double no_return_clear_m = 3.0;  // pixels without a return clear space this far; 0: off
 };
 
 enum class OutlierFilter : int { kNone = 0, kRadius = 1, kStatistical = 2 };
@@ -16,7 +17,7 @@ enum class OutlierFilter : int { kNone = 0, kRadius = 1, kStatistical = 2 };
 struct CloudFilterConfig {
   double voxel_leaf_m = 0.05;  // VoxelGrid leaf; ~ map resolution
   int outlier_filter = static_cast<int>(OutlierFilter::kRadius);
-  double radius_m = 0.12;       // RadiusOutlierRemoval search radius
+  double radius_m = 0.12;        // RadiusOutlierRemoval search radius
   int radius_min_neighbors = 2;  // RadiusOutlierRemoval: fewer neighbours -> outlier
   int statistical_mean_k = 8;    // StatisticalOutlierRemoval: neighbours for the mean distance
   double statistical_stddev = 2.0;

@@ -15,7 +15,8 @@ constexpr int kKeyOffset = 32768;  // octomap::OcTree tree_max_val for 16-level 
 
 struct IndexHash {
   std::size_t operator()(const VoxelIndex& i) const {
-    return static_cast<std::size_t>(i.x()) * 73856093u ^ static_cast<std::size_t>(i.y()) * 19349663u ^
+    return static_cast<std::size_t>(i.x()) * 73856093u ^
+           static_cast<std::size_t>(i.y()) * 19349663u ^
            static_cast<std::size_t>(i.z()) * 83492791u;
   }
 };
@@ -51,31 +52,54 @@ OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
 OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 
 std::vector<VoxelChange> OccupancyMap::insert(const Vec3& p_world_sensor,
-                                              const std::vector<Vec3>& points_world) {
+                                              const std::vector<Vec3>& points_world,
+                                              const std::vector<Vec3>& clear_endpoints_world) {
   octomap::OcTree& tree = impl_->tree;
   std::vector<VoxelChange> changes;
   // The bound is a box, so rays from an origin inside it to points inside it stay inside.
   const double bound = config_.bound_half_extent_m;
   const auto in_bound = [bound](const Vec3& p) { return p.cwiseAbs().maxCoeff() <= bound; };
-  if (points_world.empty() || !in_bound(p_world_sensor)) return changes;
-  octomap::Pointcloud scan;
-  scan.reserve(points_world.size());
+  if (!in_bound(p_world_sensor)) return changes;
+  const auto to_point = [](const Vec3& p) {
+    return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                            static_cast<float>(p.z()));
+  };
+  const octomap::point3d origin = to_point(p_world_sensor);
+  const double max_range = config_.max_insert_range_m;
+
+  // Same update as OccupancyOcTreeBase::computeUpdate without a BBX, plus free-only rays.
+  octomap::KeySet free_cells, occupied_cells;
+  octomap::KeyRay ray;
+  const auto clear_towards = [&](const Vec3& end) {
+    const Vec3 d = end - p_world_sensor;
+    const double range = d.norm();
+    const Vec3 clipped = range > max_range ? Vec3(p_world_sensor + d * (max_range / range)) : end;
+    if (tree.computeRayKeys(origin, to_point(clipped), ray))
+      free_cells.insert(ray.begin(), ray.end());
+  };
   for (const Vec3& p : points_world) {
     if (!in_bound(p)) continue;
-    scan.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    clear_towards(p);
+    octomap::OcTreeKey key;
+    if ((p - p_world_sensor).norm() <= max_range && tree.coordToKeyChecked(to_point(p), key)) {
+      occupied_cells.insert(key);
+    }
   }
-  const octomap::point3d origin(static_cast<float>(p_world_sensor.x()),
-                                static_cast<float>(p_world_sensor.y()),
-                                static_cast<float>(p_world_sensor.z()));
-  tree.insertPointCloud(scan, origin, config_.max_insert_range_m, /*lazy_eval=*/false,
-                        /*discretize=*/false);
+  for (const Vec3& e : clear_endpoints_world) {
+    if (in_bound(e)) clear_towards(e);
+  }
+  for (const octomap::OcTreeKey& key : free_cells) {
+    if (occupied_cells.find(key) == occupied_cells.end()) tree.updateNode(key, false);
+  }
+  for (const octomap::OcTreeKey& key : occupied_cells) tree.updateNode(key, true);
 
   changes.reserve(tree.numChangesDetected());
   for (auto it = tree.changedKeysBegin(); it != tree.changedKeysEnd(); ++it) {
     const octomap::OcTreeNode* node = tree.search(it->first);
     if (node == nullptr) continue;
     const VoxelIndex index = to_index(it->first);
-    changes.push_back({index, tree.isNodeOccupied(node) ? VoxelState::kOccupied : VoxelState::kFree});
+    changes.push_back(
+        {index, tree.isNodeOccupied(node) ? VoxelState::kOccupied : VoxelState::kFree});
     impl_->pending_transport.insert(index);
   }
   tree.resetChangeDetection();
@@ -102,7 +126,8 @@ VoxelState OccupancyMap::state(const VoxelIndex& index) const {
 
 VoxelIndex OccupancyMap::index_of(const Vec3& p_world) const {
   const double r = config_.resolution_m;
-  return {static_cast<int>(std::floor(p_world.x() / r)), static_cast<int>(std::floor(p_world.y() / r)),
+  return {static_cast<int>(std::floor(p_world.x() / r)),
+          static_cast<int>(std::floor(p_world.y() / r)),
           static_cast<int>(std::floor(p_world.z() / r))};
 }
 

@@ -35,8 +35,11 @@ class OccupancyMap {
 
   // Ray-casts every point from p_world_sensor: voxels along the ray become more free, the end
   // voxel more occupied; rays longer than max_insert_range_m only clear up to that range.
+  // clear_endpoints_world (no-return pixels) only clear space along their rays. As in OctoMap's
+  // insertPointCloud, a voxel hit by any ray of this scan is not also cleared by it.
   // Returns the voxels that were first observed or flipped between free and occupied.
-  std::vector<VoxelChange> insert(const Vec3& p_world_sensor, const std::vector<Vec3>& points_world);
+  std::vector<VoxelChange> insert(const Vec3& p_world_sensor, const std::vector<Vec3>& points_world,
+                                  const std::vector<Vec3>& clear_endpoints_world = {});
 
   VoxelState state(const VoxelIndex& index) const;
   VoxelState state_at(const Vec3& p_world) const { return state(index_of(p_world)); }

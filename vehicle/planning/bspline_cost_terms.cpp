@@ -21,8 +21,8 @@ void check_sizes(const BSplineProblem& problem, int n) {
     throw std::invalid_argument(os.str());
   }
   if (!(problem.knot_span_s > 0.0)) {
-    throw std::invalid_argument("BSplineProblem: knot_span_s = " +
-                                std::to_string(problem.knot_span_s) + " must be > 0");
+    throw std::invalid_argument(
+        "BSplineProblem: knot_span_s = " + std::to_string(problem.knot_span_s) + " must be > 0");
   }
 }
 
@@ -31,7 +31,8 @@ void add_state_residuals(const BSplineProblem& problem, int segment, double u,
                          const KinematicState& state, std::vector<LinearResidual>* out) {
   const Vec3 targets[3] = {state.p, state.v, state.a};
   for (int d = 0; d < 3; ++d) {
-    out->push_back({segment, UniformBSpline::basis_weights(problem.degree, u, d, problem.knot_span_s),
+    out->push_back({segment,
+                    UniformBSpline::basis_weights(problem.degree, u, d, problem.knot_span_s),
                     targets[d]});
   }
 }
@@ -65,8 +66,8 @@ LinearTerms build_linear_terms(const BSplineProblem& problem, int n) {
   for (int i = 0; i < m; ++i) {
     // W_i sits at the start of segment i; the last one at the end of the last segment.
     const bool is_last = i > last_segment;
-    terms.waypoint.push_back({is_last ? last_segment : i, is_last ? at_end : at_start,
-                              problem.waypoints[i]});
+    terms.waypoint.push_back(
+        {is_last ? last_segment : i, is_last ? at_end : at_start, problem.waypoints[i]});
   }
   add_state_residuals(problem, 0, 0.0, problem.start, &terms.start);
   add_state_residuals(problem, last_segment, 1.0, problem.end, &terms.end);

@@ -27,8 +27,8 @@ struct BSplineProblem {
   double knot_span_s = 0.05;    // dt
   std::vector<Vec3> waypoints;  // W_i at t = i * dt; needs N = waypoints.size() + degree - 1
   double v_des_mps = 1.0;
-  KinematicState start;         // I_0..I_2 (p, v, a) at t = 0
-  KinematicState end;           // E_0..E_2 at the end of the spline
+  KinematicState start;  // I_0..I_2 (p, v, a) at t = 0
+  KinematicState end;    // E_0..E_2 at the end of the spline
 };
 
 // Unweighted term values f_s, f_w, f_v, f_i, f_e.

@@ -31,11 +31,12 @@ const std::vector<ParamField<CostWeights>>& weight_table() {
 const std::vector<ParamField<C>>& table() {
   static const std::vector<ParamField<C>> fields = {
       {&C::max_solver_time_s, nullptr, "max_solver_time", 0.001, 0.1, "s",
-       "Wall-clock cap of one solve (Ceres max_solver_time_in_seconds); 3-15 ms in the follow-up "
-       "system. A safety net: the iteration cap normally ends the solve first, keeping results "
-       "deterministic."},
+       "Wall-clock cap of one solve (Ceres max_solver_time_in_seconds), a safety net only: the "
+       "iteration cap bounds the solve (~1-3 ms CPU), and a binding wall-clock cap would make "
+       "plans depend on machine load. The follow-up system caps at 3-15 ms on the vehicle."},
       {nullptr, &C::max_iterations, "max_iterations", 1, 500, "1",
-       "Levenberg-Marquardt iteration cap; the problem is nearly quadratic and converges in a few."},
+       "Levenberg-Marquardt iteration cap; the problem is nearly quadratic and converges in a "
+       "few."},
       {&C::function_tolerance, nullptr, "function_tolerance", 1e-14, 1e-2, "1",
        "Relative cost decrease below which the solve counts as converged (Ceres)."},
   };
@@ -48,7 +49,8 @@ class LinearCost : public ceres::CostFunction {
   LinearCost(const LinearResidual& residual, double weight)
       : residual_(residual), scale_(std::sqrt(weight)) {
     set_num_residuals(3);
-    for (size_t k = 0; k < residual_.coeff.size(); ++k) mutable_parameter_block_sizes()->push_back(3);
+    for (size_t k = 0; k < residual_.coeff.size(); ++k)
+      mutable_parameter_block_sizes()->push_back(3);
   }
   bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
     Eigen::Map<Vec3> r(residuals);
@@ -78,8 +80,9 @@ class SpeedCost : public ceres::SizedCostFunction<1, 3, 3> {
       : dt_(dt), v_des_(v_des), scale_(std::sqrt(weight)) {}
   bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
     Vec3 d0, d1;
-    residuals[0] = scale_ * speed_residual(Eigen::Map<const Vec3>(params[0]),
-                                           Eigen::Map<const Vec3>(params[1]), dt_, v_des_, &d0, &d1);
+    residuals[0] =
+        scale_ * speed_residual(Eigen::Map<const Vec3>(params[0]),
+                                Eigen::Map<const Vec3>(params[1]), dt_, v_des_, &d0, &d1);
     for (int block = 0; jacobians && block < 2; ++block) {
       if (!jacobians[block]) continue;
       Eigen::Map<Vec3> jacobian(jacobians[block]);  // 1 x 3, row-major = contiguous

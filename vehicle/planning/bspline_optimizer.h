@@ -14,7 +14,7 @@ namespace tunnelfly::planning {
 
 struct OptimizerConfig {
   CostWeights weights;
-  double max_solver_time_s = 0.015;  // wall-clock cap of one solve
+  double max_solver_time_s = 0.05;  // wall-clock safety cap of one solve (see declare_params)
   int max_iterations = 30;
   double function_tolerance = 1e-8;  // relative cost change that ends the solve
 };
@@ -24,13 +24,13 @@ void declare_params(ParamSet& params, OptimizerConfig& config,
 void validate(const OptimizerConfig& config, const std::string& prefix = "planning.optimizer");
 
 struct OptimizerReport {
-  TermCosts before, after;               // unweighted f_s, f_w, f_v, f_i, f_e
+  TermCosts before, after;                       // unweighted f_s, f_w, f_v, f_i, f_e
   double total_before = 0.0, total_after = 0.0;  // weighted sums, eq. (1)
   int iterations = 0;
-  double solve_time_s = 0.0;             // Ceres' own wall-clock measurement (report only)
-  bool usable = false;                   // Ceres returned a usable solution that did not raise f
-  bool hit_time_cap = false;             // the time cap, not convergence, ended the solve
-  std::string message;                   // Ceres termination message
+  double solve_time_s = 0.0;  // Ceres' own wall-clock measurement (report only)
+  bool usable = false;        // Ceres returned a usable solution that did not raise f
+  bool hit_time_cap = false;  // the time cap, not convergence, ended the solve
+  std::string message;        // Ceres termination message
 };
 
 struct OptimizerResult {

@@ -90,8 +90,8 @@ void check_input(const CenterLineInput& input) {
     throw std::invalid_argument("CenterLineExtractor: p_start_world / v_start_world not finite");
   }
   if (!(input.tunnel_dimension_m > 0.0) || !std::isfinite(input.tunnel_dimension_m)) {
-    throw std::invalid_argument(
-        describe("CenterLineExtractor: tunnel_dimension_m", input.tunnel_dimension_m, "must be > 0"));
+    throw std::invalid_argument(describe("CenterLineExtractor: tunnel_dimension_m",
+                                         input.tunnel_dimension_m, "must be > 0"));
   }
   if (!(input.v_des_mps > 0.0) || !std::isfinite(input.v_des_mps)) {
     throw std::invalid_argument(
@@ -111,10 +111,14 @@ void validate(const CenterLineConfig& config, const std::string& prefix) {
 
 const char* to_string(CenterLineStop stop) {
   switch (stop) {
-    case CenterLineStop::kExitReached: return "exit_reached";
-    case CenterLineStop::kRangeReached: return "range_reached";
-    case CenterLineStop::kMapFrontier: return "map_frontier";
-    case CenterLineStop::kDegenerate: return "degenerate";
+    case CenterLineStop::kExitReached:
+      return "exit_reached";
+    case CenterLineStop::kRangeReached:
+      return "range_reached";
+    case CenterLineStop::kMapFrontier:
+      return "map_frontier";
+    case CenterLineStop::kDegenerate:
+      return "degenerate";
   }
   return "unknown";
 }
@@ -187,6 +191,7 @@ CenterLineExtractor::Descent CenterLineExtractor::descend_on_sphere(
   double d = field.distance(q);
   double step = std::max(d, config_.descent_min_step_m);  // the wall is at least d away
   for (int it = 0; it < config_.descent_max_steps && step >= config_.descent_min_step_m; ++it) {
+    if (d <= config_.descent_min_step_m) break;  // touching the wall: as close as it gets
     const Vec3 normal = (q - center_world) / radius;
     const Vec3 g = field.gradient(q);
     const Vec3 g_tangent = g - g.dot(normal) * normal;  // descent direction along the sphere
@@ -245,40 +250,45 @@ CenterLineExtractor::StepResult CenterLineExtractor::next_direction(
     if (outcome == Descent::kOnSurface) on_wall.push_back(q);
     if (outcome == Descent::kUnknownSpace) ++unknown;
   }
-  const int needed = static_cast<int>(std::ceil(config_.min_valid_sample_fraction * r.samples));
-  if (static_cast<int>(on_wall.size()) < std::max(needed, 3)) {
+  const int needed =
+      std::max(3, static_cast<int>(std::ceil(config_.min_valid_sample_fraction * r.samples)));
+  if (static_cast<int>(on_wall.size()) < needed) {
     r.stop = unknown > 0 ? CenterLineStop::kMapFrontier : CenterLineStop::kDegenerate;
     std::ostringstream os;
     os << on_wall.size() << " of " << r.samples << " sphere samples reached a wall (" << unknown
-       << " in unknown space), need " << std::max(needed, 3);
+       << " in unknown space), need " << needed;
     r.detail = os.str();
     return r;
   }
+  r.ok = fitted_direction(on_wall, dir, &r.dir, &r.detail);
+  return r;
+}
+
+bool CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall, const Vec3& dir,
+                                           Vec3* new_dir, std::string* why_not) const {
   const PlaneFit fit = fit_plane(on_wall);
-  const double ambiguity =
-      fit.singular_values[1] > 0.0 ? fit.singular_values[2] / fit.singular_values[1] : 1.0;
   if (!fit.ok || fit.conditioning < config_.min_plane_conditioning) {
-    r.detail = describe("plane fit ill-defined: descended points nearly collinear, conditioning",
-                        fit.conditioning,
-                        "< min_plane_conditioning " + std::to_string(config_.min_plane_conditioning));
-    return r;
+    *why_not = describe(
+        "plane fit ill-defined: descended points nearly collinear, conditioning", fit.conditioning,
+        "< min_plane_conditioning " + std::to_string(config_.min_plane_conditioning));
+    return false;
   }
+  const double ambiguity = fit.singular_values[2] / fit.singular_values[1];
   if (ambiguity > config_.max_normal_ambiguity) {
-    r.detail = describe("plane fit normal ill-defined: singular value ratio", ambiguity,
+    *why_not = describe("plane fit normal ill-defined: singular value ratio", ambiguity,
                         "> max_normal_ambiguity " + std::to_string(config_.max_normal_ambiguity));
-    return r;
+    return false;
   }
-  Vec3 normal = fit.normal.dot(dir) < 0.0 ? Vec3(-fit.normal) : fit.normal;
+  const Vec3 normal = fit.normal.dot(dir) < 0.0 ? Vec3(-fit.normal) : fit.normal;
   const double turn = std::acos(std::clamp(normal.dot(dir), -1.0, 1.0));
   if (turn > config_.max_turn_per_step_rad) {
-    r.detail = describe("fitted direction turns", turn,
+    *why_not = describe("fitted direction turns", turn,
                         "rad > max_turn_per_step " + std::to_string(config_.max_turn_per_step_rad));
-    return r;
+    return false;
   }
   const double blend = config_.direction_blend_new;
-  r.dir = (blend * normal + (1.0 - blend) * dir).normalized();
-  r.ok = true;
-  return r;
+  *new_dir = (blend * normal + (1.0 - blend) * dir).normalized();
+  return true;
 }
 
 CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
@@ -291,9 +301,8 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
     line.stop = stop;
     line.detail = std::move(detail);
     if (line.waypoints_world.size() >= 2) {
-      line.spline = UniformBSpline::fit(config_.spline_degree,
-                                        config_.step_length_m / input.v_des_mps,
-                                        line.waypoints_world);
+      line.spline = UniformBSpline::fit(
+          config_.spline_degree, config_.step_length_m / input.v_des_mps, line.waypoints_world);
     }
     return line;
   };
@@ -312,13 +321,15 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
   line.end_direction_world = dir;
   const double exit_distance = 0.5 * input.tunnel_dimension_m + config_.exit_margin_m;
   // Enough steps for the range even if the ascent shortens some; a cap, never the normal exit.
-  const int max_steps = static_cast<int>(std::ceil(4.0 * config_.plan_range_m / config_.step_length_m));
+  const int max_steps =
+      static_cast<int>(std::ceil(4.0 * config_.plan_range_m / config_.step_length_m));
   Ascent next = gradient_ascend(p_start + config_.step_length_m * dir, dir, field);
   for (int step = 0; step < max_steps; ++step) {
     if (!next.known) return finish(CenterLineStop::kMapFrontier, "next step lies in unknown space");
     if (next.distance_m > exit_distance) {
-      return finish(CenterLineStop::kExitReached,
-                    describe("EDF", next.distance_m, "m > D/2 + margin " + std::to_string(exit_distance)));
+      return finish(
+          CenterLineStop::kExitReached,
+          describe("EDF", next.distance_m, "m > D/2 + margin " + std::to_string(exit_distance)));
     }
     const double length = line.length_m + (next.p_world - line.waypoints_world.back()).norm();
     if (length > config_.plan_range_m) {

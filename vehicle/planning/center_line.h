@@ -1,6 +1,6 @@
 #pragma once
-// Tunnel centre-line extraction, Algorithm 1 of the paper (Sec. III-B-1): from the start point P and
-// start velocity V of the executing trajectory, step S along the tunnel, re-centre each step by
+// Tunnel centre-line extraction, Algorithm 1 of the paper (Sec. III-B-1): from the start point P
+// and start velocity V of the executing trajectory, step S along the tunnel, re-centre each step by
 // gradient ascent of the EDF in the plane normal to the travel direction, and turn the direction to
 // the normal of a plane fitted to points pushed from the maximal inscribed sphere onto the walls.
 #include <cstdint>
@@ -17,25 +17,25 @@
 namespace tunnelfly::planning {
 
 struct CenterLineConfig {
-  double step_length_m = 0.05;           // S
-  double plan_range_m = 1.9;             // R_p
-  double voxel_size_m = 0.05;            // first ascent step
-  double ascent_min_step_m = 4e-4;       // ascent stops when its step halves below this
+  double step_length_m = 0.05;      // S
+  double plan_range_m = 1.9;        // R_p
+  double voxel_size_m = 0.05;       // first ascent step
+  double ascent_min_step_m = 4e-4;  // ascent stops when its step halves below this
   int ascent_max_iterations = 100;
-  int min_samples = 32;                  // sphere samples drawn, 8 (one per octant) per round
-  int descent_on_sphere = 1;             // 1: descend along the sphere; 0: free descent
-  double descent_tolerance_m = 0.025;    // a descended sample counts as on the wall below this EDF
-  double descent_min_step_m = 4e-4;      // on-sphere descent stops when its step halves below this
+  int min_samples = 32;                // sphere samples drawn, 8 (one per octant) per round
+  int descent_on_sphere = 1;           // 1: descend along the sphere; 0: free descent
+  double descent_tolerance_m = 0.025;  // a descended sample counts as on the wall below this EDF
+  double descent_min_step_m = 4e-4;    // on-sphere descent stops when its step halves below this
   int descent_max_steps = 40;
-  double min_plane_conditioning = 0.1;   // in-plane spread of the fit (0 = collinear points)
+  double min_plane_conditioning = 0.1;  // in-plane spread of the fit (0 = collinear points)
   double min_valid_sample_fraction = 0.5;
-  double direction_blend_new = 0.85;     // dir <- blend * fitted + (1 - blend) * previous
-  double max_normal_ambiguity = 0.95;    // smallest / middle singular value of the fit
+  double direction_blend_new = 0.85;   // dir <- blend * fitted + (1 - blend) * previous
+  double max_normal_ambiguity = 0.95;  // smallest / middle singular value of the fit
   double max_turn_per_step_rad = 0.35;
-  double exit_margin_m = 0.025;          // exit when EDF(p) > D / 2 + margin
-  double min_start_speed_mps = 0.05;     // below this V gives no direction
+  double exit_margin_m = 0.025;       // exit when EDF(p) > D / 2 + margin
+  double min_start_speed_mps = 0.05;  // below this V gives no direction
   int spline_degree = 3;
-  int seed = 1;                          // of the sampler's std::mt19937_64
+  int seed = 1;  // of the sampler's std::mt19937_64
 };
 
 // Declares every field under `prefix` (default "planning.center_line").
@@ -64,10 +64,10 @@ struct CenterLine {
   std::vector<double> distance_m;     // EDF at each waypoint (radius of its inscribed sphere)
   std::vector<Vec3> direction_world;  // travel direction leaving each waypoint (unit; the arrows)
   CenterLineStop stop = CenterLineStop::kDegenerate;
-  std::string detail;                 // why the search stopped, with the numbers
-  double length_m = 0.0;              // polyline length of W (the plan distance d_p)
+  std::string detail;                        // why the search stopped, with the numbers
+  double length_m = 0.0;                     // polyline length of W (the plan distance d_p)
   Vec3 end_direction_world = Vec3::UnitX();  // direction_world.back(), V's direction if empty
-  int samples_drawn = 0;              // total sphere samples, for timing and diagnostics
+  int samples_drawn = 0;                     // total sphere samples, for timing and diagnostics
   // Waypoint i at t = i * S / v_des (one waypoint per knot); empty for fewer than 2 waypoints.
   std::optional<UniformBSpline> spline;
 };
@@ -88,7 +88,8 @@ class CenterLineExtractor {
     bool known = true;  // false: the start of the ascent lies in unobserved space
   };
   // Gradient ascent of the EDF restricted to the plane through p normal to dir (unit).
-  Ascent gradient_ascend(const Vec3& p_world, const Vec3& dir, const mapping::DistanceField& field) const;
+  Ascent gradient_ascend(const Vec3& p_world, const Vec3& dir,
+                         const mapping::DistanceField& field) const;
   // Points on the sphere of `radius` around p: rounds of one sample per octant of a frame aligned
   // with dir, each round rotated about dir by a random angle, until >= min_samples points.
   std::vector<Vec3> sphere_random_sample(const Vec3& p_world, const Vec3& dir, double radius);
@@ -109,8 +110,11 @@ class CenterLineExtractor {
   Descent descend_on_sphere(Vec3* p_world, const Vec3& center_world, double radius,
                             const mapping::DistanceField& field) const;
   Descent descend_freely(Vec3* p_world, const mapping::DistanceField& field) const;
+  // Sample, descend and fit at waypoint p: the next travel direction, or why there is none.
   StepResult next_direction(const Vec3& p_world, const Vec3& dir, double radius,
                             const mapping::DistanceField& field);
+  bool fitted_direction(const std::vector<Vec3>& on_wall, const Vec3& dir, Vec3* new_dir,
+                        std::string* why_not) const;
 
   CenterLineConfig config_;
   std::mt19937_64 rng_;

@@ -13,7 +13,8 @@ using C = FinalTrajectoryConfig;
 const std::vector<ParamField<C>>& table() {
   static const std::vector<ParamField<C>> fields = {
       {&C::sample_interval_s, nullptr, "sample_interval", 0.05, 2.0, "s",
-       "Time between the mini-jerk waypoints taken from the optimised B-spline: 0.25 s is 0.25 m at "
+       "Time between the mini-jerk waypoints taken from the optimised B-spline: 0.25 s is 0.25 m "
+       "at "
        "1 m/s, five waypoints over a 1.9 m plan; closer ones copy the B-spline's noise."},
   };
   return fields;
@@ -29,7 +30,8 @@ void validate(const FinalTrajectoryConfig& config, const std::string& prefix) {
   validate_fields(config, prefix, table());
 }
 
-MinJerkProblem final_trajectory_problem(const UniformBSpline& optimized, const KinematicState& start,
+MinJerkProblem final_trajectory_problem(const UniformBSpline& optimized,
+                                        const KinematicState& start,
                                         const FinalTrajectoryConfig& config) {
   validate(config);
   if (!start.p.allFinite() || !start.v.allFinite() || !start.a.allFinite()) {
@@ -55,7 +57,8 @@ MinJerkProblem final_trajectory_problem(const UniformBSpline& optimized, const K
   return problem;
 }
 
-PiecewiseQuintic build_final_trajectory(const UniformBSpline& optimized, const KinematicState& start,
+PiecewiseQuintic build_final_trajectory(const UniformBSpline& optimized,
+                                        const KinematicState& start,
                                         const FinalTrajectoryConfig& config) {
   return solve_min_jerk(final_trajectory_problem(optimized, start, config));
 }

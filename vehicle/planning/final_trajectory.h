@@ -22,11 +22,13 @@ void validate(const FinalTrajectoryConfig& config,
               const std::string& prefix = "planning.final_trajectory");
 
 // The waypoints and durations the mini-jerk problem is built from (exposed for tests).
-MinJerkProblem final_trajectory_problem(const UniformBSpline& optimized, const KinematicState& start,
+MinJerkProblem final_trajectory_problem(const UniformBSpline& optimized,
+                                        const KinematicState& start,
                                         const FinalTrajectoryConfig& config);
 
 // Starts exactly at `start`; throws std::invalid_argument for a bad config or state.
-PiecewiseQuintic build_final_trajectory(const UniformBSpline& optimized, const KinematicState& start,
+PiecewiseQuintic build_final_trajectory(const UniformBSpline& optimized,
+                                        const KinematicState& start,
                                         const FinalTrajectoryConfig& config);
 
 }  // namespace tunnelfly::planning

@@ -34,8 +34,12 @@ void declare_fields(ParamSet& params, Config& config, const std::string& prefix,
                     const std::vector<ParamField<Config>>& table) {
   static const Config defaults{};  // the member initialisers are the defaults
   for (const auto& field : table) {
-    ParamSpec spec{prefix + "." + field.key, field_value(defaults, field), field.min_value,
-                   field.max_value,          field.unit,                   field.description};
+    ParamSpec spec{prefix + "." + field.key,
+                   field_value(defaults, field),
+                   field.min_value,
+                   field.max_value,
+                   field.unit,
+                   field.description};
     if (field.as_double) {
       params.add(&(config.*field.as_double), spec);
     } else {

@@ -17,7 +17,8 @@ const std::vector<ParamField<C>>& table() {
       {&C::replan_rate_hz, nullptr, "replan_rate", 1.0, 50.0, "Hz",
        "Peri-replanning rate inside the tunnel: 10 Hz in the paper."},
       {&C::commit_time_s, nullptr, "commit_time", 0.0, 1.0, "s",
-       "A new plan starts this far ahead on the executing trajectory, so the part being flown while "
+       "A new plan starts this far ahead on the executing trajectory, so the part being flown "
+       "while "
        "planning never changes; 0.1 s (one replan period) in the follow-up system."},
       {&C::min_plan_length_m, nullptr, "min_plan_length", 0.05, 2.0, "m",
        "Shorter centre lines are not planned on (too_short): 0.25 m is 0.25 s at 1 m/s, more than "
@@ -67,11 +68,16 @@ void validate(const PlannerConfig& config) {
 
 const char* to_string(PlanStatus status) {
   switch (status) {
-    case PlanStatus::kOk: return "ok";
-    case PlanStatus::kCenterLineFailed: return "center_line_failed";
-    case PlanStatus::kOptimizerFailed: return "optimizer_failed";
-    case PlanStatus::kTrajectoryFailed: return "trajectory_failed";
-    case PlanStatus::kTooShort: return "too_short";
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kCenterLineFailed:
+      return "center_line_failed";
+    case PlanStatus::kOptimizerFailed:
+      return "optimizer_failed";
+    case PlanStatus::kTrajectoryFailed:
+      return "trajectory_failed";
+    case PlanStatus::kTooShort:
+      return "too_short";
   }
   return "unknown";
 }

@@ -19,8 +19,8 @@ struct PlannerConfig {
   CenterLineConfig center_line;
   OptimizerConfig optimizer;
   FinalTrajectoryConfig final_trajectory;
-  double replan_rate_hz = 10.0;   // for the mission's scheduler
-  double commit_time_s = 0.1;     // the plan starts at the executing trajectory's now + this
+  double replan_rate_hz = 10.0;  // for the mission's scheduler
+  double commit_time_s = 0.1;    // the plan starts at the executing trajectory's now + this
   double min_plan_length_m = 0.25;
 };
 
@@ -37,7 +37,8 @@ enum class PlanStatus {
 };
 const char* to_string(PlanStatus status);
 
-// Wall-clock durations of the stages [s], measured for reports; nothing in the plan depends on them.
+// Wall-clock durations of the stages [s], measured for reports; nothing in the plan depends on
+// them.
 struct StageTimings {
   double center_line_s = 0.0;
   double optimization_s = 0.0;
@@ -47,7 +48,7 @@ struct StageTimings {
 
 struct PlanResult {
   PlanStatus status = PlanStatus::kCenterLineFailed;
-  std::string detail;  // human-readable reason for anything but kOk
+  std::string detail;                          // human-readable reason for anything but kOk
   CenterLine center_line;                      // always filled (its stop says why it ended)
   std::optional<UniformBSpline> optimized;     // set from the optimiser stage on
   std::optional<PiecewiseQuintic> trajectory;  // set when status == kOk; t = 0 is `start`

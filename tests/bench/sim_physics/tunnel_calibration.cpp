@@ -17,9 +17,9 @@ namespace tunnelfly::sim {
 namespace {
 
 struct Gains {
-  double kp = 5.0, kv = 4.2;   // position loop, like the control module's defaults
-  double k_att = 10.0;         // [1/s] attitude error -> rate
-  double k_rate = 30.0;        // [1/s] rate error -> angular acceleration
+  double kp = 5.0, kv = 4.2;  // position loop, like the control module's defaults
+  double k_att = 10.0;        // [1/s] attitude error -> rate
+  double k_rate = 30.0;       // [1/s] rate error -> angular acceleration
 };
 
 Vec3 vee(const Mat3& m) { return {m(2, 1), m(0, 2), m(1, 0)}; }
@@ -30,8 +30,8 @@ MotorCommand control(const QuadrotorSim& sim, const Vec3& p_ref, const Vec3& v_r
   const RigidBodyState& s = sim.state();
   const Mat3 R = s.q_world_body.toRotationMatrix();
   const Vec3 a_drag = R * drag_matrix(qp) * R.transpose() * v_ref;
-  const Vec3 a_des = g.kp * (p_ref - s.p_world_body) + g.kv * (v_ref - s.v_world) + a_drag +
-                     Vec3(0, 0, kGravity);
+  const Vec3 a_des =
+      g.kp * (p_ref - s.p_world_body) + g.kv * (v_ref - s.v_world) + a_drag + Vec3(0, 0, kGravity);
   const Vec3 z_des = a_des.normalized();
   const Vec3 x_c = Vec3::UnitX();
   const Vec3 y_des = z_des.cross(x_c).normalized();
@@ -42,8 +42,8 @@ MotorCommand control(const QuadrotorSim& sim, const Vec3& p_ref, const Vec3& v_r
   const Mat3 J = inertia_matrix(qp);
   const Vec3 tau = J * (g.k_rate * (w_des - s.w_body)) + s.w_body.cross(J * s.w_body);
   const double thrust = qp.mass_kg * a_des.dot(R.col(2));
-  const Eigen::Vector4d w2 = allocation_matrix(qp).inverse() * Eigen::Vector4d(thrust, tau.x(),
-                                                                               tau.y(), tau.z());
+  const Eigen::Vector4d w2 =
+      allocation_matrix(qp).inverse() * Eigen::Vector4d(thrust, tau.x(), tau.y(), tau.z());
   MotorCommand cmd;
   for (int i = 0; i < 4; ++i) cmd.w_rad_s[i] = std::sqrt(std::max(w2[i], 0.0));
   return cmd;
@@ -104,6 +104,23 @@ void report(const char* name, const World& world, double z_axis) {
   }
 }
 
+// Destabilising lateral stiffness of the near-wall attraction: d(pull)/d(offset) [N/m], hovering.
+void report_wall_stiffness(const World& world, double z_axis) {
+  std::printf("near-wall pull: speed  stiffness_on_axis[N/m]  pull_at_5cm[N]  pull_at_10cm[N]\n");
+  const double w = hover_rotor_speed(QuadrotorParams{});
+  for (double v : {0.0, 1.0, 1.5, 2.0, 2.5}) {
+    auto pull = [&](double y) {
+      AeroModel model(QuadrotorParams{}, AeroParams{}, &world, 1);
+      RigidBodyState s;
+      s.p_world_body = Vec3(3.0, y, z_axis);
+      s.v_world = Vec3(v, 0, 0);
+      return model.update(s, {w, w, w, w}, 0.001).f_world_proximity.y();
+    };
+    std::printf("  %4.1f   %8.3f   %8.4f   %8.4f\n", v, (pull(0.005) - pull(-0.005)) / 0.01,
+                pull(0.05), pull(0.10));
+  }
+}
+
 }  // namespace
 }  // namespace tunnelfly::sim
 
@@ -111,6 +128,7 @@ int main() {
   using namespace tunnelfly::sim;
   const World straight(resolve_world("straight"));
   const World open(resolve_world("open"));
+  report_wall_stiffness(straight, 0.5);
   report("straight 0.6 m", straight, 0.5);
   report("open air", open, 1.0);
   return 0;

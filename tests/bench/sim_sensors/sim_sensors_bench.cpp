@@ -51,11 +51,20 @@ void BM_Construct(benchmark::State& state) {
 }
 
 // Args: {inside, threads}
-BENCHMARK(BM_Depth)->ArgNames({"inside", "threads"})->Args({0, 1})->Args({1, 1})->Args({1, 2})
+BENCHMARK(BM_Depth)
+    ->ArgNames({"inside", "threads"})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Args({1, 2})
     ->Unit(benchmark::kMillisecond);
 // Args: {inside, blur_subframes, threads}
-BENCHMARK(BM_Grey)->ArgNames({"inside", "subframes", "threads"})
-    ->Args({0, 1, 1})->Args({0, 3, 1})->Args({1, 1, 1})->Args({1, 3, 1})->Args({1, 3, 2})
+BENCHMARK(BM_Grey)
+    ->ArgNames({"inside", "subframes", "threads"})
+    ->Args({0, 1, 1})
+    ->Args({0, 3, 1})
+    ->Args({1, 1, 1})
+    ->Args({1, 3, 1})
+    ->Args({1, 3, 2})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Construct)->Unit(benchmark::kMillisecond);
 

@@ -301,8 +301,7 @@ TEST(ClosedLoop, LargeStepWithYawTurnRespectsTiltLimitAndConverges) {
   const Vec3 p0(0.0, 0.0, 1.5);
   ClosedLoop loop(hover_at(p0));
   const Vec3 goal = p0 + Vec3(0.0, 4.0, 0.0);
-  const double yaw_goal = std::getenv("YAWG") ? std::atof(std::getenv("YAWG")) : 1.5707963;
-  loop.server->hold(goal, yaw_goal);
+  loop.server->hold(goal, 1.5707963);
   double max_tilt = 0.0, max_alt_error = 0.0;
   bool limited = false;
   loop.run(10.0, [&](const ReferenceState&, const RigidBodyState& s) {
@@ -318,8 +317,8 @@ TEST(ClosedLoop, LargeStepWithYawTurnRespectsTiltLimitAndConverges) {
       max_tilt, loop.se3_config.max_tilt_rad, max_alt_error,
       (loop.sim->state().p_world_body - goal).norm());
   EXPECT_TRUE(limited);
-  EXPECT_LT(max_tilt, loop.se3_config.max_tilt_rad + 0.05);
-  EXPECT_LT(max_alt_error, 0.10);
+  EXPECT_LT(max_tilt, loop.se3_config.max_tilt_rad + 0.02);
+  EXPECT_LT(max_alt_error, 0.05);
   EXPECT_LT((loop.sim->state().p_world_body - goal).norm(), 0.01);
   EXPECT_NEAR(std::atan2(x_b.y(), x_b.x()), 1.5707963, 0.01);
   EXPECT_FALSE(loop.sim->crashed());

@@ -150,6 +150,27 @@ TEST(SimFlightController, AttitudeErrorTorquesTowardsTheDesiredAttitude) {
   EXPECT_NEAR(fc.last_mix().collective_thrust_N, 12.0, 1e-9);
 }
 
+TEST(SimFlightController, LargeYawErrorDoesNotSwingTheThrustAxis) {
+  // Desired: tilt 0.3 rad about world x plus a 170 degree yaw. The roll/pitch rates must turn body
+  // z straight towards the desired z (axis z x z_des), whatever the yaw error.
+  const QuadrotorParams p = airframe();
+  SimFlightController fc(fc_config(), p);
+  AttitudeThrustCommand cmd;
+  cmd.collective_thrust_N = 12.0;
+  cmd.q_world_body_des =
+      Quat(Eigen::AngleAxisd(0.3, Vec3::UnitX())) * Quat(Eigen::AngleAxisd(2.967, Vec3::UnitZ()));
+  fc.send(cmd);
+  fc.update(RigidBodyState{}, 0.002);
+  const Vec3 z_des = cmd.q_world_body_des * Vec3::UnitZ();
+  const Vec3 axis = Vec3::UnitZ().cross(z_des);  // body = world here
+  const Vec3 w = fc.w_body_des();
+  const double cos_angle = (w.x() * axis.x() + w.y() * axis.y()) /
+                           (std::hypot(w.x(), w.y()) * std::hypot(axis.x(), axis.y()));
+  EXPECT_NEAR(cos_angle, 1.0, 1e-6);
+  EXPECT_NEAR(std::hypot(w.x(), w.y()), fc_config().att_gain_rp * 2.0 * std::sin(0.15), 1e-6);
+  EXPECT_GT(w.z(), 0.0);  // yaw turns the short way (+170 deg)
+}
+
 TEST(SimFlightController, RunsAtItsOwnRateAndHoldsBetweenTicks) {
   const QuadrotorParams p = airframe();
   SimFlightControllerConfig config = fc_config();

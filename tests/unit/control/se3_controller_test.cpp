@@ -123,6 +123,22 @@ TEST(Se3Controller, TiltLimitRespectedAndAltitudeKept) {
   EXPECT_NEAR(body_x(cmd).y(), 0.0, 1e-9);
 }
 
+TEST(Se3Controller, TiltLimitedThrustStillCarriesTheWeight) {
+  // When the lean is limited the thrust must hold altitude (T cos(tilt) = m g), not follow the
+  // horizontal demand that can no longer be met.
+  Se3ControllerConfig config = default_config();
+  config.max_tilt_rad = 0.4;
+  Se3Controller controller(config);
+  RigidBodyState estimate;
+  ReferenceState ref;
+  ref.p_world = Vec3(0.0, 4.0, 0.0);
+  AttitudeThrustCommand cmd = controller.compute(estimate, ref, 0.0);
+  estimate.q_world_body = cmd.q_world_body_des;  // as if the attitude had been reached
+  cmd = controller.compute(estimate, ref, 0.0);
+  ASSERT_TRUE(controller.diagnostics().tilt_limited);
+  EXPECT_NEAR(cmd.collective_thrust_N * std::cos(0.4), config.mass_kg * kGravity, 1e-9);
+}
+
 TEST(Se3Controller, ThrustLimitsRespected) {
   const Se3ControllerConfig config = default_config();
   Se3Controller controller(config);

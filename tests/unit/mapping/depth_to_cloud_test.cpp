@@ -36,7 +36,8 @@ TEST(DepthToCloud, PlaneLiftsToPointsOnThatPlane) {
   // THEN every pixel gives a point, each on the plane (float depth: ~1e-6 relative)
   EXPECT_EQ(cloud.points_world.size(), 320u * 240u);
   double worst = 0.0;
-  for (const Vec3& p : cloud.points_world) worst = std::max(worst, std::abs(normal.dot(p) - offset));
+  for (const Vec3& p : cloud.points_world)
+    worst = std::max(worst, std::abs(normal.dot(p) - offset));
   EXPECT_LT(worst, 1e-5);
   EXPECT_TRUE(cloud.p_world_sensor.isApprox(p_world_body + q_world_body * Vec3(0.1, 0.0, 0.02)));
 }
@@ -66,27 +67,30 @@ TEST(DepthToCloud, InvalidPixelsAreSkipped) {
   const float values[] = {nan, 0.0f, -1.0f, 0.1f, 12.0f, inf};
   frame.depth_m.resize(320 * 240);
   for (std::size_t i = 0; i < frame.depth_m.size(); ++i) frame.depth_m[i] = values[i % 6];
-  EXPECT_TRUE(depth_to_world_cloud(frame, Vec3::Zero(), Quat::Identity(), stride(1))
-                  .points_world.empty());
+  EXPECT_TRUE(
+      depth_to_world_cloud(frame, Vec3::Zero(), Quat::Identity(), stride(1)).points_world.empty());
   frame.depth_m[7] = 1.0f;  // one valid pixel among them
-  EXPECT_EQ(depth_to_world_cloud(frame, Vec3::Zero(), Quat::Identity(), stride(1))
-                .points_world.size(),
-            1u);
+  EXPECT_EQ(
+      depth_to_world_cloud(frame, Vec3::Zero(), Quat::Identity(), stride(1)).points_world.size(),
+      1u);
 }
 
 TEST(DepthToCloud, EmptyFrameGivesNoPoints) {
   DepthFrame frame;  // 0 x 0
-  EXPECT_TRUE(depth_to_world_cloud(frame, Vec3::Zero(), Quat::Identity(), stride(2))
-                  .points_world.empty());
+  EXPECT_TRUE(
+      depth_to_world_cloud(frame, Vec3::Zero(), Quat::Identity(), stride(2)).points_world.empty());
 }
 
 TEST(DepthToCloud, StrideSamplesEveryNthPixel) {
-  const DepthFrame frame = render_depth({PlanePatch{Vec3::UnitX(), 2.0}}, depth_intrinsics_320x240(),
-                                        forward_camera(), Vec3::Zero(), Quat::Identity());
-  EXPECT_EQ(depth_to_world_cloud(frame, Vec3::Zero(), Quat::Identity(), stride(2)).points_world.size(),
-            160u * 120u);
-  EXPECT_EQ(depth_to_world_cloud(frame, Vec3::Zero(), Quat::Identity(), stride(3)).points_world.size(),
-            107u * 80u);
+  const DepthFrame frame =
+      render_depth({PlanePatch{Vec3::UnitX(), 2.0}}, depth_intrinsics_320x240(), forward_camera(),
+                   Vec3::Zero(), Quat::Identity());
+  EXPECT_EQ(
+      depth_to_world_cloud(frame, Vec3::Zero(), Quat::Identity(), stride(2)).points_world.size(),
+      160u * 120u);
+  EXPECT_EQ(
+      depth_to_world_cloud(frame, Vec3::Zero(), Quat::Identity(), stride(3)).points_world.size(),
+      107u * 80u);
 }
 
 TEST(DepthToCloud, MismatchedBufferThrowsNamingSizes) {

@@ -21,9 +21,9 @@ constexpr double kVoxel = 0.05;
 
 void fly(Mapper* mapper, const std::vector<testing::PlanePatch>& scene, const Vec3& p_world_body,
          const Quat& q_world_body) {
-  mapper->insert(render_depth(scene, depth_intrinsics_320x240(), forward_camera(), p_world_body,
-                              q_world_body),
-                 p_world_body, q_world_body);
+  mapper->insert(
+      render_depth(scene, depth_intrinsics_320x240(), forward_camera(), p_world_body, q_world_body),
+      p_world_body, q_world_body);
 }
 
 // A few frames looking down a square tube from its entrance, with small yaw and pitch.
@@ -31,7 +31,8 @@ Mapper observed_tube() {
   Mapper mapper{MapperConfig{}};
   const auto tube = square_tube(kHalfWidth, -1.0, 7.0);
   for (double x : {0.0, 0.3, 0.6}) {
-    for (double yaw : {-0.08, 0.0, 0.08}) fly(&mapper, tube, Vec3(x, 0.0, 0.0), yaw_pitch(yaw, yaw));
+    for (double yaw : {-0.08, 0.0, 0.08})
+      fly(&mapper, tube, Vec3(x, 0.0, 0.0), yaw_pitch(yaw, yaw));
   }
   return mapper;
 }
@@ -71,7 +72,8 @@ TEST(LocalEdf, GradientPointsToTheTubeCentre) {
                {{2.2, 0.02, -0.17}, Vec3::UnitZ()}};
   for (const auto& c : cases) {
     const Vec3 g = field.gradient(c.p);
-    EXPECT_GT(g.normalized().dot(c.towards_centre), 0.9) << c.p.transpose() << " g " << g.transpose();
+    EXPECT_GT(g.normalized().dot(c.towards_centre), 0.9)
+        << c.p.transpose() << " g " << g.transpose();
     EXPECT_NEAR(g.norm(), 1.0, 0.3);  // a distance field has unit slope
   }
 }
@@ -80,7 +82,8 @@ TEST(LocalEdf, GradientIsTheDerivativeOfTheInterpolant) {
   const Mapper mapper = observed_tube();
   const DistanceField& field = mapper.distance_field();
   const double h = 1e-5;
-  for (const Vec3& p : {Vec3(2.013, 0.161, -0.072), Vec3(1.71, -0.233, 0.118), Vec3(2.9, 0.3, 0.31)}) {
+  for (const Vec3& p :
+       {Vec3(2.013, 0.161, -0.072), Vec3(1.71, -0.233, 0.118), Vec3(2.9, 0.3, 0.31)}) {
     Vec3 numeric;
     for (int a = 0; a < 3; ++a) {
       const Vec3 e = Vec3::Unit(a) * h;
@@ -99,8 +102,9 @@ TEST(LocalEdf, MatchesBruteForceNearestOccupiedVoxel) {
     for (double y = -0.6; y <= 0.6; y += 0.1)
       for (double z = -0.6; z <= 0.6; z += 0.1) {
         // Snap to a voxel centre, where the interpolant equals the cell value.
-        const Vec3 c = (mapper.occupancy().index_of(Vec3(x, y, z)).cast<double>() +
-                        Vec3::Constant(0.5)) * kVoxel;
+        const Vec3 c =
+            (mapper.occupancy().index_of(Vec3(x, y, z)).cast<double>() + Vec3::Constant(0.5)) *
+            kVoxel;
         worst = std::max(worst, std::abs(edf.distance(c) - brute_force_distance(mapper, c)));
         ++checked;
       }
@@ -157,9 +161,9 @@ TEST(LocalEdf, ShiftedWindowEqualsAFreshlyBuiltOne) {
   for (int i = 0; i <= 60; ++i) {
     p = Vec3(0.05 * i, 0.02 * std::sin(0.3 * i), 0.0);
     const Quat q = yaw_pitch(0.05 * std::sin(0.2 * i));
-    shifts += mapper
-                  .insert(render_depth(tube, depth_intrinsics_320x240(), forward_camera(), p, q), p, q)
-                  .edf.shifted;
+    shifts +=
+        mapper.insert(render_depth(tube, depth_intrinsics_320x240(), forward_camera(), p, q), p, q)
+            .edf.shifted;
   }
   EXPECT_GT(shifts, 10);
   // WHEN a new field is built at the last pose from the same map
@@ -192,7 +196,8 @@ TEST(LocalEdf, RemovedObstacleRaisesTheDistance) {
   for (int i = 0; i < 6; ++i) fly(&mapper, wall_at(3.02), Vec3::Zero(), Quat::Identity());
   ASSERT_FALSE(mapper.occupancy().is_occupied(Vec3(2.02, 0.0, 0.0)));
   // The nearest wall is now 1.1 m away: saturated at max_distance (1.0 m).
-  EXPECT_NEAR(mapper.distance_field().distance(probe), mapper.distance_field().max_distance(), 1e-9);
+  EXPECT_NEAR(mapper.distance_field().distance(probe), mapper.distance_field().max_distance(),
+              1e-9);
 }
 
 TEST(LocalEdf, RejectsMaxDistanceBeyondTheOffsetRange) {

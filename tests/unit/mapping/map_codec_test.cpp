@@ -204,8 +204,9 @@ TEST(MapExport, PcdFileRoundTripsAsciiAndBinary) {
     }
     std::filesystem::remove(path);
   }
-  EXPECT_THROW(map_codec::write_pcd({0.05, {}}, temp_path("empty.pcd"), map_codec::PcdEncoding::kAscii),
-               std::invalid_argument);
+  EXPECT_THROW(
+      map_codec::write_pcd({0.05, {}}, temp_path("empty.pcd"), map_codec::PcdEncoding::kAscii),
+      std::invalid_argument);
   EXPECT_THROW(map_codec::read_pcd("/nonexistent-dir/x.pcd"), std::runtime_error);
 }
 

@@ -55,7 +55,8 @@ TEST(OccupancyMap, RemovedWallFlipsToFreeAfterEnoughMisses) {
   bool flipped = false;
   for (int i = 0; i < 6 && !flipped; ++i) {
     for (const VoxelChange& c : map.insert(Vec3::Zero(), wall_points(3.02))) {
-      if (c.index == map.index_of(Vec3(2.02, 0.01, 0.01)) && c.state == VoxelState::kFree) flipped = true;
+      if (c.index == map.index_of(Vec3(2.02, 0.01, 0.01)) && c.state == VoxelState::kFree)
+        flipped = true;
     }
   }
   EXPECT_TRUE(flipped);

@@ -84,7 +84,8 @@ inline DepthFrame render_depth(const std::vector<PlanePatch>& scene, const Camer
       const Vec3 ray_cam((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
       // With the ray's z component 1, the ray parameter is the z-depth.
       const double t = cast(scene, p_world_cam, R_world_cam * ray_cam);
-      if (std::isfinite(t)) frame.depth_m[static_cast<std::size_t>(v) * k.width + u] = static_cast<float>(t);
+      if (std::isfinite(t))
+        frame.depth_m[static_cast<std::size_t>(v) * k.width + u] = static_cast<float>(t);
     }
   }
   frame.truth_p_world_cam = p_world_cam;
@@ -93,7 +94,8 @@ inline DepthFrame render_depth(const std::vector<PlanePatch>& scene, const Camer
 }
 
 inline Quat yaw_pitch(double yaw_rad, double pitch_rad = 0.0) {
-  return Quat(Eigen::AngleAxisd(yaw_rad, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch_rad, Vec3::UnitY()));
+  return Quat(Eigen::AngleAxisd(yaw_rad, Vec3::UnitZ()) *
+              Eigen::AngleAxisd(pitch_rad, Vec3::UnitY()));
 }
 
 }  // namespace tunnelfly::mapping::testing

@@ -21,6 +21,7 @@ AxisPiece AxisPiece::arc(const Vec3& center, const Vec3& start_radial, const Vec
   piece.plane_normal = plane_normal.normalized();
   piece.radius = radius;
   piece.sweep_rad = sweep_rad;
+  piece.start_binormal = piece.plane_normal.cross(piece.start_radial);
   piece.start = piece.point(0.0);
   piece.end = piece.point(1.0);
   return piece;
@@ -29,15 +30,13 @@ AxisPiece AxisPiece::arc(const Vec3& center, const Vec3& start_radial, const Vec
 Vec3 AxisPiece::point(double s) const {
   if (!is_arc) return start + s * (end - start);
   const double theta = s * sweep_rad;
-  const Vec3 b = plane_normal.cross(start_radial);
-  return center + radius * (std::cos(theta) * start_radial + std::sin(theta) * b);
+  return center + radius * (std::cos(theta) * start_radial + std::sin(theta) * start_binormal);
 }
 
 Vec3 AxisPiece::tangent(double s) const {
   if (!is_arc) return (end - start).normalized();
   const double theta = s * sweep_rad;
-  const Vec3 b = plane_normal.cross(start_radial);
-  return -std::sin(theta) * start_radial + std::cos(theta) * b;
+  return -std::sin(theta) * start_radial + std::cos(theta) * start_binormal;
 }
 
 double AxisPiece::closest(const Vec3& p) const {
@@ -46,8 +45,7 @@ double AxisPiece::closest(const Vec3& p) const {
     return std::clamp((p - start).dot(d) / d.squaredNorm(), 0.0, 1.0);
   }
   const Vec3 q = p - center;
-  const Vec3 b = plane_normal.cross(start_radial);
-  const double theta = std::atan2(q.dot(b), q.dot(start_radial));
+  const double theta = std::atan2(q.dot(start_binormal), q.dot(start_radial));
   if (theta >= 0.0 && theta <= sweep_rad) return theta / sweep_rad;
   return (p - point(0.0)).norm() <= (p - point(1.0)).norm() ? 0.0 : 1.0;
 }

@@ -22,6 +22,7 @@ struct AxisPiece {
   Vec3 start = Vec3::Zero(), end = Vec3::Zero();
   Vec3 center = Vec3::Zero(), start_radial = Vec3::UnitX(), plane_normal = Vec3::UnitZ();
   double radius = 1.0, sweep_rad = 0.0;
+  Vec3 start_binormal = Vec3::UnitY();  // plane_normal x start_radial (cached)
 
   static AxisPiece segment(const Vec3& a, const Vec3& b);
   static AxisPiece arc(const Vec3& center, const Vec3& start_radial, const Vec3& plane_normal,
@@ -67,6 +68,12 @@ class AnalyticTube : public mapping::DistanceField {
 
   AxisPoint closest_axis_point(const Vec3& p) const;
   double distance_to_axis(const Vec3& p) const { return (p - closest_axis_point(p).point).norm(); }
+  // Distance to the axis prolonged straight beyond its open ends (the centre line past an exit).
+  double lateral_offset(const Vec3& p) const {
+    const AxisPoint ap = closest_axis_point(p);
+    const Vec3 rel = p - ap.point;
+    return (rel - rel.dot(ap.tangent) * ap.tangent).norm();
+  }
   const std::vector<AxisPiece>& axis() const { return axis_; }
 
  private:

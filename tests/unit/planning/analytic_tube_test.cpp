@@ -34,8 +34,8 @@ TEST(AnalyticTube, StraightSquareDistancesAtKnownPoints) {
 }
 
 TEST(AnalyticTube, BendDistanceIsClearanceToTheBentWalls) {
-  const AnalyticTube bend = AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, 0.0,
-                                                       1.0, 1.5, kPi / 2, 1.0);
+  const AnalyticTube bend =
+      AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, 0.0, 1.0, 1.5, kPi / 2, 1.0);
   // Halfway round the arc (centre (1, 1.5)), 0.1 m towards the bend centre.
   const double a = kPi / 4;
   const Vec3 on_axis(1.0 + 1.5 * std::sin(a), 1.5 - 1.5 * std::cos(a), 0.0);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
 namespace tunnelfly::planning {
@@ -51,9 +52,10 @@ TEST(BSplineCostTerms, LinearTermsAreTheSplinesOwnValues) {
   for (int d = 0; d < 3; ++d) {
     EXPECT_LT((terms.start[d].evaluate(ctrl) - (spline.evaluate(0.0, d) - start_targets[d])).norm(),
               1e-9);
-    EXPECT_LT((terms.end[d].evaluate(ctrl) -
-               (spline.evaluate(spline.duration(), d) - end_targets[d])).norm(),
-              1e-9);
+    EXPECT_LT(
+        (terms.end[d].evaluate(ctrl) - (spline.evaluate(spline.duration(), d) - end_targets[d]))
+            .norm(),
+        1e-9);
   }
   ASSERT_EQ(terms.smooth.size(), ctrl.size() - 3);
   const Vec3 jerk_band = -ctrl[2] + 3 * ctrl[3] - 3 * ctrl[4] + ctrl[5];
@@ -71,9 +73,11 @@ TEST(BSplineCostTerms, SpeedResidualJacobianMatchesCentralDifferences) {
     for (int k = 0; k < 3; ++k) {
       const Vec3 e = h * Vec3::Unit(k);
       const double n0 = (speed_residual(q0 + e, q1, kDt, 1.3, nullptr, nullptr) -
-                         speed_residual(q0 - e, q1, kDt, 1.3, nullptr, nullptr)) / (2 * h);
+                         speed_residual(q0 - e, q1, kDt, 1.3, nullptr, nullptr)) /
+                        (2 * h);
       const double n1 = (speed_residual(q0, q1 + e, kDt, 1.3, nullptr, nullptr) -
-                         speed_residual(q0, q1 - e, kDt, 1.3, nullptr, nullptr)) / (2 * h);
+                         speed_residual(q0, q1 - e, kDt, 1.3, nullptr, nullptr)) /
+                        (2 * h);
       EXPECT_NEAR(d0[k], n0, 1e-5 * (1 + std::abs(n0)));
       EXPECT_NEAR(d1[k], n1, 1e-5 * (1 + std::abs(n1)));
     }
@@ -101,7 +105,8 @@ TEST(BSplineOptimizer, CeresResidualBlocksGiveEquationOneAndItsGradient) {
       minus[i][k] -= h;
       const CostWeights& w = optimizer.config().weights;
       const double numeric = (evaluate_terms(plus, problem).weighted_total(w) -
-                              evaluate_terms(minus, problem).weighted_total(w)) / (2 * h);
+                              evaluate_terms(minus, problem).weighted_total(w)) /
+                             (2 * h);
       EXPECT_NEAR(gradient[3 * i + k], numeric, 1e-4 * (1 + std::abs(numeric))) << i << "," << k;
     }
   }
@@ -117,9 +122,19 @@ TEST(BSplineOptimizer, SmoothsANoisyCentreLineAtTheDesiredSpeed) {
   EXPECT_GT(r.iterations, 0);
   EXPECT_LT(r.total_after, r.total_before);
   EXPECT_LT(r.after.smooth, 0.1 * r.before.smooth);  // jerk band: most of the noise gone
-  // The line still follows the waypoints: RMS deviation within the 1 cm noise.
+  // The line still follows the waypoints (RMS deviation about the noise itself) and is closer to
+  // the true, noise-free line than the waypoints are.
   const double m = static_cast<double>(problem.waypoints.size());
-  EXPECT_LT(std::sqrt(r.after.waypoint / m), 0.01);
+  double noise_sq = 0.0, error_sq = 0.0;
+  for (size_t i = 0; i < problem.waypoints.size(); ++i) {
+    const Vec3 truth(0.05 * i, 0.0, 1.0);
+    noise_sq += (problem.waypoints[i] - truth).tail<2>().squaredNorm();
+    error_sq += (result.spline->evaluate(i * kDt, 0) - truth).tail<2>().squaredNorm();
+  }
+  std::printf("waypoint rms %.4f, lateral noise rms %.4f, lateral error rms %.4f\n",
+              std::sqrt(r.after.waypoint / m), std::sqrt(noise_sq / m), std::sqrt(error_sq / m));
+  EXPECT_LT(std::sqrt(r.after.waypoint / m), 1.5 * std::sqrt(noise_sq / m));
+  EXPECT_LT(error_sq, 0.5 * noise_sq);
   // Control-point speeds at v_des: RMS error of a few cm/s (it starts at ~0.3 m/s).
   EXPECT_LT(std::sqrt(r.after.speed / m), 0.05);
   EXPECT_LT(r.after.speed, 0.1 * r.before.speed);

@@ -85,15 +85,15 @@ void expect_follows_bend(const AnalyticTube& tube, double range) {
 
 TEST(CenterLine, TorusSectionBendFollowsAxis) {
   // 90 deg lateral bend of radius 1.5 m after 0.5 m straight: the 3 m range covers all of it.
-  expect_follows_bend(AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5, 0.5,
-                                                 1.5, kPi / 2, 2.0),
-                      3.0);
+  expect_follows_bend(
+      AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5, 0.5, 1.5, kPi / 2, 2.0),
+      3.0);
 }
 
 TEST(CenterLine, SquareDuctBendFollowsAxis) {
-  expect_follows_bend(AnalyticTube::lateral_bend(AnalyticTube::Section::kSquare, 0.3, -0.5, 0.5,
-                                                 1.5, kPi / 2, 2.0),
-                      3.0);
+  expect_follows_bend(
+      AnalyticTube::lateral_bend(AnalyticTube::Section::kSquare, 0.3, -0.5, 0.5, 1.5, kPi / 2, 2.0),
+      3.0);
 }
 
 TEST(CenterLine, AltitudeChangeBendFollowsAxis) {
@@ -114,8 +114,8 @@ TEST(CenterLine, ExitIsDetectedWhereTheTubeEnds) {
 }
 
 TEST(CenterLine, ExitOfABendIsDetected) {
-  const AnalyticTube tube = AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5,
-                                                       0.3, 1.5, kPi / 3, 0.3);
+  const AnalyticTube tube =
+      AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5, 0.3, 1.5, kPi / 3, 0.3);
   CenterLineConfig config;
   config.plan_range_m = 4.0;
   CenterLineExtractor extractor(config);
@@ -176,8 +176,8 @@ TEST(CenterLine, StartInUnknownSpaceIsAFrontier) {
 }
 
 TEST(CenterLine, SameSeedSameLineOtherSeedOtherSamples) {
-  const AnalyticTube tube = AnalyticTube::lateral_bend(AnalyticTube::Section::kSquare, 0.3, -0.5,
-                                                       0.5, 1.5, kPi / 2, 2.0);
+  const AnalyticTube tube =
+      AnalyticTube::lateral_bend(AnalyticTube::Section::kSquare, 0.3, -0.5, 0.5, 1.5, kPi / 2, 2.0);
   CenterLineConfig config;
   config.seed = 42;
   CenterLineExtractor a(config), b(config);
@@ -228,8 +228,8 @@ TEST(CenterLineSteps, SphereSamplesOnePerOctantPerRound) {
 }
 
 TEST(CenterLineSteps, OnSphereDescentGathersSamplesOnTheCrossSection) {
-  const AnalyticTube bend = AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5,
-                                                       0.5, 1.5, kPi / 2, 2.0);
+  const AnalyticTube bend =
+      AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5, 0.5, 1.5, kPi / 2, 2.0);
   CenterLineExtractor extractor({});
   // A sphere on the axis a quarter of the way round the bend, touching the walls.
   const testing::AxisPiece& arc = bend.axis()[1];
@@ -240,15 +240,15 @@ TEST(CenterLineSteps, OnSphereDescentGathersSamplesOnTheCrossSection) {
     Vec3 q = start;
     ASSERT_EQ(extractor.sphere_gradient_descend(&q, c, r, bend),
               CenterLineExtractor::Descent::kOnSurface);
-    EXPECT_NEAR((q - c).norm(), r, 1e-12);     // stayed on the sphere
+    EXPECT_NEAR((q - c).norm(), r, 1e-12);      // stayed on the sphere
     EXPECT_LT(bend.distance(q), 1e-3);          // where it touches the wall
     EXPECT_LT(std::abs((q - c).dot(t)), 0.03);  // which is the cross-section through c
   }
 }
 
 TEST(CenterLineSteps, FreeDescentLandsOnTheNearestWall) {
-  const AnalyticTube bend = AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5,
-                                                       0.5, 1.5, kPi / 2, 2.0);
+  const AnalyticTube bend =
+      AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5, 0.5, 1.5, kPi / 2, 2.0);
   CenterLineConfig config;
   config.descent_on_sphere = 0;
   CenterLineExtractor extractor(config);

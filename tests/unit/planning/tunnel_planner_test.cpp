@@ -24,7 +24,7 @@ FlatState moving_at(const Vec3& p, const Vec3& v) {
 double max_axis_error(const Trajectory& traj, const AnalyticTube& tube) {
   double worst = 0.0;
   for (double t = 0.0; t <= traj.duration(); t += 0.01) {
-    worst = std::max(worst, tube.distance_to_axis(traj.sample(t).p));
+    worst = std::max(worst, tube.lateral_offset(traj.sample(t).p));
   }
   return worst;
 }
@@ -62,15 +62,17 @@ TEST(TunnelPlanner, BentTunnelPlanFollowsTheCentreLine) {
 
 TEST(TunnelPlanner, TenHertzReplanningStaysContinuousAndOnTheAxis) {
   // GIVEN a bent tunnel and a first plan from its start
-  const AnalyticTube tube = AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5,
-                                                       0.5, 1.5, kPi / 2, 3.0);
+  const AnalyticTube tube =
+      AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5, 0.5, 1.5, kPi / 2, 3.0);
   TunnelPlanner planner({});
   PlanResult current = planner.plan(moving_at(Vec3::Zero(), Vec3(1, 0, 0)), 1.0, 0.6, tube);
   ASSERT_TRUE(current.ok()) << current.detail;
-  const double period = 1.0 / planner.config().replan_rate_hz;
+  // A plan made at T starts at T + commit; the next replan comes at T + period, when the executing
+  // plan's own clock reads period - commit.
+  const double t_now = 1.0 / planner.config().replan_rate_hz - planner.config().commit_time_s;
   // WHEN it replans every 0.1 s from the executing trajectory at now + commit time
   for (int cycle = 0; cycle < 30; ++cycle) {
-    const FlatState start = planner.start_for_replan(*current.trajectory, period);
+    const FlatState start = planner.start_for_replan(*current.trajectory, t_now);
     PlanResult next = planner.plan(start, 1.0, 0.6, tube);
     ASSERT_TRUE(next.ok()) << "cycle " << cycle << ": " << next.detail;
     // THEN each new plan begins exactly on the old one and keeps to the axis
@@ -81,9 +83,25 @@ TEST(TunnelPlanner, TenHertzReplanningStaysContinuousAndOnTheAxis) {
     EXPECT_LT(max_axis_error(*next.trajectory, tube), 0.05) << "cycle " << cycle;
     current = std::move(next);
   }
-  // 30 cycles of (0.1 s period + 0.1 s commit... ) advanced along the tunnel: 30 * 0.2 s at 1 m/s.
+  // AND 30 cycles of 0.1 s at 1 m/s carried the start 3 m along: past the 2.9 m bend.
   const Vec3 reached = current.trajectory->sample(0.0).p;
-  EXPECT_GT(reached.y(), 1.0);  // well round the bend
+  EXPECT_NEAR(reached.x(), 2.0, 0.05);
+  EXPECT_GT(reached.y(), 1.5);
+}
+
+TEST(TunnelPlanner, SameSeedSamePlans) {
+  const AnalyticTube tube =
+      AnalyticTube::lateral_bend(AnalyticTube::Section::kSquare, 0.3, -0.5, 0.3, 1.5, kPi / 2, 2.0);
+  TunnelPlanner a({}), b({});
+  const FlatState start = moving_at(Vec3(0.1, 0.03, -0.02), Vec3(1.0, 0.05, 0.0));
+  for (int i = 0; i < 3; ++i) {  // the sampler's state advances identically plan after plan
+    const PlanResult ra = a.plan(start, 1.0, 0.6, tube), rb = b.plan(start, 1.0, 0.6, tube);
+    ASSERT_TRUE(ra.ok() && rb.ok());
+    EXPECT_EQ(ra.optimized->control_points(), rb.optimized->control_points());
+    for (double t = 0.0; t < ra.trajectory->duration(); t += 0.1) {
+      EXPECT_EQ(ra.trajectory->sample(t).p, rb.trajectory->sample(t).p);
+    }
+  }
 }
 
 TEST(TunnelPlanner, NearTheExitThePlanIsTooShort) {

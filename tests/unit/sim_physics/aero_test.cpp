@@ -68,8 +68,8 @@ TEST(Aero, EverythingIsZeroFarFromSurfacesInTheOpen) {
   for (const World* world : {&open, static_cast<const World*>(nullptr)}) {
     AeroModel model(QuadrotorParams{}, AeroParams{}, world, 5);
     for (int i = 0; i < 100; ++i) {
-      const AeroForces& f = model.update(at(Vec3(3.0, 0.0, 5.0), Vec3(0.2, 0, 0)),
-                                         hover_speeds(), kDt);
+      const AeroForces& f =
+          model.update(at(Vec3(3.0, 0.0, 5.0), Vec3(0.2, 0, 0)), hover_speeds(), kDt);
       for (double t : f.thrust_factor) EXPECT_EQ(t, 1.0);
       EXPECT_EQ(f.f_world_proximity.norm(), 0.0);
       EXPECT_EQ(f.f_world_turbulence.norm(), 0.0);

@@ -41,8 +41,8 @@ TEST(Contact, GeometryCoversBodyCornersAndPropRims) {
   const QuadrotorParams p;
   const ContactGeometry g = make_contact_geometry(p);
   EXPECT_EQ(g.points_body.size(), 14u + 4u * p.rim_points);
-  EXPECT_NEAR(g.bounding_radius_m,
-              std::hypot(p.arm_length_m + p.rotor_radius_m, p.rotor_height_m), 1e-12);
+  EXPECT_NEAR(g.bounding_radius_m, std::hypot(p.arm_length_m + p.rotor_radius_m, p.rotor_height_m),
+              1e-12);
 }
 
 TEST(Contact, ClearanceOnTheAxisIsTheGapBetweenPropTipsAndWalls) {
@@ -69,7 +69,7 @@ TEST(Contact, PlacedTouchingAWallIsDetectedOnceAndPushedBack) {
   EXPECT_FALSE(sim.contacts()[0].hard);
   EXPECT_FALSE(sim.crashed());
   for (int i = 0; i < 300; ++i) sim.step(kDt, hover(p));
-  EXPECT_EQ(sim.contacts().size(), 2u);  // one event per contact start, not per step
+  EXPECT_EQ(sim.contacts().size(), 2u);     // one event per contact start, not per step
   EXPECT_LT(sim.state().v_world.y(), 0.0);  // pushed away from the wall
   EXPECT_FALSE(sim.crashed());
 }

@@ -17,7 +17,7 @@ TEST(Turbulence, NormalisedDisturbanceFollowsTheCfdTables) {
   EXPECT_DOUBLE_EQ(normalised_disturbance(2.5, 0.6, decay), 0.16);
   EXPECT_DOUBLE_EQ(normalised_disturbance(1.0, 0.7, decay), 0.26);
   EXPECT_DOUBLE_EQ(normalised_disturbance(2.5, 0.7, decay), 0.09);
-  EXPECT_NEAR(normalised_disturbance(0.5, 0.6, decay), 0.64, 1e-12);   // linear in speed
+  EXPECT_NEAR(normalised_disturbance(0.5, 0.6, decay), 0.64, 1e-12);    // linear in speed
   EXPECT_NEAR(normalised_disturbance(1.0, 0.65, decay), 0.365, 1e-12);  // linear in D
   EXPECT_NEAR(normalised_disturbance(-1.0, 0.6, decay), 0.47, 1e-12);   // either direction
   EXPECT_LT(normalised_disturbance(3.0, 0.6, decay), 0.16);             // keeps falling

@@ -127,8 +127,9 @@ TEST(Catalogue, CurvedWorldsTurnAndClimbAsDescribed) {
     Vec3 t0, t1, l, u;
     w.axis_frame(0.0, &t0, &l, &u);
     w.axis_frame(w.length(), &t1, &l, &u);
-    return std::acos(std::clamp(t0.head<2>().normalized().dot(t1.head<2>().normalized()), -1.0,
-                                1.0)) * 180.0 / M_PI;
+    return std::acos(
+               std::clamp(t0.head<2>().normalized().dot(t1.head<2>().normalized()), -1.0, 1.0)) *
+           180.0 / M_PI;
   };
   EXPECT_NEAR(heading_change_deg(World(resolve_world("curved_2"))), 45.0, 1.0);
   EXPECT_NEAR(heading_change_deg(World(resolve_world("curved_3"))), 0.0, 1.0);

@@ -1,4 +1,5 @@
-// signed_distance() and surface_normal() against analytic values for the walls, the face and the ground.
+// signed_distance() and surface_normal() against analytic values for the walls, the face and the
+// ground.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,9 +23,9 @@ class StraightDistance : public ::testing::Test {
 };
 
 TEST_F(StraightDistance, InsideTheTubeIsTheDistanceToTheNearestInnerWall) {
-  EXPECT_NEAR(w.signed_distance(Vec3(3.0, 0.1, 0.45)), 0.20, 1e-9);   // left wall 0.2 away
-  EXPECT_NEAR(w.signed_distance(Vec3(3.0, 0.0, 0.27)), 0.07, 1e-9);   // floor 0.07 away
-  EXPECT_NEAR(w.signed_distance(Vec3(0.02, 0.0, 0.5)), 0.30, 1e-9);   // inside the opening
+  EXPECT_NEAR(w.signed_distance(Vec3(3.0, 0.1, 0.45)), 0.20, 1e-9);  // left wall 0.2 away
+  EXPECT_NEAR(w.signed_distance(Vec3(3.0, 0.0, 0.27)), 0.07, 1e-9);  // floor 0.07 away
+  EXPECT_NEAR(w.signed_distance(Vec3(0.02, 0.0, 0.5)), 0.30, 1e-9);  // inside the opening
 }
 
 TEST_F(StraightDistance, InsideTheWallIsNegative) {
@@ -35,13 +36,13 @@ TEST_F(StraightDistance, InsideTheWallIsNegative) {
 TEST_F(StraightDistance, OutsideTheTubeAndAtTheOpenExit) {
   EXPECT_NEAR(w.signed_distance(Vec3(3.0, 0.5, 0.5)), 0.15, 1e-9);
   EXPECT_NEAR(w.signed_distance(Vec3(3.0, 0.0, 1.05)), 0.20, 1e-9);
-  EXPECT_NEAR(w.signed_distance(Vec3(6.1, 0.325, 0.5)), 0.10, 1e-9);             // facing the rim
+  EXPECT_NEAR(w.signed_distance(Vec3(6.1, 0.325, 0.5)), 0.10, 1e-9);  // facing the rim
   EXPECT_NEAR(w.signed_distance(Vec3(6.1, 0.4, 0.5)), std::hypot(0.1, 0.05), 1e-9);  // rim edge
   EXPECT_NEAR(w.signed_distance(Vec3(6.2, 0.0, 0.5)), std::hypot(0.2, 0.3), 1e-9);   // exit open
 }
 
 TEST_F(StraightDistance, BeforeTheEntranceFace) {
-  EXPECT_NEAR(w.signed_distance(Vec3(-0.2, 0.6, 0.5)), 0.20, 1e-9);   // facing the plate
+  EXPECT_NEAR(w.signed_distance(Vec3(-0.2, 0.6, 0.5)), 0.20, 1e-9);  // facing the plate
   EXPECT_NEAR(w.signed_distance(Vec3(-0.2, 0.0, 0.5)), std::hypot(0.2, 0.3), 1e-9);  // opening rim
   EXPECT_NEAR(w.signed_distance(Vec3(0.02, 0.7, 0.5)), -0.02, 1e-9);  // inside the plate
   EXPECT_NEAR(w.signed_distance(Vec3(0.025, 0.0, 1.4)), 0.10, 1e-9);  // above its top edge (1.3 m)
@@ -75,7 +76,9 @@ TEST(RoundDistance, PipeWallsAreExactInTheStraightPart) {
   Vec3 t, l, u;
   w.axis_frame(1.0, &t, &l, &u);
   EXPECT_LT((w.surface_normal(at(w, 1.0, 0.3 * radial.y(), 0.3 * radial.z())) +
-             (radial.y() * l + radial.z() * u)).norm(), 1e-4);
+             (radial.y() * l + radial.z() * u))
+                .norm(),
+            1e-4);
 }
 
 TEST(CurvedDistance, WallDistanceHoldsInBends) {

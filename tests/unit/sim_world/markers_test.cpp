@@ -10,7 +10,8 @@ TEST(Markers, StraightTunnelLayoutIsAroundTheOpening) {
   const World w(resolve_world("straight"));
   const std::vector<Vec3> centers = w.marker_centers();
   ASSERT_EQ(centers.size(), 4u);
-  // c = 0.3 (half opening) + 0.03 (gap) + 0.05 (half side); face plane x = 0, markers 1 mm in front.
+  // c = 0.3 (half opening) + 0.03 (gap) + 0.05 (half side); face plane x = 0, markers 1 mm in
+  // front.
   const double c = 0.38, z = 0.5;
   const std::array<Vec3, 4> expected = {Vec3(-0.001, c, z + c), Vec3(-0.001, -c, z + c),
                                         Vec3(-0.001, -c, z - c), Vec3(-0.001, c, z - c)};

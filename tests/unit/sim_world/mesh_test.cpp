@@ -125,8 +125,8 @@ TEST_P(MeshOf, GroundCoversTheWorld) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, MeshOf,
-                         ::testing::Values("straight", "curved_1", "curved_2", "curved_3",
-                                           "vent_1", "vent_2", "open"));
+                         ::testing::Values("straight", "curved_1", "curved_2", "curved_3", "vent_1",
+                                           "vent_2", "open"));
 
 }  // namespace
 }  // namespace tunnelfly::sim

@@ -38,7 +38,9 @@ void expect_recovers_offsets(const std::string& name, double tol_offset, double 
   }
 }
 
-TEST(Section, RecoversOffsetsInTheStraightTunnel) { expect_recovers_offsets("straight", 1e-9, 1e-9); }
+TEST(Section, RecoversOffsetsInTheStraightTunnel) {
+  expect_recovers_offsets("straight", 1e-9, 1e-9);
+}
 TEST(Section, RecoversOffsetsInLateralBends) { expect_recovers_offsets("curved_3", 1e-4, 1e-3); }
 TEST(Section, RecoversOffsetsWhileClimbing) { expect_recovers_offsets("curved_1", 1e-4, 1e-3); }
 TEST(Section, RecoversOffsetsInARoundPipe) { expect_recovers_offsets("vent_2", 1e-4, 1e-3); }
@@ -65,7 +67,8 @@ TEST(Section, OutsideTheSectionIsNotInside) {
   EXPECT_FALSE(w.section(Vec3(3.0, 0.31, 0.5)).inside);  // in the wall
   EXPECT_TRUE(w.section(Vec3(3.0, 0.29, 0.5)).inside);
   const World round(resolve_world("vent_1"));
-  EXPECT_FALSE(round.section(at(round, 1.0, 0.26, 0.26)).inside);  // inside the square, not the circle
+  EXPECT_FALSE(
+      round.section(at(round, 1.0, 0.26, 0.26)).inside);  // inside the square, not the circle
 }
 
 TEST(Section, DoesNotDependOnCallHistory) {

@@ -1,4 +1,5 @@
-// wall_albedo: deterministic for a seed, different across seeds, textured at the scales a camera needs.
+// wall_albedo: deterministic for a seed, different across seeds, textured at the scales a camera
+// needs.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,7 +32,8 @@ TEST(WallAlbedo, SameSeedSameTexture) {
 TEST(WallAlbedo, DifferentSeedsDiffer) {
   const World a(with_seed(7)), b(with_seed(8));
   int same = 0;
-  for (const Vec3& p : wall_points(2000)) same += std::abs(a.wall_albedo(p) - b.wall_albedo(p)) < 1e-3;
+  for (const Vec3& p : wall_points(2000))
+    same += std::abs(a.wall_albedo(p) - b.wall_albedo(p)) < 1e-3;
   EXPECT_LT(same, 100);
 }
 
@@ -52,12 +54,12 @@ TEST(WallAlbedo, HasContrastSpecklesAndSpatialStructure) {
   }
   const double n = static_cast<double>(points.size());
   const double mean = sum / n, stddev = std::sqrt(sum2 / n - mean * mean);
-  EXPECT_GT(stddev, 0.12);                    // enough contrast for corner features
+  EXPECT_GT(stddev, 0.12);  // enough contrast for corner features
   EXPECT_GT(mean, 0.3);
   EXPECT_LT(mean, 0.7);
-  EXPECT_GT(speckles / n, 0.01);              // sharp dots exist ...
-  EXPECT_LT(speckles / n, 0.10);              // ... but do not dominate
-  EXPECT_LT(near_diff, 0.5 * far_diff);       // smooth at 2 mm, varied across the wall
+  EXPECT_GT(speckles / n, 0.01);         // sharp dots exist ...
+  EXPECT_LT(speckles / n, 0.10);         // ... but do not dominate
+  EXPECT_LT(near_diff, 0.5 * far_diff);  // smooth at 2 mm, varied across the wall
 }
 
 }  // namespace

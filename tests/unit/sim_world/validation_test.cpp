@@ -65,8 +65,8 @@ TEST(WorldSpec, ParsesTheSchema) {
   EXPECT_EQ(spec.markers->ids, (std::vector<int>{0, 1, 2, 3}));
   EXPECT_EQ(spec.start_position, Vec3(-2.5, 0.0, 0.5));
   EXPECT_EQ(spec.texture_seed, 7u);
-  const WorldSpec defaults = parse_world_spec(
-      replaced("wall_thickness: 0.05\n", "").replace(0, 0, ""), "defaults.yaml");
+  const WorldSpec defaults =
+      parse_world_spec(replaced("wall_thickness: 0.05\n", "").replace(0, 0, ""), "defaults.yaml");
   EXPECT_DOUBLE_EQ(defaults.wall_thickness_m, 0.05);
   const WorldSpec yawed = parse_world_spec(replaced("yaw_deg: 0", "yaw_deg: 90"), "yaw.yaml");
   EXPECT_NEAR(yawed.start_yaw_rad, M_PI / 2, 1e-12);
@@ -91,7 +91,8 @@ TEST(WorldSpec, RejectsMissingRequiredKeys) {
 TEST(WorldSpec, RejectsBadCentrelines) {
   expect_rejected(replaced("  - [3.0, 0.0, 0.50]\n  - [6.0, 1.0, 0.50]\n", ""),
                   {"'centerline'", "at least 2"});
-  expect_rejected(replaced("  - [3.0, 0.0, 0.50]\n", "  - [0.0, 0.0, 0.50]\n"), {"'centerline[1]'", "duplicate"});
+  expect_rejected(replaced("  - [3.0, 0.0, 0.50]\n", "  - [0.0, 0.0, 0.50]\n"),
+                  {"'centerline[1]'", "duplicate"});
   expect_rejected(replaced("[3.0, 0.0, 0.50]", "[3.0, .inf, 0.50]"), {"'centerline[1]'", "finite"});
   expect_rejected(replaced("[3.0, 0.0, 0.50]", "[3.0, 0.0]"), {"'centerline[1]'"});
   expect_rejected(replaced("[3.0, 0.0, 0.50]", "[3.0, zero, 0.50]"), {"'centerline[1]'", "number"});
@@ -113,7 +114,8 @@ TEST(WorldSpec, RejectsBadNumbersAndNames) {
 TEST(WorldSpec, RejectsBadMarkers) {
   expect_rejected(replaced("DICT_4X4_50", "DICT_9X9_50"), {"'markers.dictionary'", "DICT_9X9_50"});
   expect_rejected(replaced("ids: [0, 1, 2, 3]", "ids: [0, 1, 2]"), {"'markers.ids'", "4"});
-  expect_rejected(replaced("ids: [0, 1, 2, 3]", "ids: [0, 1, 2, 2]"), {"'markers.ids'", "duplicate"});
+  expect_rejected(replaced("ids: [0, 1, 2, 3]", "ids: [0, 1, 2, 2]"),
+                  {"'markers.ids'", "duplicate"});
   expect_rejected(replaced("ids: [0, 1, 2, 3]", "ids: [0, 1, 2, 50]"), {"'markers.ids'", "0..49"});
   expect_rejected(replaced("side: 0.10", "side: 0"), {"'markers.side'"});
   // Too big for the 1.6 m plate above the axis, or too low above the ground.
@@ -133,24 +135,27 @@ TEST(WorldSpec, RejectsSelfIntersectingAxes) {
     loop += "  - [" + std::to_string(2.0 * std::cos(a)) + ", " + std::to_string(2.0 * std::sin(a)) +
             ", 0.50]\n";
   }
-  std::string text = replaced("  - [0.0, 0.0, 0.50]\n  - [3.0, 0.0, 0.50]\n  - [6.0, 1.0, 0.50]\n", loop);
+  std::string text =
+      replaced("  - [0.0, 0.0, 0.50]\n  - [3.0, 0.0, 0.50]\n  - [6.0, 1.0, 0.50]\n", loop);
   text = text.replace(text.find("[-2.5, 0.0, 0.50]"), 17, "[2.0, -2.5, 0.50]");
   expect_rejected(text, {"'centerline'", "self-intersects", "0.7"});
 }
 
 TEST(WorldSpec, RejectsBendsSharperThanTheSection) {
-  const std::string sharp = replaced("  - [6.0, 1.0, 0.50]\n",
-                                     "  - [3.3, 0.3, 0.50]\n  - [3.3, 1.3, 0.50]\n");
+  const std::string sharp =
+      replaced("  - [6.0, 1.0, 0.50]\n", "  - [3.1, 0.1, 0.50]\n  - [3.1, 1.1, 0.50]\n");
   expect_rejected(sharp, {"'centerline'", "radius of curvature", "0.6"});
 }
 
 TEST(WorldSpec, RejectsTubesBelowTheGroundAndStartsInsideWalls) {
   std::string buried = kValid;
   for (size_t at; (at = buried.find("0.50]")) != std::string::npos;) buried.replace(at, 5, "0.30]");
-  buried = buried.replace(buried.find("markers:"), buried.find("start:") - buried.find("markers:"), "");
+  buried =
+      buried.replace(buried.find("markers:"), buried.find("start:") - buried.find("markers:"), "");
   expect_rejected(buried, {"'centerline'", "ground"});
-  // Inside the entrance plate (x in [0, 0.05]) beside the opening.
-  expect_rejected(replaced("[-2.5, 0.0, 0.50]", "[0.02, 0.7, 0.50]"), {"'start.position'", "inside"});
+  // Inside the entrance plate (x in [0, 0.05]) above the opening.
+  expect_rejected(replaced("[-2.5, 0.0, 0.50]", "[0.025, 0.0, 0.88]"),
+                  {"'start.position'", "inside"});
   expect_rejected(replaced("[-2.5, 0.0, 0.50]", "[-2.5, 0.0, -0.10]"), {"'start.position'"});
 }
 

@@ -11,6 +11,31 @@ namespace {
 
 Vec3 clamp_each(const Vec3& v, const Vec3& limit) { return v.cwiseMax(-limit).cwiseMin(limit); }
 
+// Attitude error split into tilt and yaw (Brescianini & D'Andrea 2018, tilt-prioritised): the tilt
+// part is the shortest rotation taking body z to the desired z, expressed in the body frame (its
+// axis is perpendicular to body z); the yaw part is the remaining rotation about z. Rates built
+// from them move the thrust axis straight to its target whatever the yaw error; a plain quaternion
+// error with unequal roll/pitch and yaw gains swings the thrust axis during a large yaw change.
+struct AttitudeError {
+  Vec3 tilt_body = Vec3::Zero();  // 2 * vector part of the tilt error quaternion (~ axis * angle)
+  double yaw_rad = 0.0;           // about body z, in (-pi, pi]
+};
+
+AttitudeError attitude_error(const Quat& q, const Quat& q_des) {
+  const Vec3 z = q * Vec3::UnitZ();
+  const Vec3 z_des = q_des * Vec3::UnitZ();
+  // Opposite axes have no unique shortest rotation: tilt about body x, a choice that is as good as
+  // any.
+  const Quat q_tilt_world = z.dot(z_des) > -0.999999
+                                ? Quat::FromTwoVectors(z, z_des)
+                                : Quat(Eigen::AngleAxisd(std::numbers::pi, q * Vec3::UnitX()));
+  Quat q_tilt_body = q.conjugate() * q_tilt_world * q;
+  if (q_tilt_body.w() < 0.0) q_tilt_body.coeffs() *= -1.0;
+  Quat q_yaw = (q_tilt_world * q).conjugate() * q_des;  // pure rotation about the tilted body z
+  if (q_yaw.w() < 0.0) q_yaw.coeffs() *= -1.0;
+  return {2.0 * q_tilt_body.vec(), 2.0 * std::atan2(q_yaw.z(), q_yaw.w())};
+}
+
 void require_positive(double value, const char* name) {
   if (!(value > 0.0))
     throw std::invalid_argument(std::string("SimFlightControllerConfig: ") + name + "=" +
@@ -94,13 +119,13 @@ void SimFlightController::reset() {
 void SimFlightController::send(const AttitudeThrustCommand& command) { command_ = command; }
 
 Vec3 SimFlightController::desired_rates(const Quat& q_world_body) const {
-  // Error rotation from the current body to the desired body, shortest way round.
-  Quat q_err = q_world_body.normalized().conjugate() * command_->q_world_body_des.normalized();
-  if (q_err.w() < 0.0) q_err.coeffs() *= -1.0;
-  const Vec3 e_body = 2.0 * q_err.vec();  // ~ rotation vector for small errors
-  const Vec3 gain(config_.att_gain_rp, config_.att_gain_rp, config_.att_gain_yaw);
-  // The feed-forward is given in the desired body frame; q_err maps it into the current one.
-  const Vec3 w_des = gain.cwiseProduct(e_body) + q_err * command_->w_body_ff;
+  const Quat q = q_world_body.normalized();
+  const Quat q_des = command_->q_world_body_des.normalized();
+  const AttitudeError error = attitude_error(q, q_des);
+  // The feed-forward is given in the desired body frame; map it into the current one.
+  const Vec3 w_ff_body = (q.conjugate() * q_des) * command_->w_body_ff;
+  const Vec3 w_des = config_.att_gain_rp * error.tilt_body +
+                     config_.att_gain_yaw * error.yaw_rad * Vec3::UnitZ() + w_ff_body;
   return clamp_each(w_des, Vec3(config_.max_rate_rp, config_.max_rate_rp, config_.max_rate_yaw));
 }
 

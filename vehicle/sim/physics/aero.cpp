@@ -62,8 +62,9 @@ void declare_params(ParamSet& params, AeroParams& c) {
              {p + "wall_blockage_speed", d.wall_blockage_speed_mps, 0.05, 100.0, "m/s",
               "The wall pull grows as 1 + (v/this)^2 with the axial airflow: the swept wake "
               "blocks the rotor-wall gap and the gap flow's suction scales with dynamic "
-              "pressure; 1.2 m/s puts the pull at ~3.8x by 2 m/s, where the paper's vehicle "
-              "starts to divert laterally."});
+              "pressure. Calibrated (not measured): 0.8 m/s gives a destabilising stiffness on "
+              "the axis of 0.4/1.0/2.9/4.3 N/m at 0/1/2/2.5 m/s, i.e. half of a 5 1/s^2 "
+              "position loop's stiffness at 2 m/s, where the paper's vehicle starts to divert."});
   declare_params(params, c.turbulence);
 }
 
@@ -73,8 +74,7 @@ double ground_effect_factor(double z_m, double R_m, double min_clearance_m) {
   return 1.0 / (1.0 - r * r);
 }
 
-double ceiling_effect_factor(double z_m, double R_m, double k, double c_m,
-                             double min_clearance_m) {
+double ceiling_effect_factor(double z_m, double R_m, double k, double c_m, double min_clearance_m) {
   const double z = std::max(z_m, min_clearance_m);
   const double r = R_m / (z + c_m);
   return 1.0 / (1.0 - r * r / k);
@@ -112,7 +112,8 @@ const AeroForces& AeroModel::update(const RigidBodyState& state,
   const double D = world_->spec().size_m;
   last_.confinement = confinement_from_section(world_->spec(), sec, tp.outside_decay_over_D);
   const double n = normalised_disturbance(v_axial, D, tp.large_tunnel_decay_m);
-  const double sigma_N = tp.force_ref_over_weight * quad_.mass_kg * kGravity * n * last_.confinement;
+  const double sigma_N =
+      tp.force_ref_over_weight * quad_.mass_kg * kGravity * n * last_.confinement;
   last_.turbulence_intensity_N = sigma_N;
   Vec3 f_unit, tau_unit;
   turbulence_.step(turbulence_time_scale(tp, D, v_axial), dt_s, &f_unit, &tau_unit);
@@ -130,7 +131,8 @@ void AeroModel::update_proximity(const RigidBodyState& state, const std::array<d
     const Vec3 p_hub = state.p_world_body + R_world_body * rotor_position_body(quad_, i);
     const Clearances cl = world_->clearances(p_hub);
     double factor = 1.0;
-    if (cl.ground < aero_.cutoff_m) factor *= ground_effect_factor(cl.ground, R, aero_.min_clearance_m);
+    if (cl.ground < aero_.cutoff_m)
+      factor *= ground_effect_factor(cl.ground, R, aero_.min_clearance_m);
     if (cl.ceiling < aero_.cutoff_m) {
       factor *= ceiling_effect_factor(cl.ceiling, R, aero_.ceiling_k,
                                       aero_.ceiling_offset_over_R * R, aero_.min_clearance_m);

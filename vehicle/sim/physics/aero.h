@@ -21,13 +21,13 @@ namespace tunnelfly::sim {
 class World;
 
 struct AeroParams {
-  int enabled = 1;                         // 0 turns every aerodynamic disturbance off
-  double min_clearance_m = 0.03;           // clearances are clamped to this in the formulas
-  double cutoff_m = 2.0;                   // surfaces farther than this have no steady effect
-  double ceiling_k = 8.0;                  // Conyers-form T/T0 = 1/(1 - (1/k)(R/(z+c))^2)
-  double ceiling_offset_over_R = 0.25;     // c = this * R
-  double wall_k = 0.03;                    // lateral force = k T (R/d)^2 per wall, static part
-  double wall_blockage_speed_mps = 1.2;    // airflow factor 1 + (v/this)^2
+  int enabled = 1;                       // 0 turns every aerodynamic disturbance off
+  double min_clearance_m = 0.03;         // clearances are clamped to this in the formulas
+  double cutoff_m = 2.0;                 // surfaces farther than this have no steady effect
+  double ceiling_k = 8.0;                // Conyers-form T/T0 = 1/(1 - (1/k)(R/(z+c))^2)
+  double ceiling_offset_over_R = 0.25;   // c = this * R
+  double wall_k = 0.03;                  // lateral force = k T (R/d)^2 per wall, static part
+  double wall_blockage_speed_mps = 0.8;  // airflow factor 1 + (v/this)^2
   TurbulenceParams turbulence;
 };
 
@@ -39,9 +39,9 @@ struct AeroForces {
   Vec3 f_world_turbulence = Vec3::Zero();   // [N]
   Vec3 tau_body_turbulence = Vec3::Zero();  // [N m]
   std::array<double, 4> thrust_factor = {1.0, 1.0, 1.0, 1.0};  // ground x ceiling, per rotor
-  double turbulence_intensity_N = 0.0;      // force std per axis at this instant [N]
-  double confinement = 0.0;                 // 1 inside the tunnel, 0 well outside
-  double axial_speed_mps = 0.0;             // airspeed along the tunnel axis
+  double turbulence_intensity_N = 0.0;  // force std per axis at this instant [N]
+  double confinement = 0.0;             // 1 inside the tunnel, 0 well outside
+  double axial_speed_mps = 0.0;         // airspeed along the tunnel axis
 };
 
 // Cheeseman-Bennett ground effect T_IGE/T_OGE = 1/(1 - (R/4z)^2), z clamped to min_clearance.
@@ -58,7 +58,8 @@ class AeroModel {
   // world may be null: open air with no surfaces at all (every effect zero).
   AeroModel(const QuadrotorParams& quad, const AeroParams& aero, const World* world, uint64_t seed);
   void reset();  // re-seeds the turbulence and clears its filter state
-  // Advances the turbulence by dt and evaluates every effect at `state` with the given rotor speeds.
+  // Advances the turbulence by dt and evaluates every effect at `state` with the given rotor
+  // speeds.
   const AeroForces& update(const RigidBodyState& state, const std::array<double, 4>& w_rotor_rad_s,
                            double dt_s);
   const AeroForces& last() const { return last_; }

@@ -17,9 +17,15 @@ class World;
 constexpr int kNumContactParts = 1 + kNumRotors;
 
 struct ContactGeometry {
-  std::vector<Vec3> points_body;  // sample points [m], body frame
-  std::vector<int> part;          // part index of each point
+  std::vector<Vec3> points_body;   // sample points [m], body frame, grouped by part
+  std::vector<int> part;           // part index of each point
   double bounding_radius_m = 0.0;  // max |point|: no contact possible while sdf(centre) exceeds it
+  // Per part: centre (body frame), radius of the sphere around it holding its points, and the
+  // range [first, last) of its points. Signed distances are 1-Lipschitz, so a part whose centre
+  // is farther than its radius from every solid cannot touch and needs no per-point queries.
+  std::array<Vec3, kNumContactParts> part_center_body{};
+  std::array<double, kNumContactParts> part_radius_m{};
+  std::array<int, kNumContactParts> part_first{}, part_last{};
 };
 
 ContactGeometry make_contact_geometry(const QuadrotorParams& p);
@@ -32,9 +38,11 @@ struct ContactWrench {
 
 // Result of the per-step contact scan at the end of a step.
 struct ContactScan {
-  double clearance_m = 0.0;                       // min signed distance over all points
+  double clearance_m = 0.0;  // min signed distance over all points (exact)
+  // Exact for parts near a surface; for a part that can be neither the closest one nor touching,
+  // a lower bound above the release clearance (its points were not queried).
   std::array<double, kNumContactParts> part_clearance_m{};
-  std::array<int, kNumContactParts> deepest_point{};  // index into points_body
+  std::array<int, kNumContactParts> deepest_point{};  // index into points_body, -1 if not queried
 };
 
 class ContactModel {
@@ -43,7 +51,7 @@ class ContactModel {
   // Contact wrench at a state (used inside every RK4 stage). Zero without a world.
   ContactWrench wrench(const Vec3& p_world, const Quat& q_world_body, const Vec3& v_world,
                        const Vec3& w_body) const;
-  // Signed distances of every point (exact), for clearance and contact starts.
+  // Signed distances for clearance and contact starts (per-part culling, see ContactScan).
   ContactScan scan(const Vec3& p_world, const Quat& q_world_body) const;
   // Normal approach speed (>0 when moving into the solid) of a body point.
   double approach_speed(int point, const Vec3& p_world, const Quat& q_world_body,
@@ -51,6 +59,8 @@ class ContactModel {
   const ContactGeometry& geometry() const { return geometry_; }
 
  private:
+  void add_part_wrench(int part, const Vec3& p_world, const Mat3& R_world_body, const Vec3& v_world,
+                       const Vec3& w_body, ContactWrench* out) const;
   QuadrotorParams params_;
   const World* world_;
   ContactGeometry geometry_;

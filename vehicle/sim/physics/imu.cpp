@@ -27,13 +27,11 @@ void declare_params(ParamSet& params, ImuParams& c) {
              {p + "gyro_noise_density", d.gyro_noise_density, 0.0, 0.01, "rad/s/sqrt(Hz)",
               "BMI088 datasheet gyro rate noise density 0.014 deg/s/sqrt(Hz) = 2.44e-4."});
   params.add(&c.accel_bias_random_walk,
-             {p + "accel_bias_random_walk", d.accel_bias_random_walk, 0.0, 0.1,
-              "m/s^3/sqrt(Hz)",
+             {p + "accel_bias_random_walk", d.accel_bias_random_walk, 0.0, 0.1, "m/s^3/sqrt(Hz)",
               "Accelerometer bias random walk; not in the datasheet, order of Allan-variance "
               "fits of BMI088-class parts in Kalibr/VINS configs (1e-4..4e-4)."});
   params.add(&c.gyro_bias_random_walk,
-             {p + "gyro_bias_random_walk", d.gyro_bias_random_walk, 0.0, 0.01,
-              "rad/s^2/sqrt(Hz)",
+             {p + "gyro_bias_random_walk", d.gyro_bias_random_walk, 0.0, 0.01, "rad/s^2/sqrt(Hz)",
               "Gyro bias random walk, order of Allan-variance fits of BMI088-class parts "
               "(1e-5..4e-5)."});
   params.add(&c.accel_bias_initial_std,

@@ -1,6 +1,6 @@
 #pragma once
-// Simulated MEMS IMU (BMI088-class): true specific force and body rate plus a bias that random-walks
-// and white noise, discretised for the sample rate. Body frame = IMU frame.
+// Simulated MEMS IMU (BMI088-class): true specific force and body rate plus a bias that
+// random-walks and white noise, discretised for the sample rate. Body frame = IMU frame.
 #include <cstdint>
 #include <random>
 
@@ -12,8 +12,8 @@ namespace tunnelfly::sim {
 
 struct ImuParams {
   double rate_hz = 400.0;
-  double accel_noise_density = 1.7e-3;    // [m/s^2/sqrt(Hz)]
-  double gyro_noise_density = 2.44e-4;    // [rad/s/sqrt(Hz)]
+  double accel_noise_density = 1.7e-3;     // [m/s^2/sqrt(Hz)]
+  double gyro_noise_density = 2.44e-4;     // [rad/s/sqrt(Hz)]
   double accel_bias_random_walk = 2.0e-4;  // [m/s^3/sqrt(Hz)]
   double gyro_bias_random_walk = 2.0e-5;   // [rad/s^2/sqrt(Hz)]
   double accel_bias_initial_std = 0.02;    // [m/s^2] per axis at power-up, after calibration

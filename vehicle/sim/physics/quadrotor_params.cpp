@@ -70,8 +70,8 @@ void declare_mass_and_geometry(ParamSet& params, QuadrotorParams& c, const Quadr
               "computer below the arms."});
   params.add(&c.body_length_m, {p + "body_length", d.body_length_m, 0.01, 0.5, "m",
                                 "Central body box along x (stack, computer, L515 front)."});
-  params.add(&c.body_width_m, {p + "body_width", d.body_width_m, 0.01, 0.5, "m",
-                               "Central body box along y."});
+  params.add(&c.body_width_m,
+             {p + "body_width", d.body_width_m, 0.01, 0.5, "m", "Central body box along y."});
   params.add(&c.body_height_m, {p + "body_height", d.body_height_m, 0.01, 0.3, "m",
                                 "Central body box along z, centred on the centre of mass."});
   params.add_int(&c.rim_points,
@@ -146,8 +146,10 @@ void validate(const QuadrotorParams& p) {
               std::to_string(p.motor_speed_max_rad_s) + ")");
   const double w_hover = hover_rotor_speed(p);
   require(w_hover > p.motor_speed_min_rad_s && w_hover < p.motor_speed_max_rad_s,
-          "hover speed " + std::to_string(w_hover) + " rad/s lies outside [physics.motor_speed_min, "
-          "physics.motor_speed_max] = [" + std::to_string(p.motor_speed_min_rad_s) + ", " +
+          "hover speed " + std::to_string(w_hover) +
+              " rad/s lies outside [physics.motor_speed_min, "
+              "physics.motor_speed_max] = [" +
+              std::to_string(p.motor_speed_min_rad_s) + ", " +
               std::to_string(p.motor_speed_max_rad_s) + "]: the vehicle cannot hover");
   require(p.arm_length_m > p.rotor_radius_m,
           "physics.arm_length (" + std::to_string(p.arm_length_m) +
@@ -183,7 +185,7 @@ Eigen::Matrix4d allocation_matrix(const QuadrotorParams& p) {
   for (int i = 0; i < kNumRotors; ++i) {
     const Vec3 r = rotor_position_body(p, i);
     a(0, i) = p.thrust_coefficient;
-    a(1, i) = p.thrust_coefficient * r.y();   // thrust along +z at r: tau = r x F
+    a(1, i) = p.thrust_coefficient * r.y();  // thrust along +z at r: tau = r x F
     a(2, i) = -p.thrust_coefficient * r.x();
     a(3, i) = -kRotorSpinDirection[i] * p.torque_coefficient;  // reaction torque
   }

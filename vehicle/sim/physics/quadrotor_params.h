@@ -22,14 +22,14 @@ constexpr std::array<int, kNumRotors> kRotorSpinDirection = {-1, +1, -1, +1};
 
 // Stiff spring-damper contact between the body geometry and the world's solids.
 struct ContactParams {
-  double stiffness_N_per_m = 2000.0;       // per penetrating sample point
-  double damping_N_s_per_m = 10.0;         // per penetrating sample point
-  double friction_coefficient = 0.4;       // Coulomb, plastic/carbon on concrete or PVC
-  double friction_slip_speed_mps = 0.01;   // regularisation speed of the friction law
-  double hard_impact_speed_mps = 1.5;      // body normal speed that ends the flight
-  double prop_strike_speed_mps = 1.0;      // propeller-rim normal speed that ends the flight
-  double max_penetration_m = 0.02;         // deeper than this counts as a crash too
-  double release_clearance_m = 0.001;      // a contact ends when every point is this far out
+  double stiffness_N_per_m = 2000.0;      // per penetrating sample point
+  double damping_N_s_per_m = 10.0;        // per penetrating sample point
+  double friction_coefficient = 0.4;      // Coulomb, plastic/carbon on concrete or PVC
+  double friction_slip_speed_mps = 0.01;  // regularisation speed of the friction law
+  double hard_impact_speed_mps = 1.5;     // body normal speed that ends the flight
+  double prop_strike_speed_mps = 1.0;     // propeller-rim normal speed that ends the flight
+  double max_penetration_m = 0.02;        // deeper than this counts as a crash too
+  double release_clearance_m = 0.001;     // a contact ends when every point is this far out
 };
 
 struct QuadrotorParams {
@@ -37,9 +37,9 @@ struct QuadrotorParams {
   double inertia_xx_kg_m2 = 0.0075;
   double inertia_yy_kg_m2 = 0.0075;
   double inertia_zz_kg_m2 = 0.013;
-  double arm_length_m = 0.1365;    // centre to rotor hub along the diagonal
-  double rotor_radius_m = 0.0635;  // 5-inch propeller
-  double rotor_height_m = 0.015;   // rotor plane above the centre of mass
+  double arm_length_m = 0.1365;        // centre to rotor hub along the diagonal
+  double rotor_radius_m = 0.0635;      // 5-inch propeller
+  double rotor_height_m = 0.015;       // rotor plane above the centre of mass
   double thrust_coefficient = 8.9e-7;  // k_f: T = k_f w^2 [N s^2/rad^2]
   double torque_coefficient = 8.9e-9;  // k_m: Q = k_m w^2 [N m s^2/rad^2]
   double motor_tau_up_s = 0.030;

@@ -121,13 +121,11 @@ QuadrotorSim::StateVector QuadrotorSim::derivative(const StateVector& x, const S
     thrust_N += t_i;
     tau_body += Vec3(r.y() * t_i, -r.x() * t_i,
                      -kRotorSpinDirection[i] * params_.torque_coefficient * w_i * w_i);
-    const double tau_motor =
-        in.w_cmd[i] > w_i ? params_.motor_tau_up_s : params_.motor_tau_down_s;
+    const double tau_motor = in.w_cmd[i] > w_i ? params_.motor_tau_up_s : params_.motor_tau_down_s;
     dx[13 + i] = (in.w_cmd[i] - w_i) / tau_motor;
   }
   const ContactWrench contact = contact_.wrench(p, q, v, w);
-  const Vec3 f_drag_world =
-      -params_.mass_kg * R_world_body * drag_ * R_world_body.transpose() * v;
+  const Vec3 f_drag_world = -params_.mass_kg * R_world_body * drag_ * R_world_body.transpose() * v;
   const Vec3 f_world = R_world_body * Vec3(0.0, 0.0, thrust_N) + f_drag_world +
                        in.f_world_external + contact.f_world;
   *specific_force_world = f_world / params_.mass_kg;
@@ -159,8 +157,7 @@ void QuadrotorSim::detect_contacts() {
     ContactEvent e;
     e.t_s = state_.t_s;
     e.part = part;
-    e.p_world = state_.p_world_body +
-                state_.q_world_body * contact_.geometry().points_body[k];
+    e.p_world = state_.p_world_body + state_.q_world_body * contact_.geometry().points_body[k];
     e.normal_speed_mps = contact_.approach_speed(k, state_.p_world_body, state_.q_world_body,
                                                  state_.v_world, state_.w_body);
     const double limit = part == 0 ? c.hard_impact_speed_mps : c.prop_strike_speed_mps;

@@ -33,10 +33,10 @@ void declare_params(ParamSet& params, TurbulenceParams& c) {
   const std::string p = "aero.turbulence.";
   params.add(&c.force_ref_over_weight,
              {p + "force_ref_over_weight", d.force_ref_over_weight, 0.0, 1.0, "1",
-              "Force std per unit normalised disturbance, as a fraction of the weight: 0.10 "
-              "gives ~0.9 N std at 0.2 m/s in the 0.6 m tunnel, a few cm lateral RMS under a "
-              "~1 Hz position loop (the paper's visible low-speed shaking), far below the "
-              "thrust margin."});
+              "Force std per unit normalised disturbance, as a fraction of the weight: 0.06 "
+              "gives 0.53 N std at 0.2 m/s in the 0.6 m tunnel, ~3 cm lateral RMS under a "
+              "5 1/s^2 position loop (the paper's visible low-speed shaking) without wall "
+              "contact (sim_physics_tunnel_calib)."});
   params.add(&c.torque_arm_m,
              {p + "torque_arm", d.torque_arm_m, 0.0, 0.2, "m",
               "Torque std = force std times this arm: the disturbance acts unevenly on the four "

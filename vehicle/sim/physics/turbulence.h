@@ -12,9 +12,9 @@
 namespace tunnelfly::sim {
 
 struct TurbulenceParams {
-  double force_ref_over_weight = 0.10;  // F_ref / (m g): force std at normalised disturbance 1
-  double torque_arm_m = 0.02;           // torque std = force std * this arm
-  double length_scale_over_D = 1.0;     // correlation length L = this * D
+  double force_ref_over_weight = 0.06;   // F_ref / (m g): force std at normalised disturbance 1
+  double torque_arm_m = 0.02;            // torque std = force std * this arm
+  double length_scale_over_D = 1.0;      // correlation length L = this * D
   double recirculation_speed_mps = 2.5;  // speed of the downwash that comes back to the rotors
   double outside_decay_over_D = 1.0;     // confinement reaches 0 this many D outside the tube
   double large_tunnel_decay_m = 0.3;     // e-folding of the disturbance for D beyond the 0.7 m data

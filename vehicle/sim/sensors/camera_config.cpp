@@ -18,8 +18,9 @@ void declare_image(ParamSet& p, const std::string& prefix, PinholeConfig& c, con
                       "horizontal field of view; L515 depth and RGB are both ~70 deg wide"});
   p.add(&c.vfov_rad, {prefix + "vfov", c.vfov_rad, 10 * kDeg, 120 * kDeg, "rad",
                       "vertical field of view; L515 depth is ~55 deg tall (4:3 at 70 deg)"});
-  p.add(&c.rate_hz, {prefix + "rate", c.rate_hz, 1.0, 120.0, "Hz",
-                     "frame rate the scheduler renders at; L515 streams depth and colour at 30 Hz"});
+  p.add(&c.rate_hz,
+        {prefix + "rate", c.rate_hz, 1.0, 120.0, "Hz",
+         "frame rate the scheduler renders at; L515 streams depth and colour at 30 Hz"});
 }
 
 void declare_mount(ParamSet& p, const std::string& prefix, CameraMountConfig& c) {
@@ -39,21 +40,26 @@ void declare_depth(ParamSet& p, DepthCameraConfig& c) {
                          "closer returns are invalid (0); L515 minimum range is 0.25 m"});
   p.add(&c.max_range_m, {k + "max_range", c.max_range_m, 0.5, 40.0, "m",
                          "farther returns are invalid (0); L515 reaches ~9 m at 95% reflectivity"});
-  p.add(&c.noise_sigma_1m_m, {k + "noise_sigma_1m", c.noise_sigma_1m_m, 0.0, 0.05, "m",
-                              "1-sigma range noise at 1 m; L515 datasheet precision 2.5 mm at 1 m"});
-  p.add(&c.noise_range_exponent,
-        {k + "noise_range_exponent", c.noise_range_exponent, 0.0, 2.0, "1",
-         "sigma grows as (range/1 m)^exponent; 0.8 gives ~14 mm at 9 m, the datasheet's far figure"});
+  p.add(&c.noise_sigma_1m_m,
+        {k + "noise_sigma_1m", c.noise_sigma_1m_m, 0.0, 0.05, "m",
+         "1-sigma range noise at 1 m; L515 datasheet precision 2.5 mm at 1 m"});
+  p.add(
+      &c.noise_range_exponent,
+      {k + "noise_range_exponent", c.noise_range_exponent, 0.0, 2.0, "1",
+       "sigma grows as (range/1 m)^exponent; 0.8 gives ~14 mm at 9 m, the datasheet's far figure"});
 }
 
 void declare_grey_lighting(ParamSet& p, const std::string& k, GreyCameraConfig& c) {
-  p.add(&c.led_intensity_cd, {k + "led_intensity", c.led_intensity_cd, 0.0, 10000.0, "cd",
-                              "onboard LED on-axis intensity; ~100 cd is a 1-2 W white LED with a "
-                              "wide lens (the paper's drone carries LEDs for VIO in the dark tunnel)"});
-  p.add(&c.led_beam_exponent, {k + "led_beam_exponent", c.led_beam_exponent, 0.0, 20.0, "1",
-                               "LED intensity falls as cos(off-axis angle)^n; 1 = Lambertian emitter"});
-  p.add(&c.ambient_lux, {k + "ambient", c.ambient_lux, 0.0, 100000.0, "lx",
-                         "ambient illuminance on an upward surface outside; ~500 lx is a lit hall"});
+  p.add(&c.led_intensity_cd,
+        {k + "led_intensity", c.led_intensity_cd, 0.0, 10000.0, "cd",
+         "onboard LED on-axis intensity; ~100 cd is a 1-2 W white LED with a "
+         "wide lens (the paper's drone carries LEDs for VIO in the dark tunnel)"});
+  p.add(&c.led_beam_exponent,
+        {k + "led_beam_exponent", c.led_beam_exponent, 0.0, 20.0, "1",
+         "LED intensity falls as cos(off-axis angle)^n; 1 = Lambertian emitter"});
+  p.add(&c.ambient_lux,
+        {k + "ambient", c.ambient_lux, 0.0, 100000.0, "lx",
+         "ambient illuminance on an upward surface outside; ~500 lx is a lit hall"});
   p.add(&c.ambient_penetration_m,
         {k + "ambient_penetration", c.ambient_penetration_m, 0.0, 5.0, "m",
          "ambient fades to zero over this depth into the tunnel from an open end (abrupt "
@@ -110,9 +116,9 @@ void declare_params(ParamSet& params, RgbdCameraConfig& config) {
   declare_mount(params, k, config.grey.mount);
   declare_grey_lighting(params, k, config.grey);
   declare_grey_sensor(params, k, config.grey);
-  params.add_int(&config.threads, {"camera.threads", double(config.threads), 1, 16, "1",
-                                   "threads splitting image rows; output is identical for any count",
-                                   true});
+  params.add_int(&config.threads,
+                 {"camera.threads", double(config.threads), 1, 16, "1",
+                  "threads splitting image rows; output is identical for any count", true});
 }
 
 void validate(const RgbdCameraConfig& c) {
@@ -130,8 +136,9 @@ void validate(const RgbdCameraConfig& c) {
   for (const PinholeConfig* im : {&c.depth.image, &c.grey.image}) {
     if (im->width < 2 || im->height < 2 || im->hfov_rad <= 0 || im->hfov_rad >= M_PI ||
         im->vfov_rad <= 0 || im->vfov_rad >= M_PI) {
-      throw std::invalid_argument("camera image: width/height must be >= 2 and fov in (0, pi), got " +
-                                  std::to_string(im->width) + "x" + std::to_string(im->height));
+      throw std::invalid_argument(
+          "camera image: width/height must be >= 2 and fov in (0, pi), got " +
+          std::to_string(im->width) + "x" + std::to_string(im->height));
     }
   }
   if (c.threads < 1) {

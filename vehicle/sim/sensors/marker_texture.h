@@ -37,8 +37,8 @@ class MarkerTexture {
 
  private:
   struct Marker {
-    Vec3 origin;         // top-left corner
-    Vec3 axis_u, axis_v; // top-left -> top-right, top-left -> bottom-left
+    Vec3 origin;          // top-left corner
+    Vec3 axis_u, axis_v;  // top-left -> top-right, top-left -> bottom-left
     double len_u2 = 1.0, len_v2 = 1.0;
     std::vector<float> texels;
   };

@@ -34,8 +34,8 @@ class PixelNoise {
   // +-3.46 sigma): a quarter of Box-Muller's cost, good enough for image shot/read noise.
   double approx_normal(uint64_t pixel) const {
     const uint64_t a = mix64(key_ ^ (pixel | 0x8000000000000000ull));
-    const double sum = double(a & 0xFFFF) + double((a >> 16) & 0xFFFF) + double((a >> 32) & 0xFFFF) +
-                       double(a >> 48);
+    const double sum = double(a & 0xFFFF) + double((a >> 16) & 0xFFFF) +
+                       double((a >> 32) & 0xFFFF) + double(a >> 48);
     constexpr double kScale = 1.7320508075688772 / 65536.0;  // sqrt(12 / 4) per unit uniform
     return (sum - 2.0 * 65535.0) * kScale;
   }

@@ -34,9 +34,9 @@ PoseAtTime interpolate_states(std::vector<RigidBodyState> states) {
   return [states = std::move(states)](double t_s) {
     if (t_s <= states.front().t_s) return extrapolate(states.front(), t_s);
     if (t_s >= states.back().t_s) return extrapolate(states.back(), t_s);
-    const auto after = std::upper_bound(
-        states.begin(), states.end(), t_s,
-        [](double t, const RigidBodyState& s) { return t < s.t_s; });
+    const auto after =
+        std::upper_bound(states.begin(), states.end(), t_s,
+                         [](double t, const RigidBodyState& s) { return t < s.t_s; });
     const RigidBodyState& a = *(after - 1);
     const RigidBodyState& b = *after;
     const double f = (t_s - a.t_s) / (b.t_s - a.t_s);

@@ -121,7 +121,8 @@ void RayScene::cast_pinhole_rows(const Vec3& p_world_cam, const Mat3& R_world_ca
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  std::vector<RTCRayHit> stream(kStreamRays);
+  // One stream buffer per thread, reused across calls (sub-frames cast ~60 row chunks each).
+  thread_local std::vector<RTCRayHit> stream(kStreamRays);
   const long total = long(row_end - row_begin) * k.width;
   for (long first = 0; first < total; first += kStreamRays) {
     const int count = int(std::min<long>(kStreamRays, total - first));

@@ -12,9 +12,9 @@
 namespace tunnelfly::sim {
 
 struct RayHit {
-  float t = 0.0f;      // hit parameter in units of the (unnormalised) ray direction
-  int triangle = -1;   // index into the mesh, -1 = no hit
-  float u = 0.0f, v = 0.0f;                   // barycentrics: p = (1-u-v) a + u b + v c
+  float t = 0.0f;            // hit parameter in units of the (unnormalised) ray direction
+  int triangle = -1;         // index into the mesh, -1 = no hit
+  float u = 0.0f, v = 0.0f;  // barycentrics: p = (1-u-v) a + u b + v c
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // unit geometric normal, facing the ray origin
   bool hit() const { return triangle >= 0; }
 };
@@ -33,11 +33,12 @@ class RayScene {
   // One ray; t_max in units of |direction_world|.
   RayHit cast(const Vec3& origin_world, const Vec3& direction_world, double t_max) const;
 
-  // Pinhole rays through pixel centres (u, v integer) of rows [row_begin, row_end): the camera-frame
-  // direction is ((u-cx)/fx, (v-cy)/fy, 1), so a hit's t is its z-depth. hits holds
+  // Pinhole rays through pixel centres (u, v integer) of rows [row_begin, row_end): the
+  // camera-frame direction is ((u-cx)/fx, (v-cy)/fy, 1), so a hit's t is its z-depth. hits holds
   // (row_end-row_begin)*width entries, row-major. Safe to call from several threads at once.
-  void cast_pinhole_rows(const Vec3& p_world_cam, const Mat3& R_world_cam, const CameraIntrinsics& k,
-                         int row_begin, int row_end, double t_max, RayHit* hits) const;
+  void cast_pinhole_rows(const Vec3& p_world_cam, const Mat3& R_world_cam,
+                         const CameraIntrinsics& k, int row_begin, int row_end, double t_max,
+                         RayHit* hits) const;
 
  private:
   struct Impl;

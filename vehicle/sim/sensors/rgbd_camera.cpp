@@ -114,7 +114,8 @@ DepthFrame RgbdCamera::Impl::render_depth(const RigidBodyState& body, double t_s
 double RgbdCamera::Impl::led_lux(const RayHit& h, const Vec3& d_world, double ray_len) const {
   const double distance = h.t * ray_len;
   if (distance <= 1e-6) return 0.0;
-  const double cos_incidence = std::max(0.0, -double(h.normal.cast<double>().dot(d_world)) / ray_len);
+  const double cos_incidence =
+      std::max(0.0, -double(h.normal.cast<double>().dot(d_world)) / ray_len);
   const double cos_off_axis = 1.0 / ray_len;
   const double beam = beam_power(cos_off_axis, config.grey.led_beam_exponent);
   return config.grey.led_intensity_cd * cos_incidence * beam / (distance * distance);
@@ -128,8 +129,8 @@ void RgbdCamera::Impl::shade_rows(const CameraPose& cam, int row0, int row1, flo
   std::vector<RayHit> hits(size_t(kShadeChunkRows) * w);
   for (int chunk0 = row0; chunk0 < row1; chunk0 += kShadeChunkRows) {
     const int chunk1 = std::min(row1, chunk0 + kShadeChunkRows);
-    scene.cast_pinhole_rows(cam.p_world_cam, cam.R_world_cam, grey_k, chunk0, chunk1,
-                            kSkyRayLength, hits.data());
+    scene.cast_pinhole_rows(cam.p_world_cam, cam.R_world_cam, grey_k, chunk0, chunk1, kSkyRayLength,
+                            hits.data());
     for (int row = chunk0; row < chunk1; ++row) {
       for (int col = 0; col < w; ++col) {
         const RayHit& h = hits[size_t(row - chunk0) * w + col];
@@ -161,8 +162,8 @@ void RgbdCamera::Impl::expose_rows(const std::vector<float>& radiance, const Pix
     double sum = 0.0;
     for (int col = 0; col < w; ++col) {
       const size_t pixel = size_t(row) * w + col;
-      const double electrons = std::min(double(radiance[pixel]) * exposure * c.sensitivity_e_per_lux_s,
-                                        4.0 * c.full_well_e);
+      const double electrons = std::min(
+          double(radiance[pixel]) * exposure * c.sensitivity_e_per_lux_s, 4.0 * c.full_well_e);
       // Shot (Poisson ~ sqrt(signal)) and read noise are independent Gaussians: one of variance
       // signal + read^2.
       const double sigma = std::sqrt(electrons + c.read_noise_e * c.read_noise_e);
@@ -211,8 +212,8 @@ void RgbdCamera::Impl::update_exposure(double mean_dn) {
   const GreyCameraConfig& c = config.grey;
   if (!c.auto_exposure) return;
   const double ratio = c.ae_target_dn / std::max(mean_dn, 0.5);
-  exposure_s = std::clamp(exposure_s * std::pow(ratio, c.ae_gain), c.exposure_min_s,
-                          c.exposure_max_s);
+  exposure_s =
+      std::clamp(exposure_s * std::pow(ratio, c.ae_gain), c.exposure_min_s, c.exposure_max_s);
 }
 
 RgbdCamera::RgbdCamera(const World& world, const RgbdCameraConfig& config, uint64_t seed)

@@ -1,7 +1,7 @@
 #pragma once
 // A simulated RealSense-L515-like RGB-D camera ray-cast against the World mesh: a LiDAR depth
-// camera (z-depth, minimum range, range-dependent noise) and a grey camera lit by an onboard LED and
-// ambient light, with auto exposure, shot + read noise and motion blur across the exposure.
+// camera (z-depth, minimum range, range-dependent noise) and a grey camera lit by an onboard LED
+// and ambient light, with auto exposure, shot + read noise and motion blur across the exposure.
 // Deterministic for a seed and the same call sequence, whatever camera.threads is.
 #include <cstdint>
 #include <memory>

@@ -35,8 +35,8 @@ SceneAppearance::SceneAppearance(const World& world, const std::vector<Triangle>
         mesh, config.wall_texel_m, [](const Triangle& t) { return t.surface == kInnerWall; },
         albedo);
     outer_atlas_ = std::make_unique<TriangleAtlas>(
-        mesh, 3.0 * config.wall_texel_m,
-        [](const Triangle& t) { return t.surface == kOuterWall; }, albedo);
+        mesh, 3.0 * config.wall_texel_m, [](const Triangle& t) { return t.surface == kOuterWall; },
+        albedo);
   }
 }
 
@@ -72,8 +72,7 @@ double SceneAppearance::ambient_lux(int triangle, float u, float v) const {
 }
 
 double SceneAppearance::ground_albedo(const Vec3& p) const {
-  return std::clamp(config_.ground_albedo * (0.6 + 0.8 * texture_.sample(p.x(), p.y())), 0.0,
-                    1.0);
+  return std::clamp(config_.ground_albedo * (0.6 + 0.8 * texture_.sample(p.x(), p.y())), 0.0, 1.0);
 }
 
 double SceneAppearance::face_albedo(const Vec3& p) const {

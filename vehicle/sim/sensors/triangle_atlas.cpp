@@ -1,6 +1,7 @@
 #include "vehicle/sim/sensors/triangle_atlas.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,22 @@ constexpr int kMaxTexelsPerEdge = 4096;
 
 uint16_t texels_along(double edge_m, double texel_m) {
   return uint16_t(std::clamp(int(std::ceil(edge_m / texel_m)), 1, kMaxTexelsPerEdge));
+}
+
+// Vertex opposite the longest edge: the grid spans the two shorter edges from it.
+uint8_t origin_vertex(const Triangle& t) {
+  const double ab = (t.b - t.a).squaredNorm(), bc = (t.c - t.b).squaredNorm(),
+               ca = (t.a - t.c).squaredNorm();
+  if (bc >= ab && bc >= ca) return 0;  // a faces bc
+  if (ca >= ab && ca >= bc) return 1;  // b faces ca
+  return 2;                            // c faces ab
+}
+
+// Vertices in grid order: origin, end of the grid's first axis, end of its second axis.
+std::array<const Vec3*, 3> grid_vertices(const Triangle& t, uint8_t origin) {
+  if (origin == 0) return {&t.a, &t.b, &t.c};
+  if (origin == 1) return {&t.b, &t.c, &t.a};
+  return {&t.c, &t.a, &t.b};
 }
 
 }  // namespace
@@ -30,8 +47,10 @@ TriangleAtlas::TriangleAtlas(const std::vector<Triangle>& mesh, double texel_m,
     if (!selected(t)) continue;
     Tile& tile = tiles_[i];
     tile.offset = uint32_t(total);
-    tile.nu = texels_along((t.b - t.a).norm(), texel_m);
-    tile.nv = texels_along((t.c - t.a).norm(), texel_m);
+    tile.origin = origin_vertex(t);
+    const auto v = grid_vertices(t, tile.origin);
+    tile.nu = texels_along((*v[1] - *v[0]).norm(), texel_m);
+    tile.nv = texels_along((*v[2] - *v[0]).norm(), texel_m);
     total += size_t(tile.nu) * tile.nv;
   }
   texels_.assign(total, 0.0f);
@@ -39,6 +58,7 @@ TriangleAtlas::TriangleAtlas(const std::vector<Triangle>& mesh, double texel_m,
     const Triangle& t = mesh[i];
     const Tile& tile = tiles_[i];
     if (tile.nu == 0) continue;
+    const auto vert = grid_vertices(t, tile.origin);
     // Only texels a bilinear lookup inside the triangle can touch (centre within one texel of the
     // u + v <= 1 half) are evaluated; the far corner of the parallelogram is never read.
     const double slack = 1.0 / tile.nu + 1.0 / tile.nv;
@@ -46,17 +66,20 @@ TriangleAtlas::TriangleAtlas(const std::vector<Triangle>& mesh, double texel_m,
       for (int k = 0; k < tile.nu; ++k) {
         const double u = (k + 0.5) / tile.nu, v = (j + 0.5) / tile.nv;
         if (u + v > 1.0 + slack) continue;
-        const Vec3 p = (1.0 - u - v) * t.a + u * t.b + v * t.c;
+        const Vec3 p = (1.0 - u - v) * *vert[0] + u * *vert[1] + v * *vert[2];
         texels_[tile.offset + size_t(j) * tile.nu + k] = float(value(p));
       }
     }
   }
 }
 
-double TriangleAtlas::sample(int triangle, float u, float v) const {
+double TriangleAtlas::sample(int triangle, float u_b, float v_c) const {
   const Tile& tile = tiles_[size_t(triangle)];
-  const double x = std::clamp(double(u) * tile.nu - 0.5, 0.0, tile.nu - 1.0);
-  const double y = std::clamp(double(v) * tile.nv - 0.5, 0.0, tile.nv - 1.0);
+  // Barycentric weights of (a, b, c), rotated so the first is the grid's origin vertex.
+  const double w[3] = {1.0 - u_b - v_c, u_b, v_c};
+  const double u = w[(tile.origin + 1) % 3], v = w[(tile.origin + 2) % 3];
+  const double x = std::clamp(u * tile.nu - 0.5, 0.0, tile.nu - 1.0);
+  const double y = std::clamp(v * tile.nv - 0.5, 0.0, tile.nv - 1.0);
   const int x0 = std::min(int(x), std::max(0, tile.nu - 2));
   const int y0 = std::min(int(y), std::max(0, tile.nv - 2));
   const int x1 = std::min(x0 + 1, tile.nu - 1), y1 = std::min(y0 + 1, tile.nv - 1);

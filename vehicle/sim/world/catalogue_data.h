@@ -1,6 +1,6 @@
 #pragma once
-// Internal to sim_world: the world files of vehicle/sim/worlds/, embedded at build time (CMake reads
-// them into the generated catalogue_data.cpp) so built-in names never depend on the working
+// Internal to sim_world: the world files of vehicle/sim/worlds/, embedded at build time (CMake
+// reads them into the generated catalogue_data.cpp) so built-in names never depend on the working
 // directory or an install location.
 #include <string_view>
 #include <vector>

@@ -52,7 +52,8 @@ struct Octave {
   double frequency;  // [1/m]
   double weight;
 };
-// Blotches of ~0.3 m down to ~2.5 cm: large ones give contrast at range, small ones texture up close.
+// Blotches of ~0.3 m down to ~2.5 cm: large ones give contrast at range, small ones texture up
+// close.
 constexpr std::array<Octave, 4> kOctaves = {{{3.1, 0.40}, {7.3, 0.30}, {17.9, 0.20}, {41.3, 0.10}}};
 constexpr double kSpeckleCell = 0.025;      // [m] one speckle candidate per cell
 constexpr double kSpeckleChance = 0.25;     // fraction of cells holding a speckle (~4% of a wall)
@@ -67,15 +68,17 @@ double speckle(uint64_t seed, const Vec3& p_texture) {
   if (unit(h) >= kSpeckleChance) return -1.0;
   const uint64_t h2 = mix(h);
   const double radius = kSpeckleMaxRadius * (0.5 + 0.5 * unit(h2));
-  const Vec3 center = Vec3::Constant(0.5) + (0.5 - radius) *
-                                                Vec3(unit(mix(h2 + 1)) - 0.5, unit(mix(h2 + 2)) - 0.5,
-                                                     unit(mix(h2 + 3)) - 0.5) * 2.0;
+  const Vec3 center =
+      Vec3::Constant(0.5) +
+      (0.5 - radius) *
+          Vec3(unit(mix(h2 + 1)) - 0.5, unit(mix(h2 + 2)) - 0.5, unit(mix(h2 + 3)) - 0.5) * 2.0;
   if ((x - f - center).norm() > radius) return -1.0;
   return (h2 & 1) ? 0.92 : 0.06;
 }
 
-// The lattices are turned by a fixed rotation and shifted by a seeded offset so that no axis-aligned
-// wall (y = 0.3 m, say) coincides with a lattice plane, where speckles would never show.
+// The lattices are turned by a fixed rotation and shifted by a seeded offset so that no
+// axis-aligned wall (y = 0.3 m, say) coincides with a lattice plane, where speckles would never
+// show.
 Vec3 texture_coordinates(uint32_t seed, const Vec3& p_world) {
   static const Mat3 R = Eigen::AngleAxisd(0.7, Vec3(1.0, 2.0, 3.0).normalized()).toRotationMatrix();
   const uint64_t h = mix(seed);

@@ -7,8 +7,8 @@
 namespace tunnelfly::sim::detail {
 namespace {
 
-constexpr int kSegmentsPerChunk = 16;   // 16 cm of axis per bounding sphere
-constexpr double kDenseStep = 0.002;    // [m] spline sampling for arc length and curvature
+constexpr int kSegmentsPerChunk = 16;  // 16 cm of axis per bounding sphere
+constexpr double kDenseStep = 0.002;   // [m] spline sampling for arc length and curvature
 
 // Natural cubic spline r(tau) through points at chord-length knots tau_i (second derivative zero at
 // both ends). Second derivatives M_i from the usual tridiagonal system (Thomas algorithm).
@@ -40,7 +40,8 @@ class ChordSpline {
   void eval(int i, double tau, Vec3* r, Vec3* d1, Vec3* d2) const {
     const double h = tau_[i + 1] - tau_[i];
     const double a = (tau_[i + 1] - tau) / h, b = 1.0 - a;
-    *r = a * p_[i] + b * p_[i + 1] + ((a * a * a - a) * m_[i] + (b * b * b - b) * m_[i + 1]) * h * h / 6.0;
+    *r = a * p_[i] + b * p_[i + 1] +
+         ((a * a * a - a) * m_[i] + (b * b * b - b) * m_[i + 1]) * h * h / 6.0;
     *d1 = (p_[i + 1] - p_[i]) / h - (3.0 * a * a - 1.0) / 6.0 * h * m_[i] +
           (3.0 * b * b - 1.0) / 6.0 * h * m_[i + 1];
     *d2 = a * m_[i] + b * m_[i + 1];
@@ -148,14 +149,14 @@ void TunnelAxis::scan_chunk(const Chunk& chunk, const Vec3& p, double* best_d2, 
 }
 
 AxisClosest TunnelAxis::closest(const Vec3& p) const {
-  // Start with the chunk whose sphere is nearest, then visit every chunk whose sphere could still
+  // Start with the chunk whose centre is nearest, then visit every chunk whose sphere could still
   // hold a closer point. The minimum is global, so the answer depends on p alone.
   size_t first = 0;
-  double first_bound = std::numeric_limits<double>::infinity();
+  double first_d2 = std::numeric_limits<double>::infinity();
   for (size_t c = 0; c < chunks_.size(); ++c) {
-    const double bound = (p - chunks_[c].center).norm() - chunks_[c].radius;
-    if (bound < first_bound) {
-      first_bound = bound;
+    const double d2 = (p - chunks_[c].center).squaredNorm();
+    if (d2 < first_d2) {
+      first_d2 = d2;
       first = c;
     }
   }

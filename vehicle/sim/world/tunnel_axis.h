@@ -16,8 +16,8 @@ struct AxisClosest {
 };
 
 // Natural cubic spline through the centre-line points, parameterised by chord length (C2), then
-// resampled every ~1 cm of arc length. Between samples the axis is the chord (sag < 0.1 mm for radii
-// above 0.1 m) and the tangent is interpolated linearly and renormalised.
+// resampled every ~1 cm of arc length. Between samples the axis is the chord (sag < 0.1 mm for
+// radii above 0.1 m) and the tangent is interpolated linearly and renormalised.
 class TunnelAxis {
  public:
   static constexpr double kSampleStep = 0.01;  // [m] target arc-length step of the resampled axis
@@ -55,7 +55,7 @@ class TunnelAxis {
   double length_ = 0.0;
   double step_ = kSampleStep;
   std::vector<Vec3> points_, tangents_;
-  std::vector<Vec3> seg_delta_;      // points_[i+1] - points_[i]
+  std::vector<Vec3> seg_delta_;       // points_[i+1] - points_[i]
   std::vector<double> seg_inv_len2_;  // 1 / |seg_delta_|^2
   std::vector<Chunk> chunks_;
   double min_radius_ = 0.0, min_radius_s_ = 0.0;

@@ -5,7 +5,8 @@
 // point at s = 0):
 // - Tube: walls between the inner section (half side / radius a = size/2) and the outer section
 //   (a + wall_thickness), swept along the axis from s = 0 to s = length; open at the exit end.
-// - Entrance face: a plate occupying along in [0, kFaceThickness] behind the plane through o normal to
+// - Entrance face: a plate occupying along in [0, kFaceThickness] behind the plane through o normal
+// to
 //   t0, lateral in [-half_width, half_width], vertical in [v_bottom, v_top], with the inner section
 //   cut out as the opening. It is 2.0 m x 1.6 m (larger for big sections: kFaceMarginAroundTube
 //   around the outer wall) and reaches down to the ground when the ground is closer than its half
@@ -21,21 +22,23 @@
 
 namespace tunnelfly::sim::detail {
 
-constexpr double kFaceThickness = 0.05;         // [m] entrance plate thickness
-constexpr double kFaceMinHalfWidth = 1.0;       // [m] plate is 2.0 m wide
-constexpr double kFaceMinHalfHeight = 0.8;      // [m] plate is 1.6 m tall unless cut by the ground
-constexpr double kFaceMarginAroundTube = 0.3;   // [m] plate extends at least this far beyond the tube
-constexpr double kMarkerGap = 0.03;             // [m] from the opening's bounding square to a marker
-constexpr double kMarkerLift = 0.001;           // [m] markers sit this far in front of the face
-constexpr double kMeshStepS = 0.03;             // [m] ring spacing of the wall meshes along s
-constexpr int kCircleSides = 64;                // polygon sides of a round section (sag < 0.5 mm)
-constexpr int kSquareSideSplits = 4;            // edges per side of a square section ring
-constexpr double kGroundHalfSize = 20.0;        // [m] ground quad is 40 m x 40 m
+constexpr double kFaceThickness = 0.05;     // [m] entrance plate thickness
+constexpr double kFaceMinHalfWidth = 1.0;   // [m] plate is 2.0 m wide
+constexpr double kFaceMinHalfHeight = 0.8;  // [m] plate is 1.6 m tall unless cut by the ground
+constexpr double kFaceMarginAroundTube =
+    0.3;                                  // [m] plate extends at least this far beyond the tube
+constexpr double kMarkerGap = 0.03;       // [m] from the opening's bounding square to a marker
+constexpr double kMarkerLift = 0.001;     // [m] markers sit this far in front of the face
+constexpr double kMeshStepS = 0.03;       // [m] ring spacing of the wall meshes along s
+constexpr int kCircleSides = 64;          // polygon sides of a round section (sag < 0.5 mm)
+constexpr int kSquareSideSplits = 4;      // edges per side of a square section ring
+constexpr double kGroundHalfSize = 20.0;  // [m] ground quad is 40 m x 40 m
 
 struct EntranceFace {
   Vec3 origin = Vec3::Zero(), t = Vec3::UnitX(), l = Vec3::UnitY(), u = Vec3::UnitZ();
   double half_width = 0.0, v_bottom = 0.0, v_top = 0.0, thickness = kFaceThickness;
-  // Coordinates of p in the entrance frame: x along t0 (0 on the front plane), y along l0, z along u0.
+  // Coordinates of p in the entrance frame: x along t0 (0 on the front plane), y along l0, z along
+  // u0.
   Vec3 local(const Vec3& p) const {
     const Vec3 d = p - origin;
     return {d.dot(t), d.dot(l), d.dot(u)};
@@ -68,7 +71,8 @@ double solid_distance(const WorldGeometry& g, Solid solid, const Vec3& p_world);
 double signed_distance_at(const WorldGeometry& g, const Vec3& p_world, Solid* nearest);
 Vec3 normal_at(const WorldGeometry& g, const Vec3& p_world);
 
-std::vector<std::array<Vec3, 4>> marker_corners_of(const WorldGeometry& g, const MarkerSpec& markers);
+std::vector<std::array<Vec3, 4>> marker_corners_of(const WorldGeometry& g,
+                                                   const MarkerSpec& markers);
 std::vector<Triangle> build_mesh(const WorldGeometry& g);
 double albedo_at(uint32_t seed, const Vec3& p_world);
 

@@ -48,9 +48,10 @@ std::vector<std::array<double, 2>> section_outline(CrossSection shape, double ha
 // diagonals of the opening at lateral/vertical (+-c, +-c), c = a + gap + m/2: each marker's inner
 // corner is `gap` outside the corner of the opening's bounding square. ids[0] top-left (+c, +c),
 // ids[1] top-right (-c, +c), ids[2] bottom-right (-c, -c), ids[3] bottom-left (+c, -c). Corners per
-// marker in OpenCV ArUco order: top-left, top-right, bottom-right, bottom-left as the viewer sees them,
-// on the plane kMarkerLift in front of the face (along = -kMarkerLift).
-std::vector<std::array<Vec3, 4>> marker_corners_of(const WorldGeometry& g, const MarkerSpec& markers) {
+// marker in OpenCV ArUco order: top-left, top-right, bottom-right, bottom-left as the viewer sees
+// them, on the plane kMarkerLift in front of the face (along = -kMarkerLift).
+std::vector<std::array<Vec3, 4>> marker_corners_of(const WorldGeometry& g,
+                                                   const MarkerSpec& markers) {
   const double m = markers.side_m;
   const double c = g.inner_half + kMarkerGap + 0.5 * m;
   const std::array<std::array<double, 2>, 4> centers = {{{c, c}, {-c, c}, {-c, -c}, {c, -c}}};

@@ -97,18 +97,17 @@ std::array<double, 2> ray_to_rectangle(const EntranceFace& f, double angle) {
   return {t * dy, t * dz};
 }
 
-// The plate plane at `along` minus the opening `hole` (vertices in increasing angle): each hole edge
-// owns the sector between the rays through its end points, clipped by the rectangle. Each sector is
-// a convex polygon (hole edge, two rays, the rectangle side and any corner between them): fan it.
+// The plate plane at `along` minus the opening `hole` (vertices in increasing angle): each hole
+// edge owns the sector between the rays through its end points, clipped by the rectangle. Each
+// sector is a convex polygon (hole edge, two rays, the rectangle side and any corner between them):
+// fan it.
 void add_plate_with_hole(MeshBuilder* mesh, const EntranceFace& f, double along,
                          const Outline& hole, const Vec3& free_side) {
   const std::array<std::array<double, 2>, 4> corners = {{{f.half_width, f.v_bottom},
                                                          {f.half_width, f.v_top},
                                                          {-f.half_width, f.v_top},
                                                          {-f.half_width, f.v_bottom}}};
-  const auto to_world = [&](const std::array<double, 2>& q) {
-    return f.world(along, q[0], q[1]);
-  };
+  const auto to_world = [&](const std::array<double, 2>& q) { return f.world(along, q[0], q[1]); };
   const size_t n = hole.size();
   for (size_t k = 0; k < n; ++k) {
     const auto& h0 = hole[k];
@@ -138,9 +137,9 @@ void add_plate_edges(MeshBuilder* mesh, const EntranceFace& f) {
     mesh->add_quad(f.world(x0, y0, z0), f.world(x0, y1, z1), f.world(x1, y1, z1),
                    f.world(x1, y0, z0), 3, out);
   };
-  quad(w, f.v_top, -w, f.v_top, f.u);            // top edge
-  quad(w, f.v_bottom, w, f.v_top, f.l);          // left edge
-  quad(-w, f.v_bottom, -w, f.v_top, -f.l);       // right edge
+  quad(w, f.v_top, -w, f.v_top, f.u);       // top edge
+  quad(w, f.v_bottom, w, f.v_top, f.l);     // left edge
+  quad(-w, f.v_bottom, -w, f.v_top, -f.l);  // right edge
   const bool on_ground = std::abs(f.world(0.0, 0.0, f.v_bottom).z()) < 1e-9;
   if (!on_ground) quad(w, f.v_bottom, -w, f.v_bottom, -f.u);  // bottom edge when it floats
 }

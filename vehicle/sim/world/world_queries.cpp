@@ -39,8 +39,9 @@ double face_distance(const WorldGeometry& g, const Vec3& p_world) {
 double tube_distance(const WorldGeometry& g, const Vec3& p_world) {
   const SectionQuery q = section_at(g, p_world);
   // Annulus between the outer and the inner section: exact because the sections are nested.
-  const double d_ring = std::max(section_sdf(g.cross_section, g.outer_half, q.lateral, q.vertical),
-                                 -section_sdf(g.cross_section, g.inner_half, q.lateral, q.vertical));
+  const double d_ring =
+      std::max(section_sdf(g.cross_section, g.outer_half, q.lateral, q.vertical),
+               -section_sdf(g.cross_section, g.inner_half, q.lateral, q.vertical));
   const double d_length =
       q.along != 0.0 ? std::abs(q.along) : -std::min(q.s, g.axis.length() - q.s);
   return extrude(d_ring, d_length);
@@ -148,8 +149,8 @@ Vec3 normal_at(const WorldGeometry& g, const Vec3& p_world) {
   Vec3 gradient;
   for (int i = 0; i < 3; ++i) {
     const Vec3 step = kNormalStep * Vec3::Unit(i);
-    gradient[i] = solid_distance(g, nearest, p_world + step) -
-                  solid_distance(g, nearest, p_world - step);
+    gradient[i] =
+        solid_distance(g, nearest, p_world + step) - solid_distance(g, nearest, p_world - step);
   }
   const double norm = gradient.norm();
   return norm > 0.0 ? Vec3(gradient / norm) : Vec3::UnitZ();

@@ -103,7 +103,8 @@ MarkerSpec read_markers(const YAML::Node& node, const std::string& source) {
                            "markers.dictionary", source);
   const YAML::Node ids = require(node, "ids", "markers.ids", source);
   if (!ids.IsSequence()) fail(source, "markers.ids", "must be a list of integers" + at_line(ids));
-  for (const auto& id : ids) m.ids.push_back(static_cast<int>(read_integer(id, "markers.ids", source)));
+  for (const auto& id : ids)
+    m.ids.push_back(static_cast<int>(read_integer(id, "markers.ids", source)));
   m.side_m = read_number(require(node, "side", "markers.side", source), "markers.side", source);
   return m;
 }

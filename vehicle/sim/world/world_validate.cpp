@@ -30,13 +30,13 @@ std::string vec(const Vec3& v) {
 // Number of markers in each predefined OpenCV dictionary (ids must be below it).
 const std::map<std::string, int>& dictionary_sizes() {
   static const std::map<std::string, int> sizes = {
-      {"DICT_4X4_50", 50},          {"DICT_4X4_100", 100},         {"DICT_4X4_250", 250},
-      {"DICT_4X4_1000", 1000},      {"DICT_5X5_50", 50},           {"DICT_5X5_100", 100},
-      {"DICT_5X5_250", 250},        {"DICT_5X5_1000", 1000},       {"DICT_6X6_50", 50},
-      {"DICT_6X6_100", 100},        {"DICT_6X6_250", 250},         {"DICT_6X6_1000", 1000},
-      {"DICT_7X7_50", 50},          {"DICT_7X7_100", 100},         {"DICT_7X7_250", 250},
-      {"DICT_7X7_1000", 1000},      {"DICT_ARUCO_ORIGINAL", 1024}, {"DICT_APRILTAG_16h5", 30},
-      {"DICT_APRILTAG_25h9", 35},   {"DICT_APRILTAG_36h10", 2320}, {"DICT_APRILTAG_36h11", 587}};
+      {"DICT_4X4_50", 50},        {"DICT_4X4_100", 100},         {"DICT_4X4_250", 250},
+      {"DICT_4X4_1000", 1000},    {"DICT_5X5_50", 50},           {"DICT_5X5_100", 100},
+      {"DICT_5X5_250", 250},      {"DICT_5X5_1000", 1000},       {"DICT_6X6_50", 50},
+      {"DICT_6X6_100", 100},      {"DICT_6X6_250", 250},         {"DICT_6X6_1000", 1000},
+      {"DICT_7X7_50", 50},        {"DICT_7X7_100", 100},         {"DICT_7X7_250", 250},
+      {"DICT_7X7_1000", 1000},    {"DICT_ARUCO_ORIGINAL", 1024}, {"DICT_APRILTAG_16h5", 30},
+      {"DICT_APRILTAG_25h9", 35}, {"DICT_APRILTAG_36h10", 2320}, {"DICT_APRILTAG_36h11", 587}};
   return sizes;
 }
 
@@ -50,8 +50,9 @@ void validate_markers(const MarkerSpec& m, const std::string& source) {
   const auto dict = dictionary_sizes().find(m.dictionary);
   if (dict == dictionary_sizes().end()) {
     fail(source, "markers.dictionary",
-         "unknown ArUco dictionary '" + m.dictionary + "' (expected an OpenCV predefined name such "
-         "as DICT_4X4_50)");
+         "unknown ArUco dictionary '" + m.dictionary +
+             "' (expected an OpenCV predefined name such "
+             "as DICT_4X4_50)");
   }
   if (m.ids.size() != 4) {
     fail(source, "markers.ids",
@@ -87,9 +88,9 @@ void check_steepness(const WorldGeometry& g, const std::string& source) {
 void check_curvature(const WorldSpec& spec, const WorldGeometry& g, const std::string& source) {
   if (g.axis.min_radius() < spec.size_m) {
     fail(source, "centerline",
-         "minimum radius of curvature " + num(g.axis.min_radius()) + " m at s = " +
-             num(g.axis.min_radius_s()) + " m is below the limit size = " + num(spec.size_m) +
-             " m (the inner wall would fold)");
+         "minimum radius of curvature " + num(g.axis.min_radius()) +
+             " m at s = " + num(g.axis.min_radius_s()) +
+             " m is below the limit size = " + num(spec.size_m) + " m (the inner wall would fold)");
   }
 }
 
@@ -109,9 +110,8 @@ void check_self_intersection(const WorldSpec& spec, const WorldGeometry& g,
       const double d = (p[i] - p[j]).norm();
       if (d < clearance) {
         fail(source, "centerline",
-             "axis self-intersects: s = " + num(i * ds) + " m and s = " + num(j * ds) +
-                 " m are " + num(d) + " m apart, below size + 2 * wall_thickness = " +
-                 num(clearance) + " m");
+             "axis self-intersects: s = " + num(i * ds) + " m and s = " + num(j * ds) + " m are " +
+                 num(d) + " m apart, below size + 2 * wall_thickness = " + num(clearance) + " m");
       }
     }
   }
@@ -140,11 +140,13 @@ void check_markers_fit(const WorldSpec& spec, const WorldGeometry& g, const std:
       if (std::abs(q.y()) > f.half_width + 1e-9 || q.z() > f.v_top + 1e-9 ||
           q.z() < f.v_bottom - 1e-9) {
         fail(source, "markers.side",
-             "markers of side " + num(spec.markers->side_m) + " m do not fit on the entrance face "
-             "(a marker corner is at lateral " + num(q.y()) + " m, vertical " + num(q.z()) +
-             " m; the face spans lateral +-" + num(f.half_width) + " m, vertical " +
-             num(f.v_bottom) + ".." + num(f.v_top) + " m, cut by the ground); raise the centre "
-             "line or use smaller markers");
+             "markers of side " + num(spec.markers->side_m) +
+                 " m do not fit on the entrance face "
+                 "(a marker corner is at lateral " +
+                 num(q.y()) + " m, vertical " + num(q.z()) + " m; the face spans lateral +-" +
+                 num(f.half_width) + " m, vertical " + num(f.v_bottom) + ".." + num(f.v_top) +
+                 " m, cut by the ground); raise the centre "
+                 "line or use smaller markers");
       }
     }
   }
@@ -168,7 +170,8 @@ void validate_spec_values(const WorldSpec& spec, const std::string& source) {
   }
   for (size_t i = 0; i < spec.centerline.size(); ++i) {
     const std::string key = "centerline[" + std::to_string(i) + "]";
-    if (!spec.centerline[i].allFinite()) fail(source, key, "non-finite point " + vec(spec.centerline[i]));
+    if (!spec.centerline[i].allFinite())
+      fail(source, key, "non-finite point " + vec(spec.centerline[i]));
     if (i > 0 && (spec.centerline[i] - spec.centerline[i - 1]).norm() < kDuplicatePointDistance) {
       fail(source, key, "duplicates the previous point " + vec(spec.centerline[i]));
     }

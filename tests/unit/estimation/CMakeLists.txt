@@ -1,0 +1,14 @@
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d aruco)
+
+# Synthetic entrance scenes (OpenCV drawMarker + warpPerspective, analytic depth), shared with the
+# estimation benchmarks.
+add_library(tunnelfly_estimation_synthetic STATIC synthetic_entrance.cpp)
+target_link_libraries(tunnelfly_estimation_synthetic PUBLIC tunnelfly::common PRIVATE ${OpenCV_LIBS})
+target_include_directories(tunnelfly_estimation_synthetic SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+tunnelfly_gtest(estimation_entrance_test LABELS unit
+  SOURCES entrance_localizer_test.cpp
+  LIBS tunnelfly::estimation tunnelfly_estimation_synthetic)
+tunnelfly_gtest(estimation_parts_test LABELS unit
+  SOURCES marker_lifter_test.cpp robust_stats_test.cpp entrance_config_test.cpp
+  LIBS tunnelfly::estimation tunnelfly_estimation_synthetic)

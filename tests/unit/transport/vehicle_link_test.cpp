@@ -1,0 +1,176 @@
+// VehicleLink over real DDS in one process (loopback profile, a domain of its own): the "ground"
+// end is built from the same wire helpers the ground station uses.
+#include "vehicle/transport/vehicle_link.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <functional>
+#include <thread>
+
+#include "common/messages/wire.h"
+#include "tunnelfly_msgs.h"
+
+namespace tunnelfly::transport {
+namespace {
+
+using messages::Topic;
+
+int test_domain() { return 1 + static_cast<int>((getpid() * 31u + 7u) % 200u); }
+
+bool eventually(const std::function<bool()>& pred, double timeout_s = 5.0) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return pred();
+}
+
+class VehicleLinkTest : public ::testing::Test {
+ protected:
+  VehicleLinkTest() : ground_(static_cast<uint32_t>(test_domain())) {
+    config_.vehicle_id = "unit" + std::to_string(getpid());
+    config_.domain_id = test_domain();
+  }
+  messages::Participant ground_;
+  VehicleLinkConfig config_;
+};
+
+TEST_F(VehicleLinkTest, StateArrivesKeyedByVehicleId) {
+  const dds_entity_t reader = ground_.create_reader(Topic::kState);
+  VehicleLink link(config_);
+  StateSample s;
+  s.t_s = 12.5;
+  s.p_world_body = Vec3(1, 2, 3);
+  s.mission_state = MissionState::kInTunnel;
+  s.estimator_health = "ok";
+  std::vector<messages::Keyed<StateSample>> got;
+  ASSERT_TRUE(eventually([&] {
+    link.publish_state(s);
+    got = messages::take_states(reader);
+    return !got.empty();
+  }));
+  EXPECT_EQ(got[0].vehicle_id, config_.vehicle_id);
+  EXPECT_DOUBLE_EQ(got[0].sample.t_s, 12.5);
+  EXPECT_EQ(got[0].sample.p_world_body, Vec3(1, 2, 3));
+  EXPECT_EQ(got[0].sample.mission_state, MissionState::kInTunnel);
+  EXPECT_EQ(got[0].sample.estimator_health, "ok");
+  EXPECT_EQ(link.stats().write_failures, 0u);
+}
+
+TEST_F(VehicleLinkTest, CommandsAreDeduplicatedFilteredAndUnknownKindsRejected) {
+  const dds_entity_t writer = ground_.create_writer(Topic::kCommand);
+  const dds_entity_t acks = ground_.create_reader(Topic::kAck);
+  VehicleLink link(config_);
+  ASSERT_TRUE(eventually([&] {
+    dds_publication_matched_status_t st;
+    dds_get_publication_matched_status(writer, &st);
+    return st.current_count > 0;
+  }));
+  auto send = [&](const std::string& vid, uint64_t id, uint8_t kind) {
+    tunnelfly_msg_OperatorCommand m{};
+    m.vehicle_id = const_cast<char*>(vid.c_str());
+    m.command_id = id;
+    m.kind = kind;
+    m.value = 1.0;
+    m.issuer = const_cast<char*>("test");
+    ASSERT_EQ(dds_write(writer, &m), DDS_RETCODE_OK);
+  };
+  send(config_.vehicle_id, 1, static_cast<uint8_t>(CommandKind::kHold));
+  send(config_.vehicle_id, 1, static_cast<uint8_t>(CommandKind::kHold));
+  send("someone_else", 2, static_cast<uint8_t>(CommandKind::kAbort));
+  send(config_.vehicle_id, 3, 99);
+  std::vector<OperatorCommand> got;
+  ASSERT_TRUE(eventually([&] {
+    for (auto& c : link.poll_commands()) got.push_back(c);
+    return link.stats().invalid_commands == 1 && link.stats().duplicate_commands == 1;
+  }));
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].command_id, 1u);
+  EXPECT_EQ(got[0].kind, CommandKind::kHold);
+  std::vector<messages::AckSample> a;
+  ASSERT_TRUE(eventually([&] {
+    for (auto& x : messages::take_acks(acks)) a.push_back(x);
+    return !a.empty();
+  }));
+  EXPECT_EQ(a[0].ack.command_id, 3u);
+  EXPECT_EQ(a[0].ack.result, CommandResult::kRejected);
+  EXPECT_EQ(a[0].ack.reason, "unknown command kind 99");
+}
+
+TEST_F(VehicleLinkTest, GroundHeartbeatsDriveLinkLossAndMapReplay) {
+  const dds_entity_t hb_writer = ground_.create_writer(Topic::kGroundHeartbeat);
+  const dds_entity_t hb_reader = ground_.create_reader(Topic::kVehicleHeartbeat);
+  VehicleLink link(config_);
+  EXPECT_TRUE(link.link_lost(0.0));
+  EXPECT_FALSE(link.full_snapshot_wanted());
+
+  auto update = [](uint64_t seq, bool full) {
+    map_codec::MapUpdate u;
+    u.sequence = seq;
+    u.full = full;
+    u.resolution_m = 0.04;
+    u.zstd_bytes.assign(100 + seq, static_cast<uint8_t>(seq));
+    return u;
+  };
+  ASSERT_TRUE(link.publish_map(update(1, true), 0.0));
+  ASSERT_TRUE(link.publish_map(update(2, false), 0.1));
+  ASSERT_TRUE(link.publish_map(update(3, false), 0.2));
+
+  // A ground joins late: its map reader first gets the transient-local history...
+  const dds_entity_t map_reader = ground_.create_reader(Topic::kMap);
+  std::vector<uint64_t> seqs;
+  auto collect = [&] {
+    for (auto& m : messages::take_maps(map_reader)) seqs.push_back(m.sample.update.sequence);
+  };
+  ASSERT_TRUE(eventually([&] {
+    collect();
+    return seqs.size() >= 3;
+  }));
+  EXPECT_EQ(seqs, (std::vector<uint64_t>{1, 2, 3}));
+
+  // ...then its first heartbeat (a new session) makes the vehicle replay full + regions again.
+  seqs.clear();
+  messages::HeartbeatSample hb;
+  hb.vehicle_id = config_.vehicle_id;
+  hb.session_id = 777;
+  hb.seq = 1;
+  hb.t_s = 50.0;
+  double now = 10.0;
+  ASSERT_TRUE(eventually([&] {
+    messages::write_heartbeat(hb_writer, hb);
+    link.heartbeat(now);
+    now += 0.01;
+    collect();
+    return seqs.size() >= 3;
+  }));
+  EXPECT_EQ(seqs, (std::vector<uint64_t>{1, 2, 3}));
+  EXPECT_EQ(link.stats().map_replays, 1u);
+  EXPECT_EQ(link.stats().ground_sessions, 1u);
+  EXPECT_FALSE(link.link_lost(now));
+  EXPECT_TRUE(link.link_lost(now + 5.1));
+
+  // The vehicle echoes the ground heartbeat for the round-trip time.
+  std::vector<messages::HeartbeatSample> echoes;
+  ASSERT_TRUE(eventually([&] {
+    link.heartbeat(now);
+    for (auto& e : messages::take_heartbeats(hb_reader)) echoes.push_back(e);
+    return !echoes.empty() && echoes.back().echo_seq == 1;
+  }));
+  EXPECT_DOUBLE_EQ(echoes.back().echo_t_s, 50.0);
+  EXPECT_DOUBLE_EQ(echoes.back().speed_max_mps, config_.speed_max_mps);
+}
+
+TEST(VehicleLinkConfigTest, BadConfigurationIsRefused) {
+  VehicleLinkConfig c;
+  c.vehicle_id = "";
+  EXPECT_THROW(VehicleLink{c}, std::invalid_argument);
+  c.vehicle_id = "x";
+  c.link_loss_timeout_s = 0.5;
+  EXPECT_THROW(VehicleLink{c}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tunnelfly::transport

@@ -1,0 +1,135 @@
+#include "vehicle/mission/mission_config.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tunnelfly::mission {
+namespace {
+
+using C = MissionConfig;
+
+// One row per field: written once, used to declare the ParamSet and to validate a struct built in
+// code. The default is the member initialiser.
+struct Field {
+  double C::*as_double = nullptr;
+  int C::*as_int = nullptr;
+  const char* key = "";
+  double min_value = 0.0;
+  double max_value = 0.0;
+  const char* unit = "1";
+  const char* description = "";
+};
+
+const std::vector<Field>& table() {
+  static const std::vector<Field> fields = {
+      {&C::takeoff_settle_s, nullptr, "takeoff_settle_time", 0.0, 30.0, "s",
+       "Hover this long after take-off before localising the entrance, so the controller's "
+       "transient has died out and the marker frames are steady (~3 controller time constants)."},
+      {&C::localisation_timeout_s, nullptr, "localisation_timeout", 1.0, 300.0, "s",
+       "No confident entrance estimate by then: ABORT and hold. 20 s gives the localiser hundreds "
+       "of 30 Hz frames for its multiple detections and outlier rejection (Sec. III-A)."},
+      {&C::min_entrance_confidence, nullptr, "min_entrance_confidence", 0.0, 1.0, "1",
+       "EntranceEstimate confidence needed to offer the entrance to the operator; below it the "
+       "mission keeps localising until the timeout."},
+      {&C::speed_default_mps, nullptr, "speed.default", 0.1, 2.5, "m/s",
+       "Desired speed in the tunnel until the operator sets one: 1.0 m/s, where the paper's "
+       "curved tunnels show their lowest lateral and vertical errors (Sec. IV)."},
+      {&C::speed_min_mps, nullptr, "speed.min", 0.05, 2.5, "m/s",
+       "Lowest SetSpeed accepted: 0.1 m/s, the slowest speed the paper tested (Sec. III-C-2)."},
+      {&C::speed_max_mps, nullptr, "speed.max", 0.1, 3.0, "m/s",
+       "Highest SetSpeed accepted: 2.5 m/s, the fastest speed the paper tested (60% wall contact "
+       "there; the practical range is 1.0-1.5 m/s)."},
+      {&C::approach_standoff_m, nullptr, "approach.standoff", 0.0, 5.0, "m",
+       "The approach passes a point this far out on the entrance axis, so the last metre is "
+       "flown straight along the normal into the aerodynamic change at the entrance."},
+      {&C::approach_max_accel_mps2, nullptr, "approach.max_accel", 0.1, 5.0, "m/s^2",
+       "Acceleration used to allocate the approach mini-jerk's durations: gentle (~6 deg tilt) "
+       "so the vehicle arrives settled at v_des."},
+      {&C::approach_run_in_s, nullptr, "approach.run_in", 0.2, 3.0, "s",
+       "The approach continues at v_des along the normal for this long past the entrance plane, "
+       "so the first intra-tunnel replans start from a moving state; 5 replan periods."},
+      {&C::entrance_tolerance_m, nullptr, "approach.entrance_tolerance", 0.0, 0.5, "m",
+       "Intra-tunnel replanning starts once the vehicle is this close to the entrance plane "
+       "(or past it)."},
+      {&C::replan_period_s, nullptr, "replan_period", 0.02, 1.0, "s",
+       "Peri-replanning period inside the tunnel: 10 Hz in the paper (Sec. III-A)."},
+      {nullptr, &C::max_replan_failures, "max_replan_failures", 1.0, 100.0, "1",
+       "Consecutive failed replans (the last valid trajectory keeps flying) before the safe "
+       "stop: 5 periods = 0.5 s, well inside a 1.9 m plan at up to 2.5 m/s."},
+      {&C::min_clearance_m, nullptr, "min_clearance", 0.0, 1.0, "m",
+       "EDF at the vehicle centre below this triggers the safe stop: 0.20 m is the propeller "
+       "radius of the 0.40 m vehicle, i.e. the props are about to touch the wall."},
+      {&C::replan_overrun_budget_s, nullptr, "replan_overrun_budget", 0.001, 1.0, "s",
+       "A replan taking longer than this (wall clock) is counted and warned: half the 0.1 s "
+       "period, the time the commit horizon leaves for planning onboard."},
+      {&C::trajectory_reserve_s, nullptr, "trajectory_reserve", 0.05, 2.0, "s",
+       "When the executing trajectory ends within this time and no new plan arrived, stop (or "
+       "exit, if the exit is known) rather than let it run out at speed: two replan periods."},
+      {&C::exit_margin_m, nullptr, "exit.margin", 0.0, 2.0, "m",
+       "The exit counts as reached when the vehicle is this close along track to the point "
+       "where the centre line stopped with 'exit reached' (half of a 0.6 m tunnel)."},
+      {&C::exit_clearance_margin_m, nullptr, "exit.clearance_margin", 0.0, 1.0, "m",
+       "The exit also counts as reached when the EDF at the vehicle exceeds D/2 plus this: the "
+       "walls have fallen away (Algorithm 1's stop rule, with margin for map noise)."},
+      {&C::exit_runout_m, nullptr, "exit.runout", 0.0, 5.0, "m",
+       "After the exit the post-planning mini-jerk keeps flying straight this far along the exit "
+       "direction before braking, to clear the exit's recirculating downwash."},
+      {&C::deceleration_mps2, nullptr, "deceleration", 0.2, 8.0, "m/s^2",
+       "Braking of the post-exit stop, the safe stop and pre-tunnel holds: 1.5 m/s^2 (~9 deg "
+       "tilt) stops 2.5 m/s in ~2.1 m, 1 m/s in 0.33 m."},
+  };
+  return fields;
+}
+
+double value_of(const C& config, const Field& field) {
+  return field.as_double ? config.*field.as_double : static_cast<double>(config.*field.as_int);
+}
+
+std::string full_key(const Field& field) { return std::string("mission.") + field.key; }
+
+}  // namespace
+
+void declare_params(ParamSet& params, MissionConfig& config) {
+  static const MissionConfig defaults{};
+  for (const Field& field : table()) {
+    ParamSpec spec{full_key(field), value_of(defaults, field), field.min_value, field.max_value,
+                   field.unit,      field.description};
+    if (field.as_double) {
+      params.add(&(config.*field.as_double), spec);
+    } else {
+      spec.integer = true;
+      params.add_int(&(config.*field.as_int), spec);
+    }
+  }
+}
+
+void validate(const MissionConfig& config) {
+  for (const Field& field : table()) {
+    const double value = value_of(config, field);
+    if (!std::isfinite(value) || value < field.min_value || value > field.max_value) {
+      std::ostringstream os;
+      os << full_key(field) << " = " << value << " outside [" << field.min_value << ", "
+         << field.max_value << "] " << field.unit;
+      throw std::invalid_argument(os.str());
+    }
+  }
+  if (!(config.speed_min_mps < config.speed_max_mps)) {
+    std::ostringstream os;
+    os << "mission.speed.min = " << config.speed_min_mps << " must be < mission.speed.max = "
+       << config.speed_max_mps;
+    throw std::invalid_argument(os.str());
+  }
+  if (config.speed_default_mps < config.speed_min_mps ||
+      config.speed_default_mps > config.speed_max_mps) {
+    std::ostringstream os;
+    os << "mission.speed.default = " << config.speed_default_mps << " outside [mission.speed.min, "
+       << "mission.speed.max] = [" << config.speed_min_mps << ", " << config.speed_max_mps
+       << "] m/s";
+    throw std::invalid_argument(os.str());
+  }
+}
+
+}  // namespace tunnelfly::mission
