@@ -93,6 +93,7 @@ StationCore::StationCore(const StationConfig& config, std::string token, uint64_
       token_(std::move(token)),
       session_id_(session_id),
       next_command_id_(command_id_base),
+      state_limiter_(config.state_rate_hz, 2.0),
       decoder_(std::make_unique<map_codec::MapDecoder>()) {
   if (token_.size() < 16) throw std::invalid_argument("StationCore: token shorter than 16 chars");
 }
@@ -146,7 +147,9 @@ std::string StationCore::state_json() const {
 }
 
 void StationCore::push_state(double now_s) {
-  if (!state_pending_ || now_s - last_state_push_s_ < 1.0 / config_.state_rate_hz) return;
+  // A token bucket rather than a minimum spacing: states arriving at (or below) the rate with
+  // jitter go out at once instead of waiting for the next slot; faster input is thinned out.
+  if (!state_pending_ || !state_limiter_.allow(now_s)) return;
   push_all(state_json());
   state_pending_ = false;
   last_state_push_s_ = now_s;
@@ -438,7 +441,7 @@ std::optional<messages::HeartbeatSample> StationCore::heartbeat_due(double now_s
 double StationCore::next_due_s(double now_s) const {
   double due = last_heartbeat_tx_s_ + config_.heartbeat_period_s;
   due = std::min(due, last_link_push_s_ + 1.0 / config_.link_rate_hz);
-  if (state_pending_) due = std::min(due, last_state_push_s_ + 1.0 / config_.state_rate_hz);
+  if (state_pending_) due = std::min(due, now_s + 0.25 / config_.state_rate_hz);
   if (map_dirty_) due = std::min(due, last_map_push_s_ + 1.0 / config_.map_rate_hz);
   return std::max(0.0, due - now_s);
 }

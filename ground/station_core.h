@@ -124,6 +124,7 @@ class StationCore {
   // Latest telemetry of the watched vehicle (JSON kept ready for newcomers).
   std::optional<messages::StateSample> state_;
   bool state_pending_ = false;
+  RateLimiter state_limiter_;
   double last_state_push_s_ = -1e9;
   double lateral_error_m_ = 0.0;
   std::vector<Vec3> centre_line_;

@@ -101,6 +101,7 @@ async function main() {
   const confirm = page.locator('#confirm-btn');
   await confirm.waitFor({ state: 'visible' });
   await page.waitForFunction(() => !document.getElementById('confirm-btn').disabled, null, { timeout: 10000 });
+  step('confirm enabled');
   await confirm.click();  // arm
   if (!(await confirm.getAttribute('class')).includes('armed')) throw new Error('confirm did not arm');
   await confirm.click();  // confirm
@@ -137,6 +138,9 @@ async function onFailure(e) {
   if (currentPage) {
     const shot = path.join(bin, 'tests/e2e/dashboard-failure.png');
     await currentPage.screenshot({ path: shot }).catch(() => {});
+    const log = await currentPage.$eval('#command-log', (l) => l.innerText).catch(() => '?');
+    const btn = await currentPage.$eval('#confirm-btn', (b) => `${b.className} disabled=${b.disabled}`).catch(() => '?');
+    console.error(`e2e: command log: ${JSON.stringify(log)}; confirm button: ${btn}`);
     console.error(`e2e: failure screenshot ${shot}`);
   }
   cleanup();

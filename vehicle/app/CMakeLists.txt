@@ -6,14 +6,17 @@ tunnelfly_module(app
   SOURCES
     flight_log.cpp
     flight_metrics.cpp
+    mission_flight.cpp
     reference_flight.cpp
     reference_trajectory.cpp
     simulated_vehicle.cpp
     summary.cpp
+    truth_pose_estimator.cpp
     vehicle_config.cpp
   PUBLIC_LIBS
     tunnelfly::common tunnelfly::control tunnelfly::sim_world tunnelfly::sim_physics
-    tunnelfly::sim_flight_controller
+    tunnelfly::sim_flight_controller tunnelfly::sim_sensors tunnelfly::mapping tunnelfly::estimation
+    tunnelfly::planning tunnelfly::mission
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
 add_executable(tunnelfly-vehicle main.cpp)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/log/log.h"
+#include "vehicle/app/mission_flight.h"
 #include "vehicle/app/reference_flight.h"
 #include "vehicle/app/summary.h"
 #include "vehicle/app/vehicle_config.h"
@@ -21,6 +22,7 @@ namespace {
 struct CliOptions {
   std::string world = "straight";
   bool reference = false;
+  bool auto_confirm = false;
   bool help_params = false;
   std::string params_file;
   std::vector<std::string> overrides;
@@ -46,6 +48,8 @@ int main(int argc, char** argv) {
   app.add_option("--world", cli.world, "built-in world name or path to a world YAML file");
   app.add_flag("--reference", cli.reference,
                "fly the true centre line with the true state (physics + control only)");
+  app.add_flag("--auto-confirm", cli.auto_confirm,
+               "confirm the entrance automatically (stands in for the operator)");
   app.add_option("--speed", cli.flight.speed_mps, "desired speed in the tunnel [m/s]")
       ->check(CLI::Range(0.05, 3.0));
   app.add_option("--seed", cli.flight.seed, "simulation seed (same seed, same flight)");
@@ -73,18 +77,25 @@ int main(int argc, char** argv) {
     }
     if (!cli.params_file.empty()) params.apply_yaml_file(cli.params_file);
     for (const auto& kv : cli.overrides) params.apply_override(kv);
-    if (!cli.reference) {
-      throw std::invalid_argument("only --reference flights exist in this build");
-    }
     const sim::World world(sim::resolve_world(cli.world));
     if (!cli.flight.log_dir.empty()) std::filesystem::create_directories(cli.flight.log_dir);
-    log::info("flying '" + world.spec().name + "' at " + std::to_string(cli.flight.speed_mps) +
-              " m/s, seed " + std::to_string(cli.flight.seed));
-    const app::FlightResult result = app::fly_reference(world, config, cli.flight);
-    const std::string json = app::summary_json(world.spec().name, cli.flight, result);
+    log::info(std::string(cli.reference ? "reference flight" : "mission") + " in '" +
+              world.spec().name + "' at " + std::to_string(cli.flight.speed_mps) + " m/s, seed " +
+              std::to_string(cli.flight.seed));
+    std::string json, outcome;
+    if (cli.reference) {
+      const app::FlightResult result = app::fly_reference(world, config, cli.flight);
+      json = app::summary_json(world.spec().name, cli.flight, result);
+      outcome = result.outcome;
+    } else {
+      app::MissionOptions options{cli.flight, cli.auto_confirm};
+      const app::MissionResult result = app::fly_mission(world, config, options);
+      json = app::mission_summary_json(world.spec().name, options, result);
+      outcome = result.flight.outcome;
+    }
     std::cout << json << std::endl;
     if (!cli.flight.log_dir.empty()) write_summary_file(cli.flight.log_dir, json);
-    return result.outcome == "success" ? 0 : kExitFlightFailed;
+    return outcome == "success" ? 0 : kExitFlightFailed;
   } catch (const std::invalid_argument& e) {
     std::cerr << "tunnelfly-vehicle: " << e.what() << "\n";
     return kExitBadInput;

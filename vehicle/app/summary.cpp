@@ -4,8 +4,10 @@
 
 namespace tunnelfly::app {
 
-std::string summary_json(const std::string& world, const FlightOptions& options,
-                         const FlightResult& r) {
+namespace {
+
+nlohmann::ordered_json flight_json(const std::string& world, const FlightOptions& options,
+                                   const FlightResult& r) {
   nlohmann::ordered_json j;
   j["world"] = world;
   j["seed"] = options.seed;
@@ -20,6 +22,30 @@ std::string summary_json(const std::string& world, const FlightOptions& options,
   j["rmse_samples"] = r.rmse.samples;
   j["max_lateral_error_m"] = r.max_lateral_error_m;
   j["realtime_factor"] = r.realtime_factor;
+  return j;
+}
+
+}  // namespace
+
+std::string summary_json(const std::string& world, const FlightOptions& options,
+                         const FlightResult& r) {
+  return flight_json(world, options, r).dump();
+}
+
+std::string mission_summary_json(const std::string& world, const MissionOptions& options,
+                                 const MissionResult& r) {
+  nlohmann::ordered_json j = flight_json(world, options.flight, r.flight);
+  j["state"] = r.state_reached;
+  j["entrance_error_m"] = r.entrance_error_m;
+  j["entrance_normal_error_deg"] = r.entrance_normal_error_deg;
+  j["replans"] = r.replans;
+  j["replan_ms"] = {{"p50", r.replan_ms_p50}, {"p99", r.replan_ms_p99}, {"max", r.replan_ms_max}};
+  j["mapping_ms"] = {{"p50", r.mapping_ms.percentile(0.5)}, {"p99", r.mapping_ms.percentile(0.99)}};
+  j["tunnel_time_s"] = r.tunnel_time_s;
+  if (!r.abort_reason.empty()) j["abort_reason"] = r.abort_reason;
+  nlohmann::ordered_json modules;
+  for (const auto& [name, seconds] : r.module_wall_s) modules[name] = seconds;
+  j["module_wall_s"] = modules;
   return j.dump();
 }
 

@@ -14,6 +14,12 @@ void declare_params(ParamSet& p, RunConfig& c) {
                            "hover time after the trajectory ends before the flight is judged"});
   p.add(&c.timeout_margin_s, {"run.timeout_margin_s", 15.0, 1.0, 600.0, "s",
                               "time beyond the planned duration before the flight is a timeout"});
+  p.add(&c.mission_time_limit_s, {"run.mission_time_limit_s", 150.0, 10.0, 3600.0, "s",
+                                  "autonomous mission: simulated time before it is a timeout "
+                                  "(the slowest catalogue mission at 0.2 m/s takes ~70 s)"});
+  p.add(&c.stuck_window_s, {"run.stuck_window_s", 8.0, 1.0, 120.0, "s",
+                            "autonomous mission: moving less than 5 cm for this long while flying "
+                            "an approach or the tunnel is 'stuck'"});
 }
 
 void declare_params(ParamSet& p, ReferencePlanConfig& c) {
@@ -39,6 +45,12 @@ void declare_all_params(ParamSet& params, VehicleConfig& c) {
   control::declare_params(params, c.trajectory);
   declare_params(params, c.run);
   declare_params(params, c.reference);
+  declare_params(params, c.estimator);
+  sim::declare_params(params, c.camera);
+  mapping::declare_params(params, c.mapping);
+  estimation::declare_params(params, c.entrance);
+  planning::declare_params(params, c.planner);
+  mission::declare_params(params, c.mission);
 }
 
 }  // namespace tunnelfly::app

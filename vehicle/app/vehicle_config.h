@@ -4,6 +4,12 @@
 // --param key=value see one consistent set.
 #include "common/params/param_set.h"
 #include "vehicle/app/reference_trajectory.h"
+#include "vehicle/app/truth_pose_estimator.h"
+#include "vehicle/estimation/entrance_config.h"
+#include "vehicle/mapping/mapping_config.h"
+#include "vehicle/mission/mission_config.h"
+#include "vehicle/planning/tunnel_planner.h"
+#include "vehicle/sim/sensors/camera_config.h"
 #include "vehicle/control/se3_controller.h"
 #include "vehicle/control/trajectory_server.h"
 #include "vehicle/sim/flight_controller/sim_flight_controller.h"
@@ -20,6 +26,8 @@ struct RunConfig {
   double log_rate_hz = 0.0;      // per-step CSV rows
   double settle_time_s = 0.0;    // hover after the trajectory ends before the flight is judged
   double timeout_margin_s = 0.0; // extra time beyond the plan before a flight counts as timed out
+  double mission_time_limit_s = 0.0;  // autonomous mission: simulated time before a timeout
+  double stuck_window_s = 0.0;        // autonomous mission: no progress for this long = stuck
 };
 void declare_params(ParamSet& params, RunConfig& config);
 void declare_params(ParamSet& params, ReferencePlanConfig& config);
@@ -33,6 +41,13 @@ struct VehicleConfig {
   control::TrajectoryServerConfig trajectory;
   RunConfig run;
   ReferencePlanConfig reference;
+  // Onboard stack of the autonomous mission.
+  TruthEstimatorConfig estimator;
+  sim::RgbdCameraConfig camera;
+  mapping::MapperConfig mapping;
+  estimation::EntranceLocalizerConfig entrance;
+  planning::PlannerConfig planner;
+  mission::MissionConfig mission;
 };
 
 // Declares every parameter of `config` into `params` (which keeps pointers into `config`: keep both

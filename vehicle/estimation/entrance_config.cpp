@@ -52,9 +52,9 @@ void declare_detector(ParamSet& p, MarkerDetectorConfig& c) {
              "Half window of the subpixel refinement. A 0.10 m marker at 2.5 m has ~3 px code "
              "cells; OpenCV's 5 reaches across them (0.73 px mean corner error on the synthetic "
              "entrance at 2.5 m), 2 keeps 0.22-0.24 px from 1.5 to 3 m."});
-  p.add_int(&c.adaptive_thresh_win_min_px,
-            {k + "adaptive_thresh_win_min", 3, 3, 99, "px", "Smallest adaptive threshold window "
-                                                            "(OpenCV default)."});
+  p.add_int(&c.adaptive_thresh_win_min_px, {k + "adaptive_thresh_win_min", 3, 3, 99, "px",
+                                            "Smallest adaptive threshold window "
+                                            "(OpenCV default)."});
   p.add_int(&c.adaptive_thresh_win_max_px,
             {k + "adaptive_thresh_win_max", 23, 3, 199, "px",
              "Largest adaptive threshold window (OpenCV default); covers markers up to ~100 px."});

@@ -25,15 +25,15 @@ struct MarkerDetectorConfig {
 
 // Lifting one detected quad to 3-D with the depth image registered into the grey camera.
 struct MarkerLiftConfig {
-  int depth_stride_px = 1;            // use every n-th depth pixel in u and v
-  double min_depth_m = 0.25;          // depth outside [min, max] is invalid
+  int depth_stride_px = 1;    // use every n-th depth pixel in u and v
+  double min_depth_m = 0.25;  // depth outside [min, max] is invalid
   double max_depth_m = 9.0;
-  double quad_margin_px = 1.0;        // grow the detected quad by this before gathering depth
-  int min_depth_points = 12;          // fewer registered points inside the quad: not lifted
-  double plane_inlier_m = 0.01;       // floor of the residual gate of the local plane fit
+  double quad_margin_px = 1.0;   // grow the detected quad by this before gathering depth
+  int min_depth_points = 12;     // fewer registered points inside the quad: not lifted
+  double plane_inlier_m = 0.01;  // floor of the residual gate of the local plane fit
   double max_local_plane_rms_m = 0.02;
-  double min_ray_plane_cos = 0.1;     // |cos| of the angle between a pixel ray and the plane normal
-  double border_margin_px = 2.0;      // a corner closer than this to the image edge: not lifted
+  double min_ray_plane_cos = 0.1;  // |cos| of the angle between a pixel ray and the plane normal
+  double border_margin_px = 2.0;   // a corner closer than this to the image edge: not lifted
 };
 
 struct EntranceLocalizerConfig {
@@ -42,14 +42,14 @@ struct EntranceLocalizerConfig {
   // Four marker ids in the world's order (top-left, top-right, bottom-right, bottom-left); the
   // mission copies the world's ids here. The order only names markers in reports.
   std::array<int, 4> expected_ids = {0, 1, 2, 3};
-  int min_detections_per_marker = 5;  // lifted detections needed per marker
-  int max_frames = 60;                // sliding window of frames kept
-  double outlier_k_mad = 3.0;         // drop detections beyond k robust sigmas of the median
-  double outlier_floor_m = 0.005;     // gate never tighter than this [m]
-  double max_plane_rms_m = 0.02;      // RMS of the four-centre plane fit [m]
-  double max_spread_m = 0.03;         // worst robust marker spread [m]
+  int min_detections_per_marker = 5;     // lifted detections needed per marker
+  int max_frames = 60;                   // sliding window of frames kept
+  double outlier_k_mad = 3.0;            // drop detections beyond k robust sigmas of the median
+  double outlier_floor_m = 0.005;        // gate never tighter than this [m]
+  double max_plane_rms_m = 0.02;         // RMS of the four-centre plane fit [m]
+  double max_spread_m = 0.03;            // worst robust marker spread [m]
   double min_plane_conditioning = 0.05;  // in-plane singular value ratio of the marker layout
-  int normal_from_corners = 0;        // 0: plane of the four centres (paper); 1: centres + corners
+  int normal_from_corners = 0;  // 0: plane of the four centres (paper); 1: centres + corners
 };
 
 void declare_params(ParamSet& params, EntranceLocalizerConfig& config);

@@ -49,8 +49,7 @@ std::string join(const std::vector<std::string>& parts, const char* separator) {
   return out;
 }
 
-void add_marker(const FrameMarker& m, const std::array<int, 4>& ids, WindowSamples* w,
-                bool* used) {
+void add_marker(const FrameMarker& m, const std::array<int, 4>& ids, WindowSamples* w, bool* used) {
   if (!m.expected) {
     ++w->unexpected[m.id];
     return;
@@ -83,8 +82,9 @@ WindowSamples collect(const std::deque<FrameDetections>& frames, const std::arra
 }
 
 std::string most_common_reason(const std::map<std::string, int>& reasons) {
-  const auto it = std::max_element(reasons.begin(), reasons.end(),
-                                   [](const auto& a, const auto& b) { return a.second < b.second; });
+  const auto it =
+      std::max_element(reasons.begin(), reasons.end(),
+                       [](const auto& a, const auto& b) { return a.second < b.second; });
   return it == reasons.end() ? std::string() : it->first;
 }
 
@@ -243,7 +243,8 @@ EntranceEstimate estimate_entrance(const std::deque<FrameDetections>& frames,
   e.valid = true;
   e.confidence = confidence_of(e, config);
   e.status = "ok: 4 markers, " + std::to_string(e.detections) + " frames, spread " +
-             fmt(e.spread_m) + " m, plane rms " + fmt(e.plane_rms_m) + " m" + ignored_note(w, config);
+             fmt(e.spread_m) + " m, plane rms " + fmt(e.plane_rms_m) + " m" +
+             ignored_note(w, config);
   return e;
 }
 

@@ -58,8 +58,7 @@ FrameMarker EntranceLocalizer::lift_to_world(const MarkerDetection2d& detection,
     marker.reason = "not expected";
     return marker;
   }
-  const MarkerLift lift =
-      lift_marker(detection.corners_px, depth, grey.intrinsics, config_.lift);
+  const MarkerLift lift = lift_marker(detection.corners_px, depth, grey.intrinsics, config_.lift);
   marker.depth_points = lift.depth_points;
   marker.plane_rms_m = lift.plane_rms_m;
   marker.lifted = lift.ok;

@@ -30,12 +30,12 @@ struct FrameMarker {
   Vec3 p_world_center = Vec3::Zero();   // [m], with the estimated body pose
   std::array<Vec3, 4> p_world_corners;  // [m]
   int depth_points = 0;
-  double plane_rms_m = 0.0;             // local depth plane residual [m]
+  double plane_rms_m = 0.0;  // local depth plane residual [m]
 };
 
 struct FrameDetections {
-  double t_s = 0.0;                   // grey frame time [s]
-  Vec3 p_world_cam = Vec3::Zero();    // grey camera position from the estimated pose [m]
+  double t_s = 0.0;                 // grey frame time [s]
+  Vec3 p_world_cam = Vec3::Zero();  // grey camera position from the estimated pose [m]
   std::vector<FrameMarker> markers;
 };
 

@@ -12,7 +12,8 @@ struct MarkerDetector::Impl {
   cv::Ptr<cv::aruco::DetectorParameters> parameters;
 };
 
-MarkerDetector::MarkerDetector(const MarkerDetectorConfig& config) : impl_(std::make_unique<Impl>()) {
+MarkerDetector::MarkerDetector(const MarkerDetectorConfig& config)
+    : impl_(std::make_unique<Impl>()) {
   dictionary_size(config.dictionary);  // throws naming the key for an unknown dictionary
   impl_->dictionary = cv::aruco::getPredefinedDictionary(config.dictionary);
   auto& p = impl_->parameters;

@@ -17,10 +17,11 @@ double cross2(const Pixel& a, const Pixel& b) { return a.x() * b.y() - a.y() * b
 
 void check_intrinsics(const CameraIntrinsics& k, const char* name) {
   if (!(k.fx > 0.0) || !(k.fy > 0.0) || k.width <= 0 || k.height <= 0) {
-    throw std::invalid_argument(std::string(name) + " intrinsics need fx, fy > 0 and a positive "
-                                "size (fx = " + std::to_string(k.fx) + ", fy = " +
-                                std::to_string(k.fy) + ", " + std::to_string(k.width) + "x" +
-                                std::to_string(k.height) + ")");
+    throw std::invalid_argument(std::string(name) +
+                                " intrinsics need fx, fy > 0 and a positive "
+                                "size (fx = " +
+                                std::to_string(k.fx) + ", fy = " + std::to_string(k.fy) + ", " +
+                                std::to_string(k.width) + "x" + std::to_string(k.height) + ")");
   }
 }
 
@@ -77,8 +78,7 @@ PlaneFit robust_local_plane(std::vector<Vec3> points, double inlier_floor_m, siz
     for (size_t i = 0; i < points.size(); ++i) {
       residuals[i] = std::abs(fit.normal.dot(points[i] - fit.centroid));
     }
-    const double gate =
-        std::max(inlier_floor_m, 3.0 * kRobustSigmaPerMad * median_of(residuals));
+    const double gate = std::max(inlier_floor_m, 3.0 * kRobustSigmaPerMad * median_of(residuals));
     std::vector<Vec3> kept;
     kept.reserve(points.size());
     for (size_t i = 0; i < points.size(); ++i) {

@@ -29,11 +29,11 @@ RegisteredDepth register_depth(const DepthFrame& depth, const CameraIntrinsics& 
 
 struct MarkerLift {
   bool ok = false;
-  std::string reason;                 // why not lifted ("12 depth points < 20", ...); empty if ok
+  std::string reason;                  // why not lifted ("12 depth points < 20", ...); empty if ok
   std::array<Vec3, 4> p_grey_corners;  // [m], grey camera frame, ArUco corner order
-  Vec3 p_grey_center = Vec3::Zero();  // [m], the ray through the image of the marker's centre
-  int depth_points = 0;               // registered points inside the (grown) quad
-  double plane_rms_m = 0.0;           // local plane residual after outlier rejection
+  Vec3 p_grey_center = Vec3::Zero();   // [m], the ray through the image of the marker's centre
+  int depth_points = 0;                // registered points inside the (grown) quad
+  double plane_rms_m = 0.0;            // local plane residual after outlier rejection
 };
 
 MarkerLift lift_marker(const std::array<Pixel, 4>& corners_px, const RegisteredDepth& depth,

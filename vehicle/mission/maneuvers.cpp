@@ -80,8 +80,7 @@ Vec3 last_direction(const std::vector<Vec3>& path, const Vec3& fallback) {
 // ---- SplicedTrajectory ----
 
 SplicedTrajectory::SplicedTrajectory(std::shared_ptr<const Trajectory> head, double head_offset_s,
-                                     double head_duration_s,
-                                     std::shared_ptr<const Trajectory> tail)
+                                     double head_duration_s, std::shared_ptr<const Trajectory> tail)
     : head_(std::move(head)),
       head_offset_s_(head_offset_s),
       head_duration_s_(head_duration_s),
@@ -141,10 +140,12 @@ PiecewiseQuintic approach_trajectory(const ApproachRequest& r) {
   if (std::abs(r.entrance_normal_world.norm() - 1.0) > 1e-6)
     fail("approach_trajectory: entrance_normal_world norm = " +
          num(r.entrance_normal_world.norm()) + " must be 1");
-  if (!(r.v_des_mps > 0.0)) fail("approach_trajectory: v_des_mps = " + num(r.v_des_mps) + " must be > 0");
+  if (!(r.v_des_mps > 0.0))
+    fail("approach_trajectory: v_des_mps = " + num(r.v_des_mps) + " must be > 0");
   if (!(r.max_accel_mps2 > 0.0))
     fail("approach_trajectory: max_accel_mps2 = " + num(r.max_accel_mps2) + " must be > 0");
-  if (!(r.standoff_m >= 0.0)) fail("approach_trajectory: standoff_m = " + num(r.standoff_m) + " must be >= 0");
+  if (!(r.standoff_m >= 0.0))
+    fail("approach_trajectory: standoff_m = " + num(r.standoff_m) + " must be >= 0");
   const Vec3& c = r.entrance_center_world;
   const Vec3& n = r.entrance_normal_world;
   std::vector<Vec3> waypoints = {r.start.p};
@@ -157,8 +158,8 @@ PiecewiseQuintic approach_trajectory(const ApproachRequest& r) {
   waypoints.push_back(c);
   MinJerkProblem problem;
   problem.waypoints = waypoints;
-  problem.durations = allocate_durations(waypoints, r.v_des_mps, r.start.v.norm(), r.v_des_mps,
-                                         r.max_accel_mps2);
+  problem.durations =
+      allocate_durations(waypoints, r.v_des_mps, r.start.v.norm(), r.v_des_mps, r.max_accel_mps2);
   problem.start = r.start;
   problem.end.p = c;
   problem.end.v = r.v_des_mps * n;
@@ -187,7 +188,8 @@ double stopping_distance(double speed_mps, double decel_mps2) {
 std::shared_ptr<const PiecewiseQuintic> stop_along_path(const KinematicState& start,
                                                         const std::vector<Vec3>& path,
                                                         double straight_m, double decel_mps2) {
-  if (!(decel_mps2 > 0.0)) fail("stop_along_path: decel_mps2 = " + num(decel_mps2) + " must be > 0");
+  if (!(decel_mps2 > 0.0))
+    fail("stop_along_path: decel_mps2 = " + num(decel_mps2) + " must be > 0");
   const double speed = start.v.norm();
   if (speed < kAtRestSpeed) return nullptr;
   const double length = std::max(straight_m, 0.0) + stopping_distance(speed, decel_mps2);

@@ -11,8 +11,8 @@
 
 namespace tunnelfly::mission {
 
-// Plays `head` from head_offset_s for head_duration_s, then `tail` from its t = 0. Used to hand over
-// to a replanned trajectory whose t = 0 is the executing trajectory's now + commit time.
+// Plays `head` from head_offset_s for head_duration_s, then `tail` from its t = 0. Used to hand
+// over to a replanned trajectory whose t = 0 is the executing trajectory's now + commit time.
 class SplicedTrajectory : public Trajectory {
  public:
   // Unwraps `head` when it is itself a splice whose window lies in its tail, so 10 Hz replanning
@@ -47,11 +47,11 @@ class RunOnTrajectory : public Trajectory {
 };
 
 struct ApproachRequest {
-  KinematicState start;                       // executing state when the approach begins
-  Vec3 entrance_center_world = Vec3::Zero();  // [m]
-  Vec3 entrance_normal_world = Vec3::UnitX(); // unit, into the tunnel
-  double v_des_mps = 1.0;                     // end speed along the normal
-  double standoff_m = 1.0;                    // axis point this far out (skipped when passed)
+  KinematicState start;                        // executing state when the approach begins
+  Vec3 entrance_center_world = Vec3::Zero();   // [m]
+  Vec3 entrance_normal_world = Vec3::UnitX();  // unit, into the tunnel
+  double v_des_mps = 1.0;                      // end speed along the normal
+  double standoff_m = 1.0;                     // axis point this far out (skipped when passed)
   double max_accel_mps2 = 1.0;
 };
 

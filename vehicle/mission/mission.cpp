@@ -55,6 +55,7 @@ void Mission::update(const MissionInputs& in) {
   }
   t_now_s_ = in.t_s;
   p_vehicle_world_ = in.estimate.state.p_world_body;
+  has_estimate_ = true;
   check_estimate(in);
   switch (state_) {
     case MissionState::kInit:
@@ -131,8 +132,8 @@ void Mission::step_localise(const MissionInputs& in) {
     entrance_->normal_world.normalize();
     transition(MissionState::kAwaitOperator, in.t_s,
                "entrance at " + text::vec(e.center_world) + ", normal " +
-                   text::vec(entrance_->normal_world) + ", confidence " +
-                   text::num(e.confidence) + "; awaiting confirmation");
+                   text::vec(entrance_->normal_world) + ", confidence " + text::num(e.confidence) +
+                   "; awaiting confirmation");
     return;
   }
   if (usable) {
@@ -143,8 +144,8 @@ void Mission::step_localise(const MissionInputs& in) {
   }
   if (in.t_s - t_state_entered_s_ >= config_.localisation_timeout_s) {
     stats_.abort_reason = "no confident entrance estimate after " +
-                          text::num(config_.localisation_timeout_s) + " s: " +
-                          last_entrance_status_;
+                          text::num(config_.localisation_timeout_s) +
+                          " s: " + last_entrance_status_;
     brake_and_hold(in.t_s);
     transition(MissionState::kAbort, in.t_s, stats_.abort_reason + "; holding");
   }
@@ -171,7 +172,8 @@ void Mission::step_approach(const MissionInputs& in) {
     return;
   }
   if (server_.finished(in.t_s)) {
-    stats_.abort_reason = "approach ended " + text::num(to_plane_m) + " m before the entrance plane";
+    stats_.abort_reason =
+        "approach ended " + text::num(to_plane_m) + " m before the entrance plane";
     brake_and_hold(in.t_s);
     transition(MissionState::kAbort, in.t_s, stats_.abort_reason + "; holding");
   }
@@ -197,8 +199,8 @@ void Mission::step_stopping(const MissionInputs& in) {
   const Vec3 p_stop = server_.executing_state(in.t_s).p;
   hold_at(p_stop);
   if (state_ == MissionState::kExit) {
-    transition(MissionState::kHover, in.t_s, "stopped after the exit; hovering at " +
-                                                 text::vec(p_stop));
+    transition(MissionState::kHover, in.t_s,
+               "stopped after the exit; hovering at " + text::vec(p_stop));
   } else {
     event(MissionEvent::Kind::kInfo, in.t_s, "stopped; holding at " + text::vec(p_stop));
   }
@@ -218,6 +220,10 @@ void Mission::hold_at(const Vec3& p_world) {
 }
 
 void Mission::brake_and_hold(double t_s) {
+  if (state_ == MissionState::kInit) {  // the server is not ours yet: hold where the vehicle is
+    if (has_estimate_) hold_at(p_vehicle_world_);
+    return;
+  }
   const FlatState s = server_.executing_state(t_s);
   auto stop = stop_along_path(kinematic(s), {}, 0.0, config_.deceleration_mps2);
   if (stop) {
@@ -272,8 +278,9 @@ MissionStats Mission::stats() const {
   MissionStats s = stats_;
   s.replan_time_p50_s = percentile(replan_times_s_, 0.50);
   s.replan_time_p99_s = percentile(replan_times_s_, 0.99);
-  s.replan_time_max_s =
-      replan_times_s_.empty() ? 0.0 : *std::max_element(replan_times_s_.begin(), replan_times_s_.end());
+  s.replan_time_max_s = replan_times_s_.empty()
+                            ? 0.0
+                            : *std::max_element(replan_times_s_.begin(), replan_times_s_.end());
   return s;
 }
 

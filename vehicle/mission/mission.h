@@ -2,8 +2,8 @@
 // The tunnel-flight mission (paper Sec. III-A), a deterministic state machine on simulated time:
 //   INIT -> TAKEOFF_HOVER -> LOCALISE_ENTRANCE -> AWAIT_OPERATOR -> APPROACH -> IN_TUNNEL -> EXIT
 //   -> HOVER, and ABORT from anywhere.
-// Pre-tunnel it holds, waits for a confident entrance estimate and the operator's confirmation, then
-// flies a mini-jerk to the entrance centre that ends with v_des along the entrance normal.
+// Pre-tunnel it holds, waits for a confident entrance estimate and the operator's confirmation,
+// then flies a mini-jerk to the entrance centre that ends with v_des along the entrance normal.
 // Intra-tunnel it replans every replan period from the executing trajectory at now + commit time
 // on the current (growing) map; a failed replan keeps the last valid trajectory. Post-tunnel a
 // mini-jerk runs out along the exit direction and brakes to a hover.
@@ -42,11 +42,11 @@
 namespace tunnelfly::mission {
 
 struct MissionInputs {
-  double t_s = 0.0;                            // simulated time [s], non-decreasing
-  PoseEstimate estimate;                       // onboard pose (VIO or its stand-in)
-  EntranceEstimate entrance;                   // latest localiser output (read in LOCALISE_ENTRANCE)
+  double t_s = 0.0;           // simulated time [s], non-decreasing
+  PoseEstimate estimate;      // onboard pose (VIO or its stand-in)
+  EntranceEstimate entrance;  // latest localiser output (read in LOCALISE_ENTRANCE)
   const mapping::DistanceField* field = nullptr;  // current map's EDF (needed inside the tunnel)
-  double tunnel_dimension_m = 0.6;             // D [m], from the world
+  double tunnel_dimension_m = 0.6;                // D [m], from the world
   double clearance_m = std::numeric_limits<double>::quiet_NaN();  // EDF at the vehicle; NaN unknown
 };
 
@@ -61,11 +61,11 @@ struct MissionEvent {
 const char* to_string(MissionEvent::Kind kind);
 
 struct MissionStats {
-  int replans = 0;               // intra-tunnel replans attempted
+  int replans = 0;  // intra-tunnel replans attempted
   int replans_ok = 0;
-  int replan_failures = 0;       // total failed attempts (exit-ahead 'too short' not counted)
+  int replan_failures = 0;  // total failed attempts (exit-ahead 'too short' not counted)
   int max_consecutive_failures = 0;
-  int replan_overruns = 0;       // replans over the wall-clock budget
+  int replan_overruns = 0;         // replans over the wall-clock budget
   double replan_time_p50_s = 0.0;  // wall-clock planner time per replan
   double replan_time_p99_s = 0.0;
   double replan_time_max_s = 0.0;
@@ -74,8 +74,8 @@ struct MissionStats {
   int commands_duplicate = 0;
   double t_tunnel_entered_s = std::numeric_limits<double>::quiet_NaN();
   double t_exit_s = std::numeric_limits<double>::quiet_NaN();
-  std::string exit_reason;       // what detected the exit
-  std::string abort_reason;      // empty unless aborted
+  std::string exit_reason;   // what detected the exit
+  std::string abort_reason;  // empty unless aborted
 };
 
 class Mission {
@@ -162,6 +162,7 @@ class Mission {
   bool estimate_healthy_ = true;
   std::string estimate_health_;
   Vec3 p_vehicle_world_ = Vec3::Zero();  // latest estimate
+  bool has_estimate_ = false;
   std::string last_entrance_status_ = "no entrance estimate received";
   std::optional<EntranceEstimate> entrance_;
 

@@ -11,12 +11,8 @@ namespace {
 // Command ids remembered for duplicate detection (a flight issues a few dozen).
 constexpr size_t kRememberedAcks = 4096;
 
-CommandAck accepted(std::string reason) {
-  return {0, CommandResult::kAccepted, std::move(reason)};
-}
-CommandAck rejected(std::string reason) {
-  return {0, CommandResult::kRejected, std::move(reason)};
-}
+CommandAck accepted(std::string reason) { return {0, CommandResult::kAccepted, std::move(reason)}; }
+CommandAck rejected(std::string reason) { return {0, CommandResult::kRejected, std::move(reason)}; }
 
 const char* kind_name(CommandKind kind) {
   switch (kind) {
@@ -34,7 +30,9 @@ const char* kind_name(CommandKind kind) {
   return "unknown";
 }
 
-std::string in_state(MissionState s) { return std::string(" in state ") + std::string(to_string(s)); }
+std::string in_state(MissionState s) {
+  return std::string(" in state ") + std::string(to_string(s));
+}
 
 }  // namespace
 
@@ -88,7 +86,8 @@ CommandAck Mission::confirm(const OperatorCommand& command, double t_s) {
     return rejected("confirm rejected" + in_state(state_) + ": only accepted in AWAIT_OPERATOR");
   }
   if (held_) return rejected("confirm rejected while held: resume first");
-  if (!estimate_healthy_) return rejected("confirm rejected: pose estimate unhealthy (" + estimate_health_ + ")");
+  if (!estimate_healthy_)
+    return rejected("confirm rejected: pose estimate unhealthy (" + estimate_health_ + ")");
   try {
     start_approach(t_s);
   } catch (const std::invalid_argument& e) {
@@ -175,7 +174,8 @@ CommandAck Mission::abort(const OperatorCommand& command, double t_s) {
       return accepted("decelerating along the centre line to a stop");
     case MissionState::kExit:
       stats_.abort_reason = why;
-      transition(MissionState::kAbort, t_s, why + " during the exit; the exit deceleration continues");
+      transition(MissionState::kAbort, t_s,
+                 why + " during the exit; the exit deceleration continues");
       return accepted("the exit deceleration continues to a stop");
     default:
       stats_.abort_reason = why;

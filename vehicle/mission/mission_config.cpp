@@ -118,8 +118,8 @@ void validate(const MissionConfig& config) {
   }
   if (!(config.speed_min_mps < config.speed_max_mps)) {
     std::ostringstream os;
-    os << "mission.speed.min = " << config.speed_min_mps << " must be < mission.speed.max = "
-       << config.speed_max_mps;
+    os << "mission.speed.min = " << config.speed_min_mps
+       << " must be < mission.speed.max = " << config.speed_max_mps;
     throw std::invalid_argument(os.str());
   }
   if (config.speed_default_mps < config.speed_min_mps ||

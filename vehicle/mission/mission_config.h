@@ -8,16 +8,16 @@ namespace tunnelfly::mission {
 
 struct MissionConfig {
   // Pre-tunnel.
-  double takeoff_settle_s = 2.0;          // hover this long before looking for the entrance
-  double localisation_timeout_s = 20.0;   // no confident entrance by then -> ABORT (hold)
-  double min_entrance_confidence = 0.7;   // EntranceEstimate::confidence needed to proceed
-  double speed_default_mps = 1.0;         // v_des until the operator sets one
-  double speed_min_mps = 0.1;             // accepted SetSpeed range (the paper's tested range)
+  double takeoff_settle_s = 2.0;         // hover this long before looking for the entrance
+  double localisation_timeout_s = 20.0;  // no confident entrance by then -> ABORT (hold)
+  double min_entrance_confidence = 0.7;  // EntranceEstimate::confidence needed to proceed
+  double speed_default_mps = 1.0;        // v_des until the operator sets one
+  double speed_min_mps = 0.1;            // accepted SetSpeed range (the paper's tested range)
   double speed_max_mps = 2.5;
-  double approach_standoff_m = 1.0;       // the approach passes this far out on the entrance axis
-  double approach_max_accel_mps2 = 1.0;   // duration allocation of the approach mini-jerk
-  double approach_run_in_s = 0.5;         // constant-velocity run past the entrance plane
-  double entrance_tolerance_m = 0.02;     // IN_TUNNEL once this close to (or past) the plane
+  double approach_standoff_m = 1.0;      // the approach passes this far out on the entrance axis
+  double approach_max_accel_mps2 = 1.0;  // duration allocation of the approach mini-jerk
+  double approach_run_in_s = 0.5;        // constant-velocity run past the entrance plane
+  double entrance_tolerance_m = 0.02;    // IN_TUNNEL once this close to (or past) the plane
   // Intra-tunnel.
   double replan_period_s = 0.1;           // 10 Hz peri-replanning
   int max_replan_failures = 5;            // consecutive failures before the safe stop
@@ -27,8 +27,8 @@ struct MissionConfig {
   double exit_margin_m = 0.3;             // EXIT once this close (along track) to the exit point
   double exit_clearance_margin_m = 0.05;  // or when the EDF at the vehicle exceeds D/2 + this
   // Post-tunnel and stops.
-  double exit_runout_m = 1.0;             // straight run along the exit direction before braking
-  double deceleration_mps2 = 1.5;         // braking of the exit, the safe stop and holds
+  double exit_runout_m = 1.0;      // straight run along the exit direction before braking
+  double deceleration_mps2 = 1.5;  // braking of the exit, the safe stop and holds
 };
 
 // Declares every field under "mission.*" (defaults are the member initialisers above).

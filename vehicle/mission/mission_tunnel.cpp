@@ -39,8 +39,9 @@ void Mission::step_in_tunnel(const MissionInputs& in) {
   if (exit_point_dir_) {
     begin_exit(t, "executing trajectory ends at the exit found by the centre line");
   } else {
-    safe_stop(t, "executing trajectory ends in " + text::num(remaining_s) + " s without a new plan (" +
-                     std::to_string(consecutive_failures_) + " consecutive replan failures)");
+    safe_stop(t, "executing trajectory ends in " + text::num(remaining_s) +
+                     " s without a new plan (" + std::to_string(consecutive_failures_) +
+                     " consecutive replan failures)");
   }
 }
 
@@ -59,7 +60,8 @@ void Mission::replan(const MissionInputs& in) {
     }
   }
   record_plan_time(result);
-  if (result.center_line.stop == planning::CenterLineStop::kExitReached) note_exit(result.center_line);
+  if (result.center_line.stop == planning::CenterLineStop::kExitReached)
+    note_exit(result.center_line);
   last_attempt_ = result;
 
   if (result.ok()) {
@@ -77,13 +79,16 @@ void Mission::replan(const MissionInputs& in) {
   if (exit_ahead) return;  // not a failure: the last plan already runs to the exit
   ++consecutive_failures_;
   ++stats_.replan_failures;
-  stats_.max_consecutive_failures = std::max(stats_.max_consecutive_failures, consecutive_failures_);
+  stats_.max_consecutive_failures =
+      std::max(stats_.max_consecutive_failures, consecutive_failures_);
   const std::string what = std::string(planning::to_string(result.status)) + ": " + result.detail;
   event(MissionEvent::Kind::kWarning, t,
         "replan failed (" + std::to_string(consecutive_failures_) + "/" +
-            std::to_string(config_.max_replan_failures) + "), keeping the last trajectory: " + what);
+            std::to_string(config_.max_replan_failures) +
+            "), keeping the last trajectory: " + what);
   if (consecutive_failures_ >= config_.max_replan_failures) {
-    safe_stop(t, std::to_string(consecutive_failures_) + " consecutive replan failures, last: " + what);
+    safe_stop(
+        t, std::to_string(consecutive_failures_) + " consecutive replan failures, last: " + what);
   }
 }
 
@@ -104,7 +109,8 @@ void Mission::note_exit(const planning::CenterLine& line) {
     event(MissionEvent::Kind::kInfo, t_now_s_,
           "centre line reached the exit at " + text::vec(line.waypoints_world.back()));
   }
-  exit_point_dir_ = std::make_pair(line.waypoints_world.back(), line.end_direction_world.normalized());
+  exit_point_dir_ =
+      std::make_pair(line.waypoints_world.back(), line.end_direction_world.normalized());
 }
 
 bool Mission::exit_reached(const MissionInputs& in, std::string* why) const {
@@ -122,8 +128,8 @@ bool Mission::exit_reached(const MissionInputs& in, std::string* why) const {
   const double travelled_m = (p_vehicle_world_ - entrance_->center_world).norm();
   if (std::isfinite(in.clearance_m) && in.clearance_m > open_m &&
       travelled_m > in.tunnel_dimension_m) {
-    *why = "EDF at the vehicle " + text::num(in.clearance_m) + " m exceeds D/2 + margin = " +
-           text::num(open_m) + " m";
+    *why = "EDF at the vehicle " + text::num(in.clearance_m) +
+           " m exceeds D/2 + margin = " + text::num(open_m) + " m";
     return true;
   }
   return false;
@@ -147,9 +153,9 @@ void Mission::begin_exit(double t_s, const std::string& why) {
     hold_at(s.p);
   }
   transition(MissionState::kExit, t_s,
-             "exit: " + why + "; running out " + text::num(config_.exit_runout_m) +
-                 " m along " + text::vec(dir) + ", braking at " +
-                 text::num(config_.deceleration_mps2) + " m/s^2");
+             "exit: " + why + "; running out " + text::num(config_.exit_runout_m) + " m along " +
+                 text::vec(dir) + ", braking at " + text::num(config_.deceleration_mps2) +
+                 " m/s^2");
 }
 
 void Mission::safe_stop(double t_s, const std::string& why) {

@@ -1,5 +1,6 @@
 #pragma once
 // Short number formatting for event texts and error messages (3 significant digits).
+#include <cmath>
 #include <sstream>
 #include <string>
 
@@ -17,7 +18,9 @@ inline std::string num(double v) {
 inline std::string vec(const Vec3& v) {
   std::ostringstream os;
   os.precision(3);
-  os << '(' << v.x() << ", " << v.y() << ", " << v.z() << ')';
+  // Rounding noise below a micrometre is printed as 0.
+  const auto clean = [](double x) { return std::abs(x) < 1e-6 ? 0.0 : x; };
+  os << '(' << clean(v.x()) << ", " << clean(v.y()) << ", " << clean(v.z()) << ')';
   return os.str();
 }
 

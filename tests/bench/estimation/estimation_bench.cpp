@@ -66,7 +66,8 @@ BENCHMARK(BM_LiftFrame)->Arg(12)->Arg(25)->Unit(benchmark::kMillisecond);
 void BM_AddFrames(benchmark::State& state) {
   const Frames f(1.5);
   EntranceLocalizer localizer(EntranceLocalizerConfig{});
-  for (auto _ : state) localizer.add_frames(f.grey, f.depth, f.pose.p_world_body, f.pose.q_world_body);
+  for (auto _ : state)
+    localizer.add_frames(f.grey, f.depth, f.pose.p_world_body, f.pose.q_world_body);
 }
 BENCHMARK(BM_AddFrames)->Unit(benchmark::kMillisecond);
 

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -30,7 +30,8 @@ void add_views(EntranceLocalizer* localizer, const EntranceFace& face, const Cam
   const BodyPose& pose = estimated ? *estimated : truth;
   for (int i = 0; i < frames; ++i) {
     const GreyFrame grey = testing::render_grey(face, rig, truth, kGreyNoiseDn, seed + 2 * i);
-    const DepthFrame depth = testing::render_depth(face, rig, truth, kDepthNoiseM, seed + 2 * i + 1);
+    const DepthFrame depth =
+        testing::render_depth(face, rig, truth, kDepthNoiseM, seed + 2 * i + 1);
     localizer->add_frames(grey, depth, pose.p_world_body, pose.q_world_body);
   }
 }
@@ -50,7 +51,8 @@ TEST(EntranceLocalizer, CentreAndNormalFromSeveralPoses) {
   const std::vector<View> views = {{1.5, 0.0, 0.0, 0.0, 0.0},
                                    {1.2, 0.15, -0.1, 0.08, 0.05},
                                    {2.0, -0.25, 0.1, -0.12, -0.04},
-                                   {2.5, 0.1, 0.05, 0.05, 0.0}};
+                                   {2.5, 0.1, 0.05, 0.05, 0.0},
+                                   {3.0, 0.0, -0.05, 0.0, 0.03}};
   for (double face_yaw : {0.0, 0.4}) {
     const EntranceFace face = testing::yawed_face(face_yaw);
     for (const View& v : views) {
@@ -73,15 +75,14 @@ TEST(EntranceLocalizer, CentreAndNormalFromSeveralPoses) {
       for (size_t i = 0; i < 4; ++i) {
         EXPECT_EQ(e.markers[i].id, face.markers[i].id);
         EXPECT_EQ(e.markers[i].detections, 6);
-        EXPECT_LT((e.markers[i].p_world - testing::marker_center_world(face, face.markers[i]))
-                      .norm(),
-                  0.005);
+        EXPECT_LT(
+            (e.markers[i].p_world - testing::marker_center_world(face, face.markers[i])).norm(),
+            0.005);
       }
       EXPECT_GT(e.confidence, 0.5);
     }
   }
 }
-
 
 // GIVEN frames from four different poses in one window THEN they agree and the normal still points
 // away from all cameras.

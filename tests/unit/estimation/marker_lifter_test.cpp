@@ -23,7 +23,8 @@ struct Scene {
   std::array<Pixel, 4> true_corners_px() const {
     const std::vector<Vec3> corners = testing::marker_corners_world(face, marker());
     std::array<Pixel, 4> px;
-    for (int c = 0; c < 4; ++c) px[c] = testing::project(rig.grey_k, rig.grey_ext, pose, corners[c]);
+    for (int c = 0; c < 4; ++c)
+      px[c] = testing::project(rig.grey_k, rig.grey_ext, pose, corners[c]);
     return px;
   }
   // World point -> grey camera frame.
@@ -39,8 +40,7 @@ TEST(MarkerLifter, ExactOnAFlatFace) {
   const Scene s;
   const MarkerLiftConfig config;
   const DepthFrame depth = testing::render_depth(s.face, s.rig, s.pose, 0.0, 1);
-  const RegisteredDepth registered =
-      register_depth(depth, s.rig.grey_k, s.rig.grey_ext, config);
+  const RegisteredDepth registered = register_depth(depth, s.rig.grey_k, s.rig.grey_ext, config);
   const MarkerLift lift = lift_marker(s.true_corners_px(), registered, s.rig.grey_k, config);
   ASSERT_TRUE(lift.ok) << lift.reason;
   EXPECT_GT(lift.depth_points, 100);
@@ -49,9 +49,9 @@ TEST(MarkerLifter, ExactOnAFlatFace) {
   for (int c = 0; c < 4; ++c) {
     EXPECT_LT((lift.p_grey_corners[c] - s.in_grey(corners[c])).norm(), 1e-4) << "corner " << c;
   }
-  EXPECT_LT((lift.p_grey_center - s.in_grey(testing::marker_center_world(s.face, s.marker())))
-                .norm(),
-            1e-4);
+  EXPECT_LT(
+      (lift.p_grey_center - s.in_grey(testing::marker_center_world(s.face, s.marker()))).norm(),
+      1e-4);
 }
 
 // GIVEN a hole (NaN) over most of the marker THEN the plane from the rest still gives the corners.
@@ -73,7 +73,8 @@ TEST(MarkerLifter, BridgesHolesInTheDepth) {
   EXPECT_GE(lift.depth_points, config.min_depth_points);
   EXPECT_LT(lift.depth_points, 100);
   const std::vector<Vec3> corners = testing::marker_corners_world(s.face, s.marker());
-  for (int k = 0; k < 4; ++k) EXPECT_LT((lift.p_grey_corners[k] - s.in_grey(corners[k])).norm(), 1e-4);
+  for (int k = 0; k < 4; ++k)
+    EXPECT_LT((lift.p_grey_corners[k] - s.in_grey(corners[k])).norm(), 1e-4);
 }
 
 // GIVEN depth points seen through the opening inside a grown quad THEN they are gated out.
@@ -86,7 +87,8 @@ TEST(MarkerLifter, IgnoresDepthBehindTheFace) {
   const MarkerLift lift = lift_marker(s.true_corners_px(), registered, s.rig.grey_k, config);
   ASSERT_TRUE(lift.ok) << lift.reason;
   const std::vector<Vec3> corners = testing::marker_corners_world(s.face, s.marker());
-  for (int k = 0; k < 4; ++k) EXPECT_LT((lift.p_grey_corners[k] - s.in_grey(corners[k])).norm(), 1e-4);
+  for (int k = 0; k < 4; ++k)
+    EXPECT_LT((lift.p_grey_corners[k] - s.in_grey(corners[k])).norm(), 1e-4);
 }
 
 TEST(MarkerLifter, CornerAtTheImageBorderIsNotLifted) {

@@ -33,8 +33,9 @@ TEST(RobustStats, DropsAGrossOutlier) {
   EXPECT_LT(r.spread_m, 0.01);
 }
 
-// GIVEN samples that agree to a few mm, two of them identical THEN the floor keeps them all; without
-// it the MAD is 0 and only the identical two survive (the gate collapse the floor exists for).
+// GIVEN samples that agree to a few mm, two of them identical THEN the floor keeps them all;
+// without it the MAD is 0 and only the identical two survive (the gate collapse the floor exists
+// for).
 TEST(RobustStats, FloorKeepsTightlyAgreeingSamples) {
   const std::vector<Vec3> samples = {Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(0.0001, 0, 0),
                                      Vec3(0, 0.003, 0)};

@@ -10,8 +10,8 @@
 namespace tunnelfly::estimation::testing {
 namespace {
 
-constexpr double kTexelM = 0.001;   // face texture resolution [m]
-constexpr int kSupersample = 2;     // grey image rendered at 2x, then area-averaged
+constexpr double kTexelM = 0.001;  // face texture resolution [m]
+constexpr int kSupersample = 2;    // grey image rendered at 2x, then area-averaged
 constexpr uint8_t kFaceDn = 150, kWhiteDn = 235, kBlackDn = 25, kHoleDn = 15, kBackgroundDn = 90;
 constexpr double kQuietZone = 0.25;  // white margin around a marker, fraction of its side
 
@@ -106,10 +106,10 @@ GreyFrame render_grey(const EntranceFace& face, const CameraRig& rig, const Body
   texel_to_face << kTexelM, 0, -c, 0, kTexelM, -c, 0, 0, 1;
   Eigen::Matrix3d face_to_cam;
   const Vec3 origin = world_to_cam(rig.grey_ext, body, face.p_world_center);
-  face_to_cam.col(0) = world_to_cam(rig.grey_ext, body, face.p_world_center + face.right_world) -
-                       origin;
-  face_to_cam.col(1) = world_to_cam(rig.grey_ext, body, face.p_world_center + face.down_world()) -
-                       origin;
+  face_to_cam.col(0) =
+      world_to_cam(rig.grey_ext, body, face.p_world_center + face.right_world) - origin;
+  face_to_cam.col(1) =
+      world_to_cam(rig.grey_ext, body, face.p_world_center + face.down_world()) - origin;
   face_to_cam.col(2) = origin;
   const CameraIntrinsics& k = rig.grey_k;
   Eigen::Matrix3d K2;

@@ -1,6 +1,6 @@
 #pragma once
-// Synthetic entrance scenes for the estimation tests and benchmarks (no simulator): a flat face with
-// a square opening and ArUco markers, rendered as a pinhole grey image (cv::aruco::drawMarker
+// Synthetic entrance scenes for the estimation tests and benchmarks (no simulator): a flat face
+// with a square opening and ArUco markers, rendered as a pinhole grey image (cv::aruco::drawMarker
 // warped by the plane's homography, 2x supersampled) and an analytic z-depth image from a depth
 // camera at its own mount and resolution.
 #include <cstdint>
@@ -25,7 +25,8 @@ struct EntranceFace {
   double face_half_m = 0.75;
   double marker_side_m = 0.10;
   double interior_depth_m = 5.0;  // depth seen through the opening, behind the face
-  std::vector<FaceMarker> markers = {{0, -0.4, -0.4}, {1, 0.4, -0.4}, {2, 0.4, 0.4}, {3, -0.4, 0.4}};
+  std::vector<FaceMarker> markers = {
+      {0, -0.4, -0.4}, {1, 0.4, -0.4}, {2, 0.4, 0.4}, {3, -0.4, 0.4}};
 
   Vec3 down_world() const { return normal_world.cross(right_world); }
   Vec3 point(double u_m, double v_m) const {

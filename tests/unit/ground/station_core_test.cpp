@@ -116,25 +116,35 @@ TEST_F(StationCoreTest, StateIsPushedAtABoundedRate) {
   messages::StateSample s;
   s.mission_state = MissionState::kInTunnel;
   s.v_world = Vec3(1.0, 0.0, 0.0);
+  auto states_in = [](const std::vector<Outgoing>& out) {
+    const auto t = texts(out);
+    return std::count_if(t.begin(), t.end(), [](const json& j) { return j["type"] == "state"; });
+  };
+  // A burst of two goes out at once, then the 20 Hz budget holds the rest back.
   core_.on_state("tf1", s, 0.000);
-  EXPECT_EQ(texts(core_.take_outgoing()).size(), 1u);  // first one at once
-  core_.on_state("tf1", s, 0.010);
+  core_.on_state("tf1", s, 0.001);
+  EXPECT_EQ(states_in(core_.take_outgoing()), 2);
   s.speed_setpoint_mps = 1.5;
-  core_.on_state("tf1", s, 0.020);
-  EXPECT_TRUE(core_.take_outgoing().empty());  // within 1/20 s: held back
-  core_.tick(0.049);
-  EXPECT_TRUE(first_of(texts(core_.take_outgoing()), "state").is_null());
-  core_.tick(0.051);
+  core_.on_state("tf1", s, 0.002);
+  core_.tick(0.020);
+  EXPECT_EQ(states_in(core_.take_outgoing()), 0);
+  core_.tick(0.055);  // one token back after 50 ms: the newest state
   const auto out = texts(core_.take_outgoing());
-  ASSERT_EQ(std::count_if(out.begin(), out.end(),
-                          [](const json& j) { return j["type"] == "state"; }),
-            1);
   const json state = first_of(out, "state");
+  ASSERT_FALSE(state.is_null());
   EXPECT_EQ(state["mission_state"], "IN_TUNNEL");
   EXPECT_DOUBLE_EQ(state["speed_mps"].get<double>(), 1.0);
-  EXPECT_DOUBLE_EQ(state["speed_setpoint_mps"].get<double>(), 1.5);  // the newest one
-  core_.on_state("other", s, 0.2);  // another vehicle: remembered, not shown
-  EXPECT_TRUE(core_.take_outgoing().empty());
+  EXPECT_DOUBLE_EQ(state["speed_setpoint_mps"].get<double>(), 1.5);
+  // 100 Hz input for one second comes out near 20 Hz (plus the burst).
+  int pushed = 0;
+  for (int i = 1; i <= 100; ++i) {
+    core_.on_state("tf1", s, 0.055 + 0.01 * i);
+    pushed += static_cast<int>(states_in(core_.take_outgoing()));
+  }
+  EXPECT_GE(pushed, 19);
+  EXPECT_LE(pushed, 22);
+  core_.on_state("other", s, 2.0);  // another vehicle: remembered, not shown
+  EXPECT_EQ(states_in(core_.take_outgoing()), 0);
 }
 
 TEST_F(StationCoreTest, LateralErrorIsTheDistanceToTheCentreLine) {

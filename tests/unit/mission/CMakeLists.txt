@@ -1,7 +1,12 @@
-# Mission state machine tests: a real planner and trajectory server on analytic tunnels defined
-# here; the "vehicle" follows the reference exactly.
+# Mission tests: a real planner and trajectory server on analytic tunnels defined here (the
+# "vehicle" follows the reference exactly), and the mission's own manoeuvres and parameters.
 tunnelfly_gtest(mission_test LABELS unit
   SOURCES
     square_tube.cpp
     mission_flight_test.cpp
+    mission_failure_test.cpp
+    mission_commands_test.cpp
+  LIBS tunnelfly::mission)
+tunnelfly_gtest(mission_maneuvers_test LABELS unit
+  SOURCES maneuvers_test.cpp
   LIBS tunnelfly::mission)

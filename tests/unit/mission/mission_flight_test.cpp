@@ -45,8 +45,8 @@ TEST(MissionFlight, HappyPathVisitsEveryStateInOrderAndHoversPastTheExit) {
   EXPECT_FALSE(stats.exit_reason.empty());
   ASSERT_NE(rig.mission.last_plan(), nullptr);
   EXPECT_TRUE(rig.mission.last_plan()->ok());
-  std::cout << "[figures] replans " << stats.replans << " ok " << stats.replans_ok
-            << " in-tunnel " << stats.t_exit_s - stats.t_tunnel_entered_s << " s, replan time p50 "
+  std::cout << "[figures] replans " << stats.replans << " ok " << stats.replans_ok << " in-tunnel "
+            << stats.t_exit_s - stats.t_tunnel_entered_s << " s, replan time p50 "
             << stats.replan_time_p50_s * 1e3 << " ms p99 " << stats.replan_time_p99_s * 1e3
             << " ms max " << stats.replan_time_max_s * 1e3 << " ms; exit: " << stats.exit_reason
             << "\n";
@@ -123,6 +123,37 @@ TEST(MissionFlight, SpeedChangeInsideTheTunnelIsAppliedAtTheNextReplan) {
   rig.run_for(2.0);
   ASSERT_EQ(rig.mission.state(), MissionState::kInTunnel);
   EXPECT_NEAR(rig.vehicle.v_world.norm(), 1.5, 0.1);
+}
+
+TEST(MissionFlight, SameInputsGiveTheSameFlight) {
+  auto fly = [] {
+    MissionRig rig;
+    rig.mission.set_auto_confirm(true);
+    std::vector<Vec3> track;
+    rig.on_tick = [&](MissionRig& r) { track.push_back(r.vehicle.p_world_body); };
+    rig.run_until_state(MissionState::kHover, 40.0);
+    return std::make_pair(track, rig.mission.stats().replans_ok);
+  };
+  const auto a = fly();
+  const auto b = fly();
+  ASSERT_EQ(a.first.size(), b.first.size());
+  EXPECT_EQ(a.second, b.second);
+  for (size_t i = 0; i < a.first.size(); ++i) ASSERT_EQ(a.first[i], b.first[i]) << "tick " << i;
+}
+
+TEST(MissionFlight, WallsFallingAwayAroundTheVehicleCountAsTheExit) {
+  // GIVEN an EDF reading at the vehicle wider than the tunnel's half width (a chamber), mid-tunnel
+  MissionRig rig(testing::default_mission_config(), 6.0);
+  rig.mission.set_auto_confirm(true);
+  rig.clearance_override = 0.5;  // > D/2 + 0.05 everywhere, also at the entrance mouth
+  ASSERT_TRUE(rig.run_until_state(MissionState::kExit, 40.0)) << rig.events_text();
+  // THEN the exit is declared by Algorithm 1's rule at the vehicle, but only once clear of the
+  // entrance mouth (more than D past the entrance centre)
+  const std::string why = rig.mission.stats().exit_reason;
+  EXPECT_NE(why.find("EDF at the vehicle 0.5 m exceeds D/2 + margin = 0.35 m"), std::string::npos)
+      << why;
+  EXPECT_NEAR(rig.vehicle.p_world_body.x(), MissionRig::kD, 0.02);
+  ASSERT_TRUE(rig.run_until_state(MissionState::kHover, 40.0));
 }
 
 }  // namespace

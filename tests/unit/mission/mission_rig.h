@@ -3,8 +3,12 @@
 // the reference exactly (the server's reference is fed back as the pose estimate), an entrance
 // localiser stand-in and an analytic distance field. Fakes only at the test's edges.
 #include <cmath>
+#include <cstdlib>
 #include <functional>
+#include <iostream>
 #include <limits>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "common/params/param_set.h"
@@ -62,12 +66,14 @@ struct MissionRig {
     in.estimate.state = vehicle;
     in.estimate.healthy = healthy;
     in.estimate.health = healthy ? "ok" : "features lost";
-    if (mission.wants_entrance_localisation()) in.entrance = entrance_visible ? entrance : EntranceEstimate{};
+    if (mission.wants_entrance_localisation())
+      in.entrance = entrance_visible ? entrance : EntranceEstimate{};
     in.field = &field;
     in.tunnel_dimension_m = kD;
-    in.clearance_m = clearance_override ? *clearance_override : field.distance(vehicle.p_world_body);
+    in.clearance_m =
+        clearance_override ? *clearance_override : field.distance(vehicle.p_world_body);
     mission.update(in);
-    for (MissionEvent& e : mission.take_events()) events.push_back(std::move(e));
+    collect_events();
     if (on_tick) on_tick(*this);
   }
 
@@ -92,8 +98,33 @@ struct MissionRig {
   }
   CommandAck send(CommandKind kind, double value = 0.0) {
     const CommandAck ack = mission.handle(command(kind, value), t);
-    for (MissionEvent& e : mission.take_events()) events.push_back(std::move(e));
+    collect_events();
     return ack;
+  }
+
+  void collect_events() {
+    static const bool verbose = std::getenv("TUNNELFLY_MISSION_VERBOSE") != nullptr;
+    for (MissionEvent& e : mission.take_events()) {
+      if (verbose) {
+        std::cout << "  t=" << e.t_s << " [" << to_string(e.kind) << "] " << to_string(e.to) << ": "
+                  << e.text << "\n";
+      }
+      events.push_back(std::move(e));
+    }
+  }
+  // All event texts, one a line (for assertion messages).
+  std::string events_text() const {
+    std::string s;
+    for (const MissionEvent& e : events) {
+      s += std::to_string(e.t_s) + " " + std::string(to_string(e.to)) + ": " + e.text + "\n";
+    }
+    return s;
+  }
+  bool has_event_containing(const std::string& needle) const {
+    for (const MissionEvent& e : events) {
+      if (e.text.find(needle) != std::string::npos) return true;
+    }
+    return false;
   }
 
   std::vector<MissionState> state_sequence() const {

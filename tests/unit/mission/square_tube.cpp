@@ -9,8 +9,8 @@ void SquareTube::evaluate(const Vec3& p, double* d, Vec3* g) const {
   // Cross-section clearance c to the nearest side wall and its gradient (away from that wall).
   const double ay = std::abs(p.y()), az = std::abs(p.z());
   const double c = h_ - std::max(ay, az);
-  const Vec3 grad_c = ay >= az ? Vec3(0, p.y() >= 0.0 ? -1.0 : 1.0, 0)
-                               : Vec3(0, 0, p.z() >= 0.0 ? -1.0 : 1.0);
+  const Vec3 grad_c =
+      ay >= az ? Vec3(0, p.y() >= 0.0 ? -1.0 : 1.0, 0) : Vec3(0, 0, p.z() >= 0.0 ? -1.0 : 1.0);
   // Beyond an open end the nearest wall point is on the rim of the end's cross-section.
   double beyond = 0.0;
   Vec3 outward = Vec3::Zero();
@@ -50,8 +50,6 @@ Vec3 SquareTube::gradient(const Vec3& p) const {
 
 double SlotField::distance(const Vec3& p) const { return std::max(0.0, h_ - std::abs(p.y())); }
 
-Vec3 SlotField::gradient(const Vec3& p) const {
-  return Vec3(0, p.y() >= 0.0 ? -1.0 : 1.0, 0);
-}
+Vec3 SlotField::gradient(const Vec3& p) const { return Vec3(0, p.y() >= 0.0 ? -1.0 : 1.0, 0); }
 
 }  // namespace tunnelfly::mission::testing

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "tests/unit/sim_sensors/sensor_test_util.h"
 
@@ -141,6 +142,13 @@ TEST(DepthCamera, TunnelWallsAppearAtTheirTrueDistances) {
   ASSERT_GE(col30, 0);
   const float z30 = f.depth_m[size_t(120) * k.width + col30];
   EXPECT_NEAR(z30, 0.3 * k.fx / (k.cx - col30), 1e-3);
+}
+
+TEST(DepthCamera, InconsistentConfigIsRejectedAtConstruction) {
+  RgbdCameraConfig config;
+  config.grey.exposure_min_s = 0.05;
+  config.grey.exposure_max_s = 0.01;
+  EXPECT_THROW(RgbdCamera(straight_world(), config, 1), std::invalid_argument);
 }
 
 TEST(DepthCamera, SameSeedSameFramesAnyThreadCount) {

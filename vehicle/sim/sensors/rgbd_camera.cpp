@@ -39,11 +39,16 @@ double ray_length(const CameraIntrinsics& k, int col, int row) {
   return std::sqrt(x * x + y * y + 1.0);
 }
 
+const RgbdCameraConfig& validated(const RgbdCameraConfig& c) {
+  validate(c);
+  return c;
+}
+
 }  // namespace
 
 struct RgbdCamera::Impl {
   Impl(const World& w, const RgbdCameraConfig& c, uint64_t s)
-      : config((validate(c), c)),
+      : config(validated(c)),
         seed(s),
         scene(w.mesh()),
         appearance(w, scene.triangles(), c.grey),
@@ -54,7 +59,11 @@ struct RgbdCamera::Impl {
         exposure_s(c.grey.exposure_initial_s) {}
 
   DepthFrame render_depth(const RigidBodyState& body, double t_s);
+  void depth_rows(const CameraPose& cam, const PixelNoise& noise, int row0, int row1,
+                  float* depth_m) const;
   GreyFrame render_grey(const PoseAtTime& pose_at, double t_s);
+  std::vector<float> integrate_exposure(const PoseAtTime& pose_at, double t_s,
+                                        double exposure) const;
   void shade_rows(const CameraPose& cam, int row0, int row1, float weight, float* radiance) const;
   double shade(const CameraPose& cam, const RayHit& h, int col, int row) const;
   void expose_rows(const std::vector<float>& radiance, const PixelNoise& noise, double exposure,
@@ -74,10 +83,7 @@ struct RgbdCamera::Impl {
   uint64_t depth_frames = 0, grey_frames = 0;
 };
 
-// Depth: the LiDAR measures range along the ray; invalid (0) outside [min_range, max_range].
-// Noise is Gaussian in range with sigma(r) = sigma_1m * (r / 1 m)^exponent.
 DepthFrame RgbdCamera::Impl::render_depth(const RigidBodyState& body, double t_s) {
-  const DepthCameraConfig& c = config.depth;
   const CameraPose cam = camera_pose(body, depth_e);
   const PixelNoise noise(seed, kDepthStream, depth_frames++);
   DepthFrame frame;
@@ -87,26 +93,35 @@ DepthFrame RgbdCamera::Impl::render_depth(const RigidBodyState& body, double t_s
   frame.truth_p_world_cam = cam.p_world_cam;
   frame.truth_q_world_cam = Quat(cam.R_world_cam).normalized();
   frame.depth_m.assign(size_t(depth_k.width) * depth_k.height, 0.0f);
-  const int w = depth_k.width;
   for_row_blocks(depth_k.height, config.threads, [&](int row0, int row1) {
-    std::vector<RayHit> hits(size_t(row1 - row0) * w);
-    scene.cast_pinhole_rows(cam.p_world_cam, cam.R_world_cam, depth_k, row0, row1, c.max_range_m,
-                            hits.data());
-    for (int row = row0; row < row1; ++row) {
-      for (int col = 0; col < w; ++col) {
-        const RayHit& h = hits[size_t(row - row0) * w + col];
-        if (!h.hit()) continue;
-        const double len = ray_length(depth_k, col, row);
-        const double range = h.t * len;
-        if (range < c.min_range_m || range > c.max_range_m) continue;
-        const size_t pixel = size_t(row) * w + col;
-        const double sigma = c.noise_sigma_1m_m * std::pow(range, c.noise_range_exponent);
-        const double measured = range + sigma * noise.normal(pixel);
-        frame.depth_m[pixel] = float(std::max(measured, 0.0) / len);
-      }
-    }
+    depth_rows(cam, noise, row0, row1, frame.depth_m.data());
   });
   return frame;
+}
+
+// The LiDAR measures range along the ray; invalid (0) outside [min_range, max_range]. Noise is
+// Gaussian in range with sigma(r) = sigma_1m * (r / 1 m)^exponent; the frame stores z-depth.
+void RgbdCamera::Impl::depth_rows(const CameraPose& cam, const PixelNoise& noise, int row0,
+                                  int row1, float* depth_m) const {
+  const DepthCameraConfig& c = config.depth;
+  const int w = depth_k.width;
+  std::vector<RayHit> hits(size_t(row1 - row0) * w);
+  // t is z-depth and range = t |d| >= t, so t_max = max_range keeps every ray that can be valid.
+  scene.cast_pinhole_rows(cam.p_world_cam, cam.R_world_cam, depth_k, row0, row1, c.max_range_m,
+                          hits.data());
+  for (int row = row0; row < row1; ++row) {
+    for (int col = 0; col < w; ++col) {
+      const RayHit& h = hits[size_t(row - row0) * w + col];
+      if (!h.hit()) continue;
+      const double len = ray_length(depth_k, col, row);
+      const double range = h.t * len;
+      if (range < c.min_range_m || range > c.max_range_m) continue;
+      const size_t pixel = size_t(row) * w + col;
+      const double sigma = c.noise_sigma_1m_m * std::pow(range, c.noise_range_exponent);
+      const double measured = range + sigma * noise.normal(pixel);
+      depth_m[pixel] = float(std::max(measured, 0.0) / len);
+    }
+  }
 }
 
 // LED at the camera, on its optical axis: E = I cos(incidence) cos(off-axis)^n / d^2. The ray
@@ -176,19 +191,26 @@ void RgbdCamera::Impl::expose_rows(const std::vector<float>& radiance, const Pix
   }
 }
 
-GreyFrame RgbdCamera::Impl::render_grey(const PoseAtTime& pose_at, double t_s) {
-  const int w = grey_k.width, h = grey_k.height;
+// Motion blur: the mean radiance of sub-frames at stratified times across the exposure interval
+// centred on t_s, each rendered from the camera pose at its time.
+std::vector<float> RgbdCamera::Impl::integrate_exposure(const PoseAtTime& pose_at, double t_s,
+                                                        double exposure) const {
   const int subframes = config.grey.blur_subframes;
-  const double exposure = exposure_s;
-  std::vector<float> radiance(size_t(w) * h, 0.0f);
+  std::vector<float> radiance(size_t(grey_k.width) * grey_k.height, 0.0f);
   for (int k = 0; k < subframes; ++k) {
-    // Stratified sub-frame times across the exposure interval centred on t_s.
     const double t_k = t_s + exposure * ((k + 0.5) / subframes - 0.5);
     const CameraPose cam = camera_pose(pose_at(t_k), grey_e);
-    for_row_blocks(h, config.threads, [&](int row0, int row1) {
+    for_row_blocks(grey_k.height, config.threads, [&](int row0, int row1) {
       shade_rows(cam, row0, row1, 1.0f / float(subframes), radiance.data());
     });
   }
+  return radiance;
+}
+
+GreyFrame RgbdCamera::Impl::render_grey(const PoseAtTime& pose_at, double t_s) {
+  const int w = grey_k.width, h = grey_k.height;
+  const double exposure = exposure_s;
+  const std::vector<float> radiance = integrate_exposure(pose_at, t_s, exposure);
   GreyFrame frame;
   frame.t_s = t_s;
   frame.intrinsics = grey_k;

@@ -21,7 +21,8 @@ class TriangleAtlas {
                 const std::function<double(const Vec3&)>& value);
 
   bool has(int triangle) const { return tiles_[size_t(triangle)].nu > 0; }
-  // Bilinear value at Embree barycentrics (u_b weight of b, v_c weight of c) of a triangle that has() a tile.
+  // Bilinear value at Embree barycentrics (u_b weight of b, v_c weight of c) of a triangle that
+  // has() a tile.
   double sample(int triangle, float u_b, float v_c) const;
   size_t texel_count() const { return texels_.size(); }
 

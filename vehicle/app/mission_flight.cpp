@@ -1,0 +1,232 @@
+#include "vehicle/app/mission_flight.h"
+
+#include <cmath>
+#include <thread>
+
+#include "common/log/log.h"
+
+namespace tunnelfly::app {
+namespace {
+
+constexpr double kRadToDeg = 57.29577951308232;
+constexpr double kStuckDistanceM = 0.05;
+
+estimation::EntranceLocalizerConfig with_world_markers(estimation::EntranceLocalizerConfig c,
+                                                       const sim::World& world) {
+  // The operator installed the markers, so their ids are mission knowledge, not ground truth.
+  if (world.spec().markers && world.spec().markers->ids.size() == 4) {
+    for (int i = 0; i < 4; ++i) c.expected_ids[i] = world.spec().markers->ids[i];
+  }
+  return c;
+}
+
+TunnelFrame frame_at(const sim::World& world, const Vec3& p_cmd) {
+  const sim::SectionQuery q = world.section(p_cmd);
+  TunnelFrame f;
+  f.tangent = q.tangent;
+  f.left = q.left;
+  f.up = q.up;
+  f.inside = q.along == 0.0 && q.s > 0.0 && q.s < world.length();
+  return f;
+}
+
+}  // namespace
+
+MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& config,
+                             const MissionOptions& options)
+    : world_(world),
+      config_(config),
+      options_(options),
+      vehicle_(world, config, options.flight.seed),
+      estimator_(config.estimator, options.flight.seed * 7919 + 1),
+      camera_(world, config.camera, options.flight.seed * 104729 + 2),
+      mapper_(config.mapping),
+      localizer_(with_world_markers(config.entrance, world)),
+      controller_(config.se3),
+      server_(config.trajectory),
+      planner_(config.planner),
+      mission_(config.mission, planner_, server_) {
+  if (world.spec().cross_section == sim::CrossSection::kNone) {
+    throw std::invalid_argument("world '" + world.spec().name +
+                                "' has no tunnel: the autonomous mission needs one (use --reference "
+                                "for open-area flights)");
+  }
+  mission_.set_auto_confirm(options.auto_confirm);
+  steps_per_control_ = std::max<int64_t>(
+      1, std::llround(config.run.physics_rate_hz / config.run.control_rate_hz));
+  frame_period_ns_ = std::llround(1e9 / config.camera.depth.image.rate_hz);
+  server_.hold(world.spec().start_position, world.spec().start_yaw_rad);
+  progress_anchor_ = world.spec().start_position;
+  wall_start_ = std::chrono::steady_clock::now();
+}
+
+void MissionFlight::account(const char* module, std::chrono::steady_clock::time_point since) {
+  result_.module_wall_s[module] +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+double MissionFlight::edf_clearance() const {
+  const mapping::DistanceField& field = mapper_.distance_field();
+  const Vec3& p = estimate_.state.p_world_body;
+  return field.is_known(p) ? field.distance(p) : std::numeric_limits<double>::quiet_NaN();
+}
+
+void MissionFlight::control_tick() {
+  auto t0 = std::chrono::steady_clock::now();
+  const RigidBodyState& truth = vehicle_.true_state();
+  estimator_.observe_truth(truth);
+  estimate_ = estimator_.estimate();
+  reference_ = server_.reference(truth.t_s);
+  const double dt = steps_per_control_ * vehicle_.dt_s();
+  vehicle_.flight_controller().send(controller_.compute(estimate_.state, reference_, dt));
+  errors_.add(truth.p_world_body - reference_.p_world, frame_at(world_, reference_.p_world));
+  account("control", t0);
+  mission_tick();
+}
+
+void MissionFlight::mission_tick() {
+  auto t0 = std::chrono::steady_clock::now();
+  mission::MissionInputs in;
+  in.t_s = now_s();
+  in.estimate = estimate_;
+  in.entrance = entrance_;
+  in.field = &mapper_.distance_field();
+  in.tunnel_dimension_m = world_.spec().size_m;
+  in.clearance_m = edf_clearance();
+  mission_.update(in);
+  for (auto& e : mission_.take_events()) {
+    log::info(std::string(mission::to_string(e.kind)) + ": " + e.text);
+    pending_events_.push_back(std::move(e));
+  }
+  account("mission_planning", t0);
+}
+
+void MissionFlight::camera_tick() {
+  auto t0 = std::chrono::steady_clock::now();
+  const RigidBodyState& truth = vehicle_.true_state();
+  const DepthFrame depth = camera_.render_depth(truth, truth.t_s);
+  account("render_depth", t0);
+  t0 = std::chrono::steady_clock::now();
+  const mapping::MapperTimings timing =
+      mapper_.insert(depth, estimate_.state.p_world_body, estimate_.state.q_world_body);
+  result_.mapping_ms.add(timing.total_ms);
+  account("mapping", t0);
+  if (!mission_.wants_entrance_localisation()) return;
+  t0 = std::chrono::steady_clock::now();
+  const GreyFrame grey = camera_.render_grey(std::vector<RigidBodyState>{truth}, truth.t_s);
+  account("render_grey", t0);
+  t0 = std::chrono::steady_clock::now();
+  localizer_.add_frames(grey, depth, estimate_.state.p_world_body, estimate_.state.q_world_body);
+  entrance_ = localizer_.estimate();
+  account("entrance_localisation", t0);
+}
+
+CommandAck MissionFlight::handle_command(const OperatorCommand& command) {
+  CommandAck ack = mission_.handle(command, now_s());
+  for (auto& e : mission_.take_events()) pending_events_.push_back(std::move(e));
+  return ack;
+}
+
+std::vector<mission::MissionEvent> MissionFlight::take_events() {
+  std::vector<mission::MissionEvent> out;
+  out.swap(pending_events_);
+  return out;
+}
+
+bool MissionFlight::step() {
+  if (over_) return false;
+  const int64_t now_ns = step_ * std::llround(1e9 * vehicle_.dt_s());
+  if (step_ % steps_per_control_ == 0) control_tick();
+  if (now_ns >= next_frame_ns_) {
+    next_frame_ns_ += frame_period_ns_;
+    camera_tick();
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  vehicle_.step();
+  account("physics", t0);
+  ++step_;
+  result_.flight.min_clearance_m =
+      step_ == 1 ? vehicle_.clearance_m()
+                 : std::min(result_.flight.min_clearance_m, vehicle_.clearance_m());
+  if (options_.flight.realtime) {
+    std::this_thread::sleep_until(wall_start_ + std::chrono::duration<double>(now_s()));
+  }
+  over_ = finished();
+  return !over_;
+}
+
+bool MissionFlight::finished() {
+  const double t = now_s();
+  const MissionState s = mission_.state();
+  if (vehicle_.physics().crashed()) {
+    result_.flight.outcome = "crash";
+    return true;
+  }
+  const bool resting = (s == MissionState::kHover || s == MissionState::kAbort) && server_.finished(t);
+  if (resting) {
+    if (t_done_candidate_ < 0.0) t_done_candidate_ = t;
+    if (t - t_done_candidate_ >= config_.run.settle_time_s) {
+      if (s == MissionState::kAbort) {
+        result_.flight.outcome = "aborted";
+      } else {
+        result_.flight.outcome = vehicle_.physics().contacts().empty() ? "success" : "contact";
+      }
+      return true;
+    }
+  } else {
+    t_done_candidate_ = -1.0;
+  }
+  const bool moving_phase = s == MissionState::kApproach || s == MissionState::kInTunnel;
+  if (!moving_phase || (truth().p_world_body - progress_anchor_).norm() > kStuckDistanceM) {
+    progress_anchor_ = truth().p_world_body;
+    progress_anchor_t_ = t;
+  } else if (t - progress_anchor_t_ > config_.run.stuck_window_s) {
+    result_.flight.outcome = "stuck";
+    return true;
+  }
+  if (t >= config_.run.mission_time_limit_s) {
+    result_.flight.outcome = "timeout";
+    return true;
+  }
+  return false;
+}
+
+MissionResult MissionFlight::result() const {
+  MissionResult r = result_;
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  r.flight.wall_contacts = static_cast<int>(vehicle_.physics().contacts().size());
+  r.flight.duration_s = now_s();
+  r.flight.rmse = errors_.summary();
+  r.flight.max_lateral_error_m = errors_.max_abs_lateral();
+  r.flight.wall_time_s = wall;
+  r.flight.realtime_factor = wall > 0.0 ? r.flight.duration_s / wall : 0.0;
+  if (r.flight.outcome.empty()) r.flight.outcome = "timeout";
+  r.state_reached = std::string(to_string(mission_.state()));
+  if (const auto& e = mission_.entrance(); e && e->valid) {
+    r.entrance_error_m = (e->center_world - world_.entrance_center()).norm();
+    const double c = std::clamp(e->normal_world.normalized().dot(world_.entrance_normal()), -1.0, 1.0);
+    r.entrance_normal_error_deg = std::acos(c) * kRadToDeg;
+  }
+  const mission::MissionStats st = mission_.stats();
+  r.replans = st.replans;
+  r.replan_ms_p50 = st.replan_time_p50_s * 1e3;
+  r.replan_ms_p99 = st.replan_time_p99_s * 1e3;
+  r.replan_ms_max = st.replan_time_max_s * 1e3;
+  if (std::isfinite(st.t_tunnel_entered_s)) {
+    const double t_end = std::isfinite(st.t_exit_s) ? st.t_exit_s : now_s();
+    r.tunnel_time_s = t_end - st.t_tunnel_entered_s;
+  }
+  r.abort_reason = st.abort_reason;
+  return r;
+}
+
+MissionResult fly_mission(const sim::World& world, const VehicleConfig& config,
+                          const MissionOptions& options) {
+  MissionFlight flight(world, config, options);
+  while (flight.step()) {
+  }
+  return flight.result();
+}
+
+}  // namespace tunnelfly::app

@@ -1,0 +1,112 @@
+#pragma once
+// The autonomous mission in simulation (issue 4): simulated sensors -> mapping -> planning ->
+// control -> physics, with the mission state machine deciding. One physics step per step() call,
+// so the app can interleave transport work (DDS) between steps without threads.
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "common/types/entrance.h"
+#include "common/types/mission.h"
+#include "vehicle/app/flight_metrics.h"
+#include "vehicle/app/reference_flight.h"
+#include "vehicle/app/simulated_vehicle.h"
+#include "vehicle/app/truth_pose_estimator.h"
+#include "vehicle/app/vehicle_config.h"
+#include "vehicle/control/se3_controller.h"
+#include "vehicle/control/trajectory_server.h"
+#include "vehicle/estimation/entrance_localizer.h"
+#include "vehicle/mapping/mapper.h"
+#include "vehicle/mission/mission.h"
+#include "vehicle/planning/tunnel_planner.h"
+#include "vehicle/sim/sensors/rgbd_camera.h"
+
+namespace tunnelfly::app {
+
+struct MissionOptions {
+  FlightOptions flight;
+  bool auto_confirm = false;
+};
+
+struct MissionResult {
+  FlightResult flight;            // outcome gains stuck | aborted
+  std::string state_reached;      // mission state at the end
+  double entrance_error_m = -1.0;  // -1: no entrance estimate was accepted
+  double entrance_normal_error_deg = -1.0;
+  int replans = 0;
+  double replan_ms_p50 = 0.0, replan_ms_p99 = 0.0, replan_ms_max = 0.0;
+  CostStats mapping_ms;
+  double tunnel_time_s = 0.0;     // IN_TUNNEL entry to EXIT
+  int min_tracked_features = -1;
+  std::map<std::string, double> module_wall_s;  // where the time went
+  std::string abort_reason;
+};
+
+class MissionFlight {
+ public:
+  MissionFlight(const sim::World& world, const VehicleConfig& config, const MissionOptions& options);
+
+  // Advances one physics step. False once the flight is over (then call result()).
+  bool step();
+  MissionResult result() const;
+
+  // Operator inbox (from DDS or tests); acks come back with the result.
+  CommandAck handle_command(const OperatorCommand& command);
+
+  double now_s() const { return vehicle_.true_state().t_s; }
+  const mission::Mission& mission() const { return mission_; }
+  const PoseEstimate& estimate() const { return estimate_; }
+  const RigidBodyState& truth() const { return vehicle_.true_state(); }
+  mapping::Mapper& mapper() { return mapper_; }
+  const estimation::EntranceLocalizer& localizer() const { return localizer_; }
+  const EntranceEstimate& entrance() const { return entrance_; }
+  const ReferenceState& reference() const { return reference_; }
+  std::vector<mission::MissionEvent> take_events();
+
+ private:
+  void control_tick();
+  void camera_tick();
+  void mission_tick();
+  bool finished();
+  void account(const char* module, std::chrono::steady_clock::time_point since);
+  double edf_clearance() const;
+
+  const sim::World& world_;
+  VehicleConfig config_;
+  MissionOptions options_;
+  SimulatedVehicle vehicle_;
+  TruthPoseEstimator estimator_;
+  sim::RgbdCamera camera_;
+  mapping::Mapper mapper_;
+  estimation::EntranceLocalizer localizer_;
+  control::Se3Controller controller_;
+  control::TrajectoryServer server_;
+  planning::TunnelPlanner planner_;
+  mission::Mission mission_;
+
+  int64_t step_ = 0;
+  int64_t steps_per_control_ = 1;
+  int64_t next_frame_ns_ = 0;
+  int64_t frame_period_ns_ = 0;
+  PoseEstimate estimate_;
+  EntranceEstimate entrance_;
+  ReferenceState reference_;
+  std::vector<mission::MissionEvent> pending_events_;
+
+  TrackingErrorAccumulator errors_;
+  MissionResult result_;
+  double t_done_candidate_ = -1.0;
+  Vec3 progress_anchor_ = Vec3::Zero();
+  double progress_anchor_t_ = 0.0;
+  bool over_ = false;
+  std::chrono::steady_clock::time_point wall_start_;
+};
+
+// Runs a whole mission standalone (no ground link): until the flight is over.
+MissionResult fly_mission(const sim::World& world, const VehicleConfig& config,
+                          const MissionOptions& options);
+
+}  // namespace tunnelfly::app
