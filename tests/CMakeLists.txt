@@ -3,7 +3,8 @@
 set(TUNNELFLY_TEST_DIRS
   unit/common unit/sim_world unit/sim_physics unit/sim_sensors unit/control
   unit/estimation unit/mapping unit/planning unit/mission unit/transport unit/ground
-  integration integration/flight e2e)
+  integration integration/flight integration/entrance integration/features
+  integration/perception e2e)
 foreach(dir IN LISTS TUNNELFLY_TEST_DIRS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
@@ -11,7 +12,8 @@ foreach(dir IN LISTS TUNNELFLY_TEST_DIRS)
 endforeach()
 if(TUNNELFLY_BUILD_BENCH)
   find_package(benchmark QUIET)
-  foreach(dir common sim_world sim_physics sim_sensors control mapping planning estimation mission app ground)
+  foreach(dir common sim_world sim_physics sim_sensors control mapping planning estimation mission
+              perception app ground)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/${dir}/CMakeLists.txt)
       add_subdirectory(bench/${dir})
     endif()

@@ -168,10 +168,11 @@ std::string ParamSet::help_table() const {
   out << line;
   for (std::size_t i = 0; i < specs_.size(); ++i) {
     const ParamSpec& s = specs_[i];
-    const std::string range = "[" + format_number(s.min_value) + ", " + format_number(s.max_value) + "]";
+    char range[64];
+    std::snprintf(range, sizeof(range), "[%.6g, %.6g]", s.min_value, s.max_value);
     std::snprintf(line, sizeof(line), "%-44s %12s %12s %25s %-8s ", s.key.c_str(),
                   format_number(s.default_value).c_str(), format_number(get(s.key)).c_str(),
-                  range.c_str(), s.unit.c_str());
+                  range, s.unit.c_str());
     out << line << s.description << "\n";
   }
   return out.str();

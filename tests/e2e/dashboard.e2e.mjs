@@ -102,9 +102,13 @@ async function main() {
   await confirm.waitFor({ state: 'visible' });
   await page.waitForFunction(() => !document.getElementById('confirm-btn').disabled, null, { timeout: 10000 });
   step('confirm enabled');
-  await confirm.click();  // arm
+  const armedAt = Date.now();
+  // Real mouse clicks; force skips Playwright's wait for a "stable" element (two animation frames),
+  // which on a loaded 2-core machine with software WebGL can exceed the 5 s confirm window.
+  await confirm.click({ force: true });  // arm
   if (!(await confirm.getAttribute('class')).includes('armed')) throw new Error('confirm did not arm');
-  await confirm.click();  // confirm
+  await confirm.click({ force: true });  // confirm, within the 5 s window
+  step(`armed and confirmed in ${Date.now() - armedAt} ms`);
   await page.waitForFunction(() => [...document.querySelectorAll('#command-log li.accepted')]
     .some((li) => li.textContent.includes('confirm_entrance')), null, { timeout: 10000 });
   step('entrance confirmed and acked');

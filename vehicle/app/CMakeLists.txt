@@ -21,3 +21,8 @@ tunnelfly_module(app
 
 add_executable(tunnelfly-vehicle main.cpp)
 target_link_libraries(tunnelfly-vehicle PRIVATE tunnelfly::app CLI11::CLI11)
+
+# The speed-selection experiment tool (paper Sec. III-C.2): sweeps speeds x seeds.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/CMakeLists.txt)
+  add_subdirectory(sweep)
+endif()

@@ -1,12 +1,14 @@
-# Onboard estimation: ArUco entrance localisation (paper Sec. III-A). OpenCV stays inside the .cpp
+# Onboard estimation: ArUco entrance localisation (paper Sec. III-A) and the VINS-Mono-style
+# feature tracker (KLT needs opencv_video). OpenCV stays inside the .cpp
 # files; public headers speak Eigen and the standard library. Never links the simulator or DDS.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d aruco)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d aruco video)
 
 tunnelfly_module(estimation
   SOURCES
     entrance_config.cpp
     entrance_estimate.cpp
     entrance_localizer.cpp
+    feature_tracker.cpp
     marker_detector.cpp
     marker_lifter.cpp
     robust_stats.cpp

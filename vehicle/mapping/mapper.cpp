@@ -1,5 +1,7 @@
 #include "vehicle/mapping/mapper.h"
 
+#include <time.h>
+
 #include <chrono>
 
 #include "vehicle/mapping/depth_to_cloud.h"
@@ -9,9 +11,25 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
+
+// Wall and thread-CPU stopwatch for one stage.
+class Stopwatch {
+ public:
+  Stopwatch() : wall_(Clock::now()), cpu_ms_(thread_cpu_ms()) {}
+  StageTime elapsed() const {
+    return {std::chrono::duration<double, std::milli>(Clock::now() - wall_).count(),
+            thread_cpu_ms() - cpu_ms_};
+  }
+
+ private:
+  Clock::time_point wall_;
+  double cpu_ms_;
+};
 
 const MapperConfig& validated(const MapperConfig& c) {
   validate(c.cloud);
@@ -30,31 +48,36 @@ Mapper::Mapper(const MapperConfig& config)
 MapperTimings Mapper::insert(const DepthFrame& frame, const Vec3& p_world_body,
                              const Quat& q_world_body) {
   MapperTimings t;
-  const Clock::time_point start = Clock::now();
+  const Stopwatch all;
 
-  Clock::time_point stage = Clock::now();
+  Stopwatch stage;
   const WorldCloud cloud = depth_to_world_cloud(frame, p_world_body, q_world_body, config_.cloud);
-  t.lift_ms = ms_since(stage);
+  t.lift_time = stage.elapsed();
   t.points_lifted = cloud.points_world.size();
 
-  stage = Clock::now();
+  stage = Stopwatch();
   const std::vector<Vec3> points = filter_.filter(cloud.points_world);
   const std::vector<Vec3> clear_endpoints = filter_.voxelise(cloud.clear_endpoints_world);
-  t.filter_ms = ms_since(stage);
+  t.filter_time = stage.elapsed();
   t.points_filtered = points.size();
   t.clear_rays = clear_endpoints.size();
 
-  stage = Clock::now();
+  stage = Stopwatch();
   const std::vector<VoxelChange> changes =
       map_.insert(cloud.p_world_sensor, points, clear_endpoints);
-  t.octomap_ms = ms_since(stage);
+  t.octomap_time = stage.elapsed();
   t.voxels_changed = changes.size();
 
-  stage = Clock::now();
+  stage = Stopwatch();
   t.edf = edf_.update(map_, changes, p_world_body, q_world_body);
-  t.edf_ms = ms_since(stage);
+  t.edf_time = stage.elapsed();
 
-  t.total_ms = ms_since(start);
+  t.total_time = all.elapsed();
+  t.lift_ms = t.lift_time.wall_ms;
+  t.filter_ms = t.filter_time.wall_ms;
+  t.octomap_ms = t.octomap_time.wall_ms;
+  t.edf_ms = t.edf_time.wall_ms;
+  t.total_ms = t.total_time.wall_ms;
   return t;
 }
 

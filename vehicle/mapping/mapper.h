@@ -14,13 +14,21 @@
 
 namespace tunnelfly::mapping {
 
-// Wall time per stage [ms], for the run summary (measurement only, never fed back).
+// Wall and thread-CPU time of one stage [ms] (measurement only, never fed back). On a shared
+// machine wall time includes other processes' slices; CPU time is this thread's own work.
+struct StageTime {
+  double wall_ms = 0.0;
+  double cpu_ms = 0.0;
+};
+
+// Cost per stage, for the run summary and the benchmark.
 struct MapperTimings {
-  double lift_ms = 0.0;
+  double lift_ms = 0.0;  // wall times, kept for the run summary
   double filter_ms = 0.0;
   double octomap_ms = 0.0;
   double edf_ms = 0.0;
   double total_ms = 0.0;
+  StageTime lift_time, filter_time, octomap_time, edf_time, total_time;
   std::size_t points_lifted = 0;
   std::size_t points_filtered = 0;
   std::size_t clear_rays = 0;  // no-return rays after the voxel grid

@@ -57,6 +57,9 @@ void Mission::update(const MissionInputs& in) {
   p_vehicle_world_ = in.estimate.state.p_world_body;
   has_estimate_ = true;
   check_estimate(in);
+  if (!commanded_ && state_ == MissionState::kAbort && in.estimate.healthy) {
+    hold_at(p_vehicle_world_);  // aborted before the first update: take the hover where it is
+  }
   switch (state_) {
     case MissionState::kInit:
       step_init(in);
@@ -113,6 +116,7 @@ void Mission::step_init(const MissionInputs& in) {
   if (!in.estimate.healthy) return;
   server_.hold(p_vehicle_world_, yaw_of(in.estimate.state.q_world_body));
   executing_.reset();
+  commanded_ = true;
   transition(MissionState::kTakeoffHover, in.t_s,
              "holding at " + text::vec(p_vehicle_world_) + " to settle");
 }
@@ -209,12 +213,14 @@ void Mission::step_stopping(const MissionInputs& in) {
 // ---- Trajectories ----
 
 void Mission::execute_trajectory(std::shared_ptr<const Trajectory> trajectory, double t_start_s) {
+  commanded_ = true;
   executing_ = trajectory;
   executing_t0_s_ = t_start_s;
   server_.set_trajectory(std::move(trajectory), t_start_s);
 }
 
 void Mission::hold_at(const Vec3& p_world) {
+  commanded_ = true;
   executing_.reset();
   server_.hold(p_world, server_.yaw_rad());
 }

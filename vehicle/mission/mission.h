@@ -102,6 +102,8 @@ class Mission {
   std::vector<MissionEvent> take_events();
   // The last successful plan (centre line, optimised spline, trajectory), for telemetry.
   const planning::PlanResult* last_plan() const { return last_plan_ ? &*last_plan_ : nullptr; }
+  // Simulated time [s] at which last_plan()'s trajectory has t = 0 (replan time + commit time).
+  double last_plan_start_s() const { return last_plan_start_s_; }
   // The last attempted plan, successful or not (its status and detail say why it failed).
   const planning::PlanResult* last_attempt() const {
     return last_attempt_ ? &*last_attempt_ : nullptr;
@@ -163,6 +165,7 @@ class Mission {
   std::string estimate_health_;
   Vec3 p_vehicle_world_ = Vec3::Zero();  // latest estimate
   bool has_estimate_ = false;
+  bool commanded_ = false;  // the mission has commanded the trajectory server at least once
   std::string last_entrance_status_ = "no entrance estimate received";
   std::optional<EntranceEstimate> entrance_;
 
@@ -171,6 +174,7 @@ class Mission {
   double next_replan_s_ = 0.0;
   int consecutive_failures_ = 0;
   std::optional<planning::PlanResult> last_plan_;
+  double last_plan_start_s_ = 0.0;
   std::optional<planning::PlanResult> last_attempt_;
   std::optional<std::pair<Vec3, Vec3>> exit_point_dir_;  // where a centre line found the exit
 

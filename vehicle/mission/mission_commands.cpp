@@ -2,6 +2,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "vehicle/mission/maneuvers.h"
 #include "vehicle/mission/mission.h"
 #include "vehicle/mission/text.h"
 
@@ -139,6 +140,16 @@ CommandAck Mission::hold(const OperatorCommand&, double t_s) {
     return accepted("already hovering" + in_state(state_));
   }
   if (held_) return accepted("already held");
+  if (state_ == MissionState::kApproach) {
+    const FlatState s = server_.executing_state(t_s);
+    const double to_plane_m = (entrance_->center_world - s.p).dot(entrance_->normal_world);
+    const double braking_m = stopping_distance(s.v.norm(), config_.deceleration_mps2);
+    if (braking_m >= to_plane_m) {
+      return rejected("hold rejected: " + text::num(to_plane_m) +
+                      " m from the entrance, braking needs " + text::num(braking_m) +
+                      " m and would stop inside; send abort for a controlled stop");
+    }
+  }
   held_ = true;
   brake_and_hold(t_s);
   return accepted("holding" + in_state(state_) + "; resume continues");

@@ -72,6 +72,7 @@ void Mission::replan(const MissionInputs& in) {
     consecutive_failures_ = 0;
     ++stats_.replans_ok;
     last_plan_ = std::move(result);
+    last_plan_start_s_ = t + commit_s;
     return;
   }
   const bool exit_ahead = result.status == planning::PlanStatus::kTooShort &&

@@ -65,6 +65,9 @@ struct CenterLine {
   std::vector<Vec3> direction_world;  // travel direction leaving each waypoint (unit; the arrows)
   CenterLineStop stop = CenterLineStop::kDegenerate;
   std::string detail;                        // why the search stopped, with the numbers
+  // Steps that succeeded only by a fallback (e.g. a collinear fit resolved with the previous
+  // direction), with counts; empty when every step was a clean fit.
+  std::string notes;
   double length_m = 0.0;                     // polyline length of W (the plan distance d_p)
   Vec3 end_direction_world = Vec3::UnitX();  // direction_world.back(), V's direction if empty
   int samples_drawn = 0;                     // total sphere samples, for timing and diagnostics

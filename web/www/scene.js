@@ -140,9 +140,18 @@ export class TunnelScene {
     this.scene.add(this.markers);
     this.entrance = null;
     this.follow = true;
+    // Render on demand (new data, camera moves), not every animation frame: with a whole
+    // tunnel's map a continuous loop would keep a software-rendered or weak GPU busy for nothing.
+    this.renderQueued = false;
+    this.controls.addEventListener('change', () => this.requestRender());
     this.resize();
     new ResizeObserver(() => this.resize()).observe(container);
-    this.renderer.setAnimationLoop(() => this.render());
+  }
+
+  requestRender() {
+    if (this.renderQueued) return;
+    this.renderQueued = true;
+    requestAnimationFrame(() => { this.renderQueued = false; this.render(); });
   }
 
   makeVehicle() {
@@ -169,9 +178,10 @@ export class TunnelScene {
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
     for (const l of Object.values(this.lines)) l.material.resolution.set(w, h);
+    this.requestRender();
   }
 
-  applyMap(frame) { this.voxels.apply(frame); }
+  applyMap(frame) { this.voxels.apply(frame); this.requestRender(); }
 
   setLine(kind, flat) {
     const colour = kind === 'centre_line' ? 0xef4444 : 0x3b82f6;
@@ -185,9 +195,15 @@ export class TunnelScene {
     line.computeLineDistances();
     this.lines[kind] = line;
     this.scene.add(line);
+    this.requestRender();
   }
 
   setVehicle(p, q) {
+    // A hovering vehicle sends the same pose 20 times a second: redraw only when it moved.
+    const moved = !this.vehicle.visible ||
+      this.vehicle.position.distanceToSquared(new THREE.Vector3(p[0], p[1], p[2])) > 1e-6 ||
+      Math.abs(this.vehicle.quaternion.w - q[0]) > 1e-4 || Math.abs(this.vehicle.quaternion.z - q[3]) > 1e-4;
+    if (!moved) return;
     this.vehicle.visible = true;
     this.vehicle.position.set(p[0], p[1], p[2]);
     this.vehicle.quaternion.set(q[1], q[2], q[3], q[0]);  // wire order w,x,y,z
@@ -196,7 +212,9 @@ export class TunnelScene {
       const offset = this.camera.position.clone().sub(this.controls.target);
       this.controls.target.copy(target);
       this.camera.position.copy(target).add(offset);
+      this.controls.update();
     }
+    this.requestRender();
   }
 
   setMarkers(ids, flat) {
@@ -207,6 +225,7 @@ export class TunnelScene {
       m.position.set(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
       this.markers.add(m);
     }
+    this.requestRender();
   }
 
   setEntrance(center, normal, confidence) {
@@ -216,11 +235,11 @@ export class TunnelScene {
     this.entrance = new THREE.ArrowHelper(dir, new THREE.Vector3(...center).addScaledVector(dir, -0.6),
                                           0.6, colour, 0.15, 0.1);
     this.scene.add(this.entrance);
+    this.requestRender();
   }
 
   render() {
     this.voxels.flush();
-    this.controls.update();
     this.renderer.render(this.scene, this.camera);
   }
 }

@@ -3,8 +3,6 @@
 #include <dynamicEDT3D/dynamicEDT3D.h>
 #include <octomap/OcTree.h>
 
-#include <time.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -26,13 +24,6 @@ namespace {
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-// Thread CPU time [ms]: the machine is shared, so wall time includes other processes' slices.
-double cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 double pct(std::vector<double> v, double q) {
@@ -69,41 +60,64 @@ struct Frames {
   }
 };
 
+double mean(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
+// Wall and CPU samples of one stage over a flight.
+struct StageSamples {
+  std::vector<double> wall, cpu;
+  void add(const tfm::StageTime& t) {
+    wall.push_back(t.wall_ms);
+    cpu.push_back(t.cpu_ms);
+  }
+  void print(const char* name) const {
+    std::printf("    %-8s CPU p50 %6.2f p99 %6.2f mean %6.2f | wall p50 %6.2f p99 %6.2f\n", name,
+                pct(cpu, 0.5), pct(cpu, 0.99), mean(cpu), pct(wall, 0.5), pct(wall, 0.99));
+  }
+};
+
 std::unique_ptr<tfm::Mapper> run_pipeline(const Frames& frames, const std::string& name,
                                           const tfm::MapperConfig& config) {
   auto mapper = std::make_unique<tfm::Mapper>(config);
-  std::vector<double> lift, filter, octo, edf, total, shifted_edf, cpu;
-  std::size_t points = 0, changed = 0, clear = 0;
+  StageSamples lift, filter, octo, edf, total, shifted_edf;
+  std::size_t points = 0, changed = 0, clear = 0, lowered = 0, raised = 0;
+  std::printf("%s\n", name.c_str());
   for (std::size_t i = 0; i < frames.depth.size(); ++i) {
-    const double cpu0 = cpu_ms();
     const tfm::MapperTimings t =
         mapper->insert(frames.depth[i], frames.poses[i].p, frames.poses[i].q);
-    const double cpu_frame = cpu_ms() - cpu0;
     if (i == 0) {
-      std::printf("  first frame (window build): total %.1f ms, edf %.1f ms, %d cells loaded\n",
-                  t.total_ms, t.edf_ms, t.edf.cells_loaded);
+      std::printf(
+          "    first frame (window build): total CPU %.1f ms (wall %.1f), edf CPU %.1f ms, %d "
+          "cells loaded\n",
+          t.total_time.cpu_ms, t.total_time.wall_ms, t.edf_time.cpu_ms, t.edf.cells_loaded);
       continue;
     }
-    lift.push_back(t.lift_ms);
-    filter.push_back(t.filter_ms);
-    octo.push_back(t.octomap_ms);
-    edf.push_back(t.edf_ms);
-    total.push_back(t.total_ms);
-    cpu.push_back(cpu_frame);
+    lift.add(t.lift_time);
+    filter.add(t.filter_time);
+    octo.add(t.octomap_time);
+    edf.add(t.edf_time);
+    total.add(t.total_time);
+    if (t.edf.shifted) shifted_edf.add(t.edf_time);
     clear += t.clear_rays;
-    if (t.edf.shifted) shifted_edf.push_back(t.edf_ms);
     points += t.points_filtered;
     changed += t.voxels_changed;
+    lowered += static_cast<std::size_t>(t.edf.cells_lowered);
+    raised += static_cast<std::size_t>(t.edf.cells_raised);
   }
-  const double n = static_cast<double>(total.size());
+  lift.print("lift");
+  filter.print("filter");
+  octo.print("octomap");
+  edf.print("edf");
+  shifted_edf.print("edf@shift");
+  total.print("total");
+  const double n = static_cast<double>(total.cpu.size());
   std::printf(
-      "%-34s p50/p99 [ms]: lift %.2f/%.2f filter %.2f/%.2f octomap %.2f/%.2f "
-      "edf %.2f/%.2f total %.2f/%.2f | CPU total %.2f/%.2f | edf on shift frames p50 "
-      "%.2f (%zu) | %.0f rays + %.0f clearing rays, %.0f changed voxels per frame\n",
-      name.c_str(), pct(lift, 0.5), pct(lift, 0.99), pct(filter, 0.5), pct(filter, 0.99),
-      pct(octo, 0.5), pct(octo, 0.99), pct(edf, 0.5), pct(edf, 0.99), pct(total, 0.5),
-      pct(total, 0.99), pct(cpu, 0.5), pct(cpu, 0.99), pct(shifted_edf, 0.5), shifted_edf.size(),
-      points / n, clear / n, changed / n);
+      "    %zu shift frames; per frame %.0f rays + %.0f clearing rays, %.0f changed voxels, %.0f "
+      "lowered, %.0f raised cells\n",
+      shifted_edf.cpu.size(), points / n, clear / n, changed / n, lowered / n, raised / n);
   return mapper;
 }
 
@@ -184,32 +198,45 @@ void bench_dynamic_edt(tfm::Mapper& mapper) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  // Optional argument: run only the cases whose name contains it ("default" for profiling).
+  const std::string only = argc > 1 ? argv[1] : "";
+  const auto wanted = [&](const std::string& name) {
+    return only.empty() || name.find(only) != std::string::npos;
+  };
   const auto t0 = Clock::now();
   const Frames frames;
   std::printf("rendered %zu frames of 320x240 in %.0f ms (not part of any figure)\n",
               frames.depth.size(), ms_since(t0));
-  tfm::MapperConfig config;
-  const std::unique_ptr<tfm::Mapper> kept =
-      run_pipeline(frames, "default (stride 2, radius filter)", config);
-  config.filter.outlier_filter = 0;
-  run_pipeline(frames, "stride 2, no outlier filter", config);
-  config.filter.outlier_filter = 2;
-  run_pipeline(frames, "stride 2, statistical filter", config);
-  config = {};
-  config.cloud.pixel_stride = 1;
-  run_pipeline(frames, "stride 1, radius filter", config);
-  config = {};
-  config.filter.radius_m = 0.08;
-  config.filter.radius_min_neighbors = 1;
-  run_pipeline(frames, "stride 2, radius 0.08 m, 1 neighbour", config);
-  config = {};
-  config.map.max_insert_range_m = 3.0;
-  run_pipeline(frames, "default, max insert range 3 m", config);
-  config = {};
-  config.edf.recentre_threshold_m = 0.0;
-  run_pipeline(frames, "default, re-centre every voxel", config);
-  bench_codec(*kept, frames);
-  bench_dynamic_edt(*kept);
+  std::vector<std::pair<std::string, tfm::MapperConfig>> cases;
+  tfm::MapperConfig c;
+  cases.emplace_back("default", c);
+  c = {};
+  c.filter.outlier_filter = 0;
+  cases.emplace_back("no outlier filter", c);
+  c = {};
+  c.filter.outlier_filter = 2;
+  cases.emplace_back("statistical filter", c);
+  c = {};
+  c.cloud.pixel_stride = 1;
+  cases.emplace_back("pixel stride 1", c);
+  c = {};
+  c.map.max_insert_range_m = 4.0;
+  cases.emplace_back("max insert range 4 m", c);
+  c = {};
+  c.map.resolution_m = 0.04;
+  c.filter.voxel_leaf_m = 0.04;
+  cases.emplace_back("resolution 0.04 m", c);
+  c = {};
+  c.edf.recentre_threshold_m = 0.0;
+  cases.emplace_back("re-centre every voxel", c);
+  std::unique_ptr<tfm::Mapper> kept;
+  for (const auto& [name, config] : cases) {
+    if (!wanted(name)) continue;
+    auto mapper = run_pipeline(frames, name, config);
+    if (!kept) kept = std::move(mapper);
+  }
+  if (kept && wanted("codec")) bench_codec(*kept, frames);
+  if (kept && wanted("dynamicedt")) bench_dynamic_edt(*kept);
   return 0;
 }

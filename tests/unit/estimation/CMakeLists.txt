@@ -12,3 +12,7 @@ tunnelfly_gtest(estimation_entrance_test LABELS unit
 tunnelfly_gtest(estimation_parts_test LABELS unit
   SOURCES marker_lifter_test.cpp robust_stats_test.cpp entrance_config_test.cpp
   LIBS tunnelfly::estimation tunnelfly_estimation_synthetic)
+# VINS-Mono-style feature tracker on analytic sub-pixel-shifted textures (no OpenCV in the test).
+tunnelfly_gtest(estimation_features_test LABELS unit
+  SOURCES feature_tracker_test.cpp
+  LIBS tunnelfly::estimation)

@@ -181,6 +181,17 @@ TEST(MissionCommands, HoldBeforeTheTunnelBrakesAndResumeContinues) {
   ASSERT_TRUE(rig.run_until_state(MissionState::kHover, 60.0)) << rig.events_text();
 }
 
+TEST(MissionCommands, HoldTooCloseToTheEntranceToStopOutsideIsRejected) {
+  MissionRig rig;
+  rig.mission.set_auto_confirm(true);
+  // At 1 m/s braking at 1.5 m/s^2 takes 0.33 m.
+  ASSERT_TRUE(rig.run_until([&] { return rig.vehicle.p_world_body.x() > -0.2; }, 40.0));
+  const CommandAck ack = rig.send(CommandKind::kHold);
+  EXPECT_EQ(ack.result, CommandResult::kRejected);
+  EXPECT_TRUE(contains(ack.reason, "would stop inside")) << ack.reason;
+  EXPECT_FALSE(rig.mission.held());
+}
+
 TEST(MissionCommands, HoldDuringLocalisationPausesItsTimeout) {
   MissionRig rig;
   rig.entrance_visible = false;

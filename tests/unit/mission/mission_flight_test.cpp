@@ -45,6 +45,11 @@ TEST(MissionFlight, HappyPathVisitsEveryStateInOrderAndHoversPastTheExit) {
   EXPECT_FALSE(stats.exit_reason.empty());
   ASSERT_NE(rig.mission.last_plan(), nullptr);
   EXPECT_TRUE(rig.mission.last_plan()->ok());
+  // The plan's own clock: its t = 0 is where the executed reference was at that time.
+  const planning::PlanResult& plan = *rig.mission.last_plan();
+  EXPECT_LT((plan.trajectory->sample(0.0).p - plan.center_line.waypoints_world.front()).norm(),
+            1e-9);
+  EXPECT_GT(rig.mission.last_plan_start_s(), stats.t_tunnel_entered_s);
   std::cout << "[figures] replans " << stats.replans << " ok " << stats.replans_ok << " in-tunnel "
             << stats.t_exit_s - stats.t_tunnel_entered_s << " s, replan time p50 "
             << stats.replan_time_p50_s * 1e3 << " ms p99 " << stats.replan_time_p99_s * 1e3

@@ -1,0 +1,14 @@
+# tunnelfly-sweep: the speed-selection experiment of the paper (Sec. III-C.2). Flies the reference
+# line at every speed x seed in a tunnel world and in the open world, writes one CSV row per flight
+# and prints fail rate and median RMSE per axis per speed.
+find_package(CLI11 REQUIRED)
+
+tunnelfly_module(app_sweep
+  SOURCES
+    speed_list.cpp
+    sweep_runner.cpp
+    sweep_report.cpp
+  PUBLIC_LIBS tunnelfly::app)
+
+add_executable(tunnelfly-sweep main.cpp)
+target_link_libraries(tunnelfly-sweep PRIVATE tunnelfly::app_sweep CLI11::CLI11)

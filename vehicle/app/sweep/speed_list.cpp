@@ -1,0 +1,77 @@
+#include "vehicle/app/sweep/speed_list.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace tunnelfly::app {
+namespace {
+
+double parse_number(const std::string& text, const std::string& spec) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) {
+    throw std::invalid_argument("--speeds '" + spec + "': '" + text + "' is not a number");
+  }
+  return v;
+}
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, sep)) parts.push_back(part);
+  if (!text.empty() && text.back() == sep) parts.emplace_back();
+  return parts;
+}
+
+std::vector<double> parse_range(const std::vector<std::string>& parts, const std::string& spec) {
+  const double first = parse_number(parts[0], spec);
+  const double last = parse_number(parts[1], spec);
+  const double step = parse_number(parts[2], spec);
+  if (!(step > 0.0)) {
+    throw std::invalid_argument("--speeds '" + spec + "': step " + parts[2] + " must be > 0");
+  }
+  if (last < first) {
+    throw std::invalid_argument("--speeds '" + spec + "': last " + parts[1] +
+                                " is below first " + parts[0]);
+  }
+  // Index-based so 0.1:2.5:0.1 gives exactly 25 values without accumulated rounding; each value
+  // is rounded to 1e-9 m/s so the printed speeds are the intended decimals.
+  const long n = std::lround(std::floor((last - first) / step + 1e-6));
+  std::vector<double> speeds;
+  for (long i = 0; i <= n; ++i) speeds.push_back(std::round((first + i * step) * 1e9) / 1e9);
+  return speeds;
+}
+
+}  // namespace
+
+std::vector<double> parse_speed_list(const std::string& spec) {
+  std::vector<double> speeds;
+  const std::vector<std::string> range = split(spec, ':');
+  if (range.size() == 3) {
+    speeds = parse_range(range, spec);
+  } else if (range.size() == 1) {
+    for (const std::string& item : split(spec, ',')) speeds.push_back(parse_number(item, spec));
+  } else {
+    throw std::invalid_argument("--speeds '" + spec +
+                                "': expected first:last:step or a comma list");
+  }
+  if (speeds.empty()) throw std::invalid_argument("--speeds '" + spec + "': no speeds");
+  for (double v : speeds) {
+    if (v < kMinSweepSpeedMps || v > kMaxSweepSpeedMps) {
+      std::ostringstream msg;
+      msg << "--speeds '" << spec << "': speed " << v << " m/s outside [" << kMinSweepSpeedMps
+          << ", " << kMaxSweepSpeedMps << "]";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+  return speeds;
+}
+
+}  // namespace tunnelfly::app

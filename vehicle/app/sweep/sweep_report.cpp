@@ -1,0 +1,137 @@
+#include "vehicle/app/sweep/sweep_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+namespace tunnelfly::app {
+namespace {
+
+long long speed_key(double v) { return std::llround(v * 1e6); }  // groups equal speeds
+
+struct AxisSamples {
+  std::vector<double> lon, lat, ver;
+  void add(const RmseSummary& r) {
+    lon.push_back(r.longitudinal);
+    lat.push_back(r.lateral);
+    ver.push_back(r.vertical);
+  }
+  AxisFigures medians() const { return {median(lon), median(lat), median(ver)}; }
+};
+
+struct SpeedAccumulator {
+  SpeedSummary row;
+  AxisSamples tunnel, open;
+  std::vector<double> max_lateral;
+};
+
+std::string fmt(const char* format, double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
+}  // namespace
+
+bool is_failure(const FlightResult& r) { return r.outcome == "contact" || r.outcome == "crash"; }
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+std::vector<SpeedSummary> summarise(const std::vector<SweepFlight>& flights,
+                                    const std::string& tunnel_world,
+                                    const std::string& open_world) {
+  std::map<long long, SpeedAccumulator> by_speed;
+  for (const SweepFlight& f : flights) {
+    if (f.world != tunnel_world) continue;
+    SpeedAccumulator& acc = by_speed[speed_key(f.speed_mps)];
+    if (acc.row.flights == 0) acc.row.tunnel_min_clearance_m = f.result.min_clearance_m;
+    acc.row.speed_mps = f.speed_mps;
+    ++acc.row.flights;
+    if (is_failure(f.result)) ++acc.row.failures;
+    if (f.result.outcome == "timeout") ++acc.row.timeouts;
+    acc.tunnel.add(f.result.rmse);
+    acc.max_lateral.push_back(f.result.max_lateral_error_m);
+    acc.row.tunnel_min_clearance_m =
+        std::min(acc.row.tunnel_min_clearance_m, f.result.min_clearance_m);
+  }
+  for (const SweepFlight& f : flights) {
+    if (open_world.empty() || f.world != open_world) continue;
+    auto it = by_speed.find(speed_key(f.speed_mps));
+    if (it != by_speed.end()) it->second.open.add(f.result.rmse);
+  }
+  std::vector<SpeedSummary> rows;
+  for (auto& [key, acc] : by_speed) {
+    acc.row.tunnel_median_rmse = acc.tunnel.medians();
+    if (!acc.open.lon.empty()) acc.row.open_median_rmse = acc.open.medians();
+    acc.row.tunnel_median_max_lateral_m = median(acc.max_lateral);
+    rows.push_back(acc.row);
+  }
+  return rows;
+}
+
+void write_flights_csv(std::ostream& out, const std::vector<SweepFlight>& flights) {
+  out << "world,speed_mps,seed,outcome,contacts,rmse_longitudinal_m,rmse_lateral_m,"
+         "rmse_vertical_m,max_lateral_error_m,min_clearance_m,duration_s,samples\n";
+  for (const SweepFlight& f : flights) {
+    const FlightResult& r = f.result;
+    out << f.world << ',' << fmt("%.3f", f.speed_mps) << ',' << f.seed << ',' << r.outcome << ','
+        << r.wall_contacts << ',' << fmt("%.6f", r.rmse.longitudinal) << ','
+        << fmt("%.6f", r.rmse.lateral) << ',' << fmt("%.6f", r.rmse.vertical) << ','
+        << fmt("%.6f", r.max_lateral_error_m) << ',' << fmt("%.6f", r.min_clearance_m) << ','
+        << fmt("%.3f", r.duration_s) << ',' << r.rmse.samples << '\n';
+  }
+}
+
+void write_summary_table(std::ostream& out, const std::vector<SpeedSummary>& rows) {
+  out << "RMSE medians in cm (lon/lat/ver); diff = tunnel - open\n"
+      << "| speed m/s | flights | fail % | tunnel lon | lat | ver | open lon | lat | ver "
+         "| diff lon | lat | ver | max lat cm | min clear cm |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  auto cm = [](double m) { return fmt("%.1f", 100.0 * m); };
+  for (const SpeedSummary& r : rows) {
+    const AxisFigures& t = r.tunnel_median_rmse;
+    out << "| " << fmt("%.1f", r.speed_mps) << " | " << r.flights << " | "
+        << fmt("%.0f", 100.0 * r.fail_rate()) << (r.timeouts ? " (+" + std::to_string(r.timeouts) +
+                                                                   " timeout)"
+                                                             : "")
+        << " | " << cm(t.longitudinal) << " | " << cm(t.lateral) << " | " << cm(t.vertical);
+    if (r.open_median_rmse) {
+      const AxisFigures& o = *r.open_median_rmse;
+      out << " | " << cm(o.longitudinal) << " | " << cm(o.lateral) << " | " << cm(o.vertical)
+          << " | " << cm(t.longitudinal - o.longitudinal) << " | " << cm(t.lateral - o.lateral)
+          << " | " << cm(t.vertical - o.vertical);
+    } else {
+      out << " | - | - | - | - | - | -";
+    }
+    out << " | " << cm(r.tunnel_median_max_lateral_m) << " | " << cm(r.tunnel_min_clearance_m)
+        << " |\n";
+  }
+}
+
+void write_summary_csv(std::ostream& out, const std::vector<SpeedSummary>& rows) {
+  out << "speed_mps,flights,failures,timeouts,fail_rate,tunnel_lon_m,tunnel_lat_m,tunnel_ver_m,"
+         "open_lon_m,open_lat_m,open_ver_m,median_max_lateral_m,min_clearance_m\n";
+  for (const SpeedSummary& r : rows) {
+    const AxisFigures& t = r.tunnel_median_rmse;
+    out << fmt("%.3f", r.speed_mps) << ',' << r.flights << ',' << r.failures << ',' << r.timeouts
+        << ',' << fmt("%.3f", r.fail_rate()) << ',' << fmt("%.6f", t.longitudinal) << ','
+        << fmt("%.6f", t.lateral) << ',' << fmt("%.6f", t.vertical) << ',';
+    if (r.open_median_rmse) {
+      const AxisFigures& o = *r.open_median_rmse;
+      out << fmt("%.6f", o.longitudinal) << ',' << fmt("%.6f", o.lateral) << ','
+          << fmt("%.6f", o.vertical);
+    } else {
+      out << ",,";
+    }
+    out << ',' << fmt("%.6f", r.tunnel_median_max_lateral_m) << ','
+        << fmt("%.6f", r.tunnel_min_clearance_m) << '\n';
+  }
+}
+
+}  // namespace tunnelfly::app
