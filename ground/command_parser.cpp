@@ -37,11 +37,16 @@ std::optional<uint64_t> read_command_id(const json& v) {
 
 std::string_view command_kind_name(CommandKind kind) {
   switch (kind) {
-    case CommandKind::kConfirmEntrance: return "confirm_entrance";
-    case CommandKind::kSetSpeed: return "set_speed";
-    case CommandKind::kHold: return "hold";
-    case CommandKind::kAbort: return "abort";
-    case CommandKind::kResume: return "resume";
+    case CommandKind::kConfirmEntrance:
+      return "confirm_entrance";
+    case CommandKind::kSetSpeed:
+      return "set_speed";
+    case CommandKind::kHold:
+      return "hold";
+    case CommandKind::kAbort:
+      return "abort";
+    case CommandKind::kResume:
+      return "resume";
   }
   return "unknown";
 }
@@ -68,8 +73,8 @@ bool tokens_equal(std::string_view a, std::string_view b) {
 CommandParseResult parse_command(std::string_view text, std::string_view expected_token) {
   if (text.size() > kMaxCommandBytes) {
     return fail("too_large", "command of " + std::to_string(text.size()) +
-                                 " bytes exceeds the limit of " +
-                                 std::to_string(kMaxCommandBytes) + " bytes");
+                                 " bytes exceeds the limit of " + std::to_string(kMaxCommandBytes) +
+                                 " bytes");
   }
   const json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (doc.is_discarded()) return fail("malformed_json", "command is not valid JSON");

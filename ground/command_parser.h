@@ -20,8 +20,8 @@ struct ParsedCommand {
 };
 
 struct CommandError {
-  std::string code;     // too_large, malformed_json, not_an_object, bad_token, unknown_kind,
-                        // bad_command_id, bad_value
+  std::string code;  // too_large, malformed_json, not_an_object, bad_token, unknown_kind,
+                     // bad_command_id, bad_value
   std::string message;
   uint64_t client_command_id = 0;  // when it could be read
 };

@@ -1,11 +1,11 @@
 // tunnelfly-ground: the operator's ground station. Subscribes to the vehicle over DDS, serves the
 // dashboard and a WebSocket on 127.0.0.1:8080 (by default), relays operator commands and acks.
+#include <pthread.h>
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <pthread.h>
 #include <stdexcept>
 #include <string>
 #include <thread>

@@ -28,18 +28,24 @@ json flat(const std::vector<Vec3>& points) {
 
 std::string_view result_name(CommandResult r) {
   switch (r) {
-    case CommandResult::kAccepted: return "accepted";
-    case CommandResult::kRejected: return "rejected";
-    case CommandResult::kInProgress: return "in_progress";
+    case CommandResult::kAccepted:
+      return "accepted";
+    case CommandResult::kRejected:
+      return "rejected";
+    case CommandResult::kInProgress:
+      return "in_progress";
   }
   return "unknown";
 }
 
 std::string_view level_name(messages::EventLevel l) {
   switch (l) {
-    case messages::EventLevel::kInfo: return "info";
-    case messages::EventLevel::kWarning: return "warning";
-    case messages::EventLevel::kError: return "error";
+    case messages::EventLevel::kInfo:
+      return "info";
+    case messages::EventLevel::kWarning:
+      return "warning";
+    case messages::EventLevel::kError:
+      return "error";
   }
   return "unknown";
 }
@@ -100,7 +106,9 @@ StationCore::StationCore(const StationConfig& config, std::string token, uint64_
 
 StationCore::~StationCore() = default;
 
-void StationCore::push_all(std::string json_text) { outbox_.push_back({-1, false, std::move(json_text)}); }
+void StationCore::push_all(std::string json_text) {
+  outbox_.push_back({-1, false, std::move(json_text)});
+}
 
 void StationCore::push_one(int client_id, std::string json_text) {
   outbox_.push_back({client_id, false, std::move(json_text)});
@@ -161,7 +169,8 @@ void StationCore::on_map(const std::string& vehicle_id, const messages::MapSampl
   map_codec::ApplyResult r = decoder_->apply(m.update);
   // A decoder waiting for a full snapshot refuses an older one as stale; the vehicle's replay
   // starts from its last full snapshot, so start over from it with a fresh decoder.
-  if (r.status == map_codec::ApplyStatus::kStale && m.update.full && decoder_->needs_full_snapshot()) {
+  if (r.status == map_codec::ApplyStatus::kStale && m.update.full &&
+      decoder_->needs_full_snapshot()) {
     decoder_ = std::make_unique<map_codec::MapDecoder>();
     r = decoder_->apply(m.update);
   }
@@ -209,35 +218,34 @@ void StationCore::on_trajectory(const std::string& vehicle_id,
 
 void StationCore::on_markers(const std::string& vehicle_id, const messages::MarkerSample& m) {
   if (vehicle_id != config_.vehicle_id) return;
-  markers_json_ = json{{"type", "markers"},
-                       {"t_s", m.t_s},
-                       {"ids", m.ids},
-                       {"p_world", flat(m.p_world)},
-                       {"counts", m.counts}}
-                      .dump();
+  markers_json_ = json{
+      {"type", "markers"},
+      {"t_s", m.t_s},
+      {"ids", m.ids},
+      {"p_world", flat(m.p_world)},
+      {"counts",
+       m.counts}}.dump();
   push_all(markers_json_);
 }
 
 void StationCore::on_entrance(const std::string& vehicle_id, const messages::EntranceSample& e) {
   if (vehicle_id != config_.vehicle_id) return;
-  entrance_json_ = json{{"type", "entrance"},
-                        {"t_s", e.t_s},
-                        {"center", vec(e.center_world)},
-                        {"normal", vec(e.normal_world)},
-                        {"confidence", e.confidence},
-                        {"status", e.status}}
-                       .dump();
+  entrance_json_ = json{
+      {"type", "entrance"},
+      {"t_s", e.t_s},
+      {"center", vec(e.center_world)},
+      {"normal", vec(e.normal_world)},
+      {"confidence", e.confidence},
+      {"status",
+       e.status}}.dump();
   push_all(entrance_json_);
 }
 
 void StationCore::on_event(const std::string& vehicle_id, const messages::EventSample& e) {
   if (vehicle_id != config_.vehicle_id) return;
-  std::string j = json{{"type", "event"},
-                       {"seq", e.seq},
-                       {"t_s", e.t_s},
-                       {"from", to_string(e.from)},
-                       {"to", to_string(e.to)},
-                       {"level", level_name(e.level)},
+  std::string j = json{{"type", "event"},       {"seq", e.seq},
+                       {"t_s", e.t_s},          {"from", to_string(e.from)},
+                       {"to", to_string(e.to)}, {"level", level_name(e.level)},
                        {"text", e.text}}
                       .dump();
   remember(&event_log_, j);
@@ -268,8 +276,13 @@ void StationCore::on_vehicle_heartbeat(const messages::HeartbeatSample& hb, doub
   if (vehicle_seen_ && hb.session_id != vehicle_session_) {
     // The vehicle restarted: its map sequence starts again, so drop the old map.
     reset_map();
-    push_all(json{{"type", "event"}, {"seq", 0}, {"t_s", hb.t_s}, {"from", "INIT"}, {"to", "INIT"},
-                  {"level", "warning"}, {"text", "vehicle restarted (new session)"}}
+    push_all(json{{"type", "event"},
+                  {"seq", 0},
+                  {"t_s", hb.t_s},
+                  {"from", "INIT"},
+                  {"to", "INIT"},
+                  {"level", "warning"},
+                  {"text", "vehicle restarted (new session)"}}
                  .dump());
   }
   vehicle_seen_ = true;
@@ -320,7 +333,8 @@ void StationCore::push_link(double now_s) {
 }
 
 void StationCore::on_client_open(int client_id) {
-  clients_.emplace(client_id, Client{RateLimiter(config_.command_rate_per_s, config_.command_burst), {}});
+  clients_.emplace(client_id,
+                   Client{RateLimiter(config_.command_rate_per_s, config_.command_burst), {}});
   push_one(client_id, json{{"type", "hello"},
                            {"client_id", client_id},
                            {"vehicle_id", config_.vehicle_id},
@@ -398,15 +412,16 @@ void StationCore::expire_pending(double now_s) {
       ++it;
       continue;
     }
-    std::string j = json{{"type", "ack"},
-                         {"command_id", it->first},
-                         {"client_id", it->second.client_id},
-                         {"client_command_id", it->second.client_command_id},
-                         {"kind", command_kind_name(it->second.kind)},
-                         {"result", "timeout"},
-                         {"reason", "no ack from the vehicle within " +
-                                        std::to_string(config_.ack_timeout_s).substr(0, 4) + " s"}}
-                        .dump();
+    std::string j = json{
+        {"type", "ack"},
+        {"command_id", it->first},
+        {"client_id", it->second.client_id},
+        {"client_command_id", it->second.client_command_id},
+        {"kind", command_kind_name(it->second.kind)},
+        {"result", "timeout"},
+        {"reason",
+         "no ack from the vehicle within " + std::to_string(config_.ack_timeout_s).substr(0, 4) +
+             " s"}}.dump();
     remember(&ack_log_, j);
     push_all(std::move(j));
     it = pending_.erase(it);

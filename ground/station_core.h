@@ -27,16 +27,16 @@ class ParamSet;
 namespace tunnelfly::ground {
 
 struct StationConfig {
-  std::string vehicle_id = "tf1";   // the vehicle this station shows and commands
-  double state_rate_hz = 20.0;      // state pushes to browsers, at most
-  double map_rate_hz = 5.0;         // map delta frames to browsers, at most
-  double link_rate_hz = 2.0;        // link status pushes
-  double heartbeat_period_s = 1.0;  // ground heartbeat to the vehicle
-  double link_loss_timeout_s = 5.0; // vehicle heartbeat age after which the link counts as lost
-  double ack_timeout_s = 3.0;       // a command without ack after this is reported as timed out
-  double command_rate_per_s = 5.0;  // per browser connection
+  std::string vehicle_id = "tf1";    // the vehicle this station shows and commands
+  double state_rate_hz = 20.0;       // state pushes to browsers, at most
+  double map_rate_hz = 5.0;          // map delta frames to browsers, at most
+  double link_rate_hz = 2.0;         // link status pushes
+  double heartbeat_period_s = 1.0;   // ground heartbeat to the vehicle
+  double link_loss_timeout_s = 5.0;  // vehicle heartbeat age after which the link counts as lost
+  double ack_timeout_s = 3.0;        // a command without ack after this is reported as timed out
+  double command_rate_per_s = 5.0;   // per browser connection
   double command_burst = 10.0;
-  int history = 50;                 // events and acks kept for browsers that connect later
+  int history = 50;  // events and acks kept for browsers that connect later
 };
 
 // Declares ground.* parameters (vehicle_id is a string and comes from the command line).

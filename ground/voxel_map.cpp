@@ -15,13 +15,16 @@ void grow(const Centre& c, Centre* lo, Centre* hi) {
   }
 }
 
-void append(const Centre& c, std::vector<float>* out) { out->insert(out->end(), c.begin(), c.end()); }
+void append(const Centre& c, std::vector<float>* out) {
+  out->insert(out->end(), c.begin(), c.end());
+}
 
 // Bounds of the voxels in a frame (zero box when it carries none).
 void set_bounds(MapFrame* frame) {
   Centre lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
   for (const std::vector<float>* v : {&frame->added_xyz, &frame->removed_xyz}) {
-    for (std::size_t i = 0; i + 2 < v->size(); i += 3) grow({(*v)[i], (*v)[i + 1], (*v)[i + 2]}, &lo, &hi);
+    for (std::size_t i = 0; i + 2 < v->size(); i += 3)
+      grow({(*v)[i], (*v)[i + 1], (*v)[i + 2]}, &lo, &hi);
   }
   if (lo[0] <= hi[0]) {
     frame->box_min = lo;

@@ -32,9 +32,9 @@ std::string query_value(const char* query, std::string_view key) {
 
 struct Connection {
   int client_id = 0;
-  std::string partial;      // fragments of the message being received
+  std::string partial;  // fragments of the message being received
   bool partial_binary = false;
-  bool overflow = false;    // current message exceeded the cap: drop until FIN
+  bool overflow = false;  // current message exceeded the cap: drop until FIN
 };
 
 }  // namespace
@@ -98,9 +98,9 @@ struct WebServer::Impl {
     if (!fin) return 1;
     if (c->overflow) {
       if (self->handlers.on_refused) {
-        self->handlers.on_refused(c->client_id, "too_large",
-                                  "message exceeds " +
-                                      std::to_string(self->config.max_message_bytes) + " bytes");
+        self->handlers.on_refused(
+            c->client_id, "too_large",
+            "message exceeds " + std::to_string(self->config.max_message_bytes) + " bytes");
       }
     } else if (c->partial_binary) {
       if (self->handlers.on_refused) {
@@ -132,7 +132,8 @@ struct WebServer::Impl {
     if (origin == "http://127.0.0.1:" + port || origin == "http://localhost:" + port) return true;
     if (origin == "http://" + config.host + ":" + port) return true;
     // On a real network the browser names this host as it reached it; the token still applies.
-    return config.bind_any && !host_header.empty() && origin == "http://" + std::string(host_header);
+    return config.bind_any && !host_header.empty() &&
+           origin == "http://" + std::string(host_header);
   }
 
   void write(mg_connection* conn, bool binary, const std::string& data) {
@@ -157,19 +158,28 @@ WebServer::WebServer(const WebServerConfig& config, WebHandlers handlers, std::s
   impl_->handlers = std::move(handlers);
   impl_->token = std::move(token);
 
-  const std::string listen = (config.host == "localhost" ? "127.0.0.1" : config.host) + ":" +
-                             std::to_string(config.port);
+  const std::string listen =
+      (config.host == "localhost" ? "127.0.0.1" : config.host) + ":" + std::to_string(config.port);
   const std::string self_origin = "http://127.0.0.1:" + std::to_string(config.port);
   const std::string threads = std::to_string(config.num_threads);
-  const char* options[] = {"listening_ports", listen.c_str(),
-                           "document_root", config.document_root.c_str(),
-                           "enable_directory_listing", "no",
-                           "access_control_allow_origin", self_origin.c_str(),
-                           "num_threads", threads.c_str(),
-                           "websocket_timeout_ms", "3600000",
-                           "enable_websocket_ping_pong", "yes",
-                           "additional_header", "X-Content-Type-Options: nosniff",
-                           "static_file_max_age", "0",
+  const char* options[] = {"listening_ports",
+                           listen.c_str(),
+                           "document_root",
+                           config.document_root.c_str(),
+                           "enable_directory_listing",
+                           "no",
+                           "access_control_allow_origin",
+                           self_origin.c_str(),
+                           "num_threads",
+                           threads.c_str(),
+                           "websocket_timeout_ms",
+                           "3600000",
+                           "enable_websocket_ping_pong",
+                           "yes",
+                           "additional_header",
+                           "X-Content-Type-Options: nosniff",
+                           "static_file_max_age",
+                           "0",
                            nullptr};
   mg_init_library(0);
   mg_callbacks callbacks{};

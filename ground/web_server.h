@@ -14,9 +14,9 @@ namespace tunnelfly::ground {
 struct WebServerConfig {
   std::string host = "127.0.0.1";  // listening address; loopback unless bind_any
   int port = 8080;
-  bool bind_any = false;           // allow a non-loopback host (e.g. 0.0.0.0) for a real network
-  std::string document_root;       // the built dashboard (web/ in the build tree)
-  int num_threads = 16;            // Civetweb workers; each open WebSocket holds one
+  bool bind_any = false;      // allow a non-loopback host (e.g. 0.0.0.0) for a real network
+  std::string document_root;  // the built dashboard (web/ in the build tree)
+  int num_threads = 16;       // Civetweb workers; each open WebSocket holds one
   std::size_t max_message_bytes = 65536;  // reassembled WebSocket messages beyond this are refused
 };
 

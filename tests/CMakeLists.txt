@@ -4,7 +4,7 @@ set(TUNNELFLY_TEST_DIRS
   unit/common unit/sim_world unit/sim_physics unit/sim_sensors unit/control
   unit/estimation unit/mapping unit/planning unit/mission unit/transport unit/ground
   integration integration/flight integration/entrance integration/features
-  integration/perception e2e)
+  integration/perception integration/mission e2e)
 foreach(dir IN LISTS TUNNELFLY_TEST_DIRS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

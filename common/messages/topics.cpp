@@ -3,7 +3,8 @@
 namespace tunnelfly::messages {
 
 const std::array<TopicQos, kTopicCount>& topic_table() {
-  // Reasons are spelt out in topics.h; the strings here keep them visible at run time (--help, logs).
+  // Reasons are spelt out in topics.h; the strings here keep them visible at run time (--help,
+  // logs).
   static const std::array<TopicQos, kTopicCount> table = {{
       {Topic::kState, "tunnelfly/state", false, false, 1, 0.0, "newest pose only"},
       {Topic::kMap, "tunnelfly/map", true, true, 64, 2.0,

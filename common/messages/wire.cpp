@@ -11,16 +11,25 @@ constexpr uint32_t kTakeBatch = 32;
 
 const dds_topic_descriptor_t* descriptor(Topic topic) {
   switch (topic) {
-    case Topic::kState: return &tunnelfly_msg_VehicleState_desc;
-    case Topic::kMap: return &tunnelfly_msg_MapUpdate_desc;
-    case Topic::kTrajectory: return &tunnelfly_msg_Trajectory_desc;
-    case Topic::kMarkers: return &tunnelfly_msg_Markers_desc;
-    case Topic::kEntrance: return &tunnelfly_msg_Entrance_desc;
-    case Topic::kEvent: return &tunnelfly_msg_MissionEvent_desc;
-    case Topic::kCommand: return &tunnelfly_msg_OperatorCommand_desc;
-    case Topic::kAck: return &tunnelfly_msg_CommandAck_desc;
+    case Topic::kState:
+      return &tunnelfly_msg_VehicleState_desc;
+    case Topic::kMap:
+      return &tunnelfly_msg_MapUpdate_desc;
+    case Topic::kTrajectory:
+      return &tunnelfly_msg_Trajectory_desc;
+    case Topic::kMarkers:
+      return &tunnelfly_msg_Markers_desc;
+    case Topic::kEntrance:
+      return &tunnelfly_msg_Entrance_desc;
+    case Topic::kEvent:
+      return &tunnelfly_msg_MissionEvent_desc;
+    case Topic::kCommand:
+      return &tunnelfly_msg_OperatorCommand_desc;
+    case Topic::kAck:
+      return &tunnelfly_msg_CommandAck_desc;
     case Topic::kVehicleHeartbeat:
-    case Topic::kGroundHeartbeat: return &tunnelfly_msg_Heartbeat_desc;
+    case Topic::kGroundHeartbeat:
+      return &tunnelfly_msg_Heartbeat_desc;
   }
   throw std::invalid_argument("unknown topic " + std::to_string(static_cast<int>(topic)));
 }
@@ -39,8 +48,8 @@ dds_qos_t* make_qos(const TopicQos& row) {
   } else {
     dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
   }
-  dds_qset_durability(qos, row.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL
-                                               : DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(
+      qos, row.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, row.history_depth);
   if (row.transient_local) {
     dds_qset_durability_service(qos, 0, DDS_HISTORY_KEEP_LAST, row.history_depth,
@@ -146,8 +155,7 @@ dds_return_t write_state(dds_entity_t writer, const std::string& vehicle_id, con
   m.t_s = s.t_s;
   m.p_world_body = to_wire(s.p_world_body);
   m.v_world = to_wire(s.v_world);
-  m.q_world_body = {s.q_world_body.w(), s.q_world_body.x(), s.q_world_body.y(),
-                    s.q_world_body.z()};
+  m.q_world_body = {s.q_world_body.w(), s.q_world_body.x(), s.q_world_body.y(), s.q_world_body.z()};
   m.mission_state = static_cast<uint8_t>(s.mission_state);
   m.speed_setpoint_mps = s.speed_setpoint_mps;
   m.clearance_m = s.clearance_m;
@@ -165,8 +173,7 @@ dds_return_t write_map(dds_entity_t writer, const std::string& vehicle_id, const
   m.resolution_m = s.update.resolution_m;
   m.box_min = to_wire(s.update.box_min);
   m.box_max = to_wire(s.update.box_max);
-  m.zstd_bytes =
-      borrow<dds_sequence_octet>(const_cast<std::vector<uint8_t>&>(s.update.zstd_bytes));
+  m.zstd_bytes = borrow<dds_sequence_octet>(const_cast<std::vector<uint8_t>&>(s.update.zstd_bytes));
   return dds_write(writer, &m);
 }
 
@@ -289,8 +296,7 @@ std::vector<Keyed<MapSample>> take_maps(dds_entity_t reader) {
     s.update.resolution_m = m.resolution_m;
     s.update.box_min = from_wire(m.box_min);
     s.update.box_max = from_wire(m.box_max);
-    s.update.zstd_bytes.assign(m.zstd_bytes._buffer,
-                               m.zstd_bytes._buffer + m.zstd_bytes._length);
+    s.update.zstd_bytes.assign(m.zstd_bytes._buffer, m.zstd_bytes._buffer + m.zstd_bytes._length);
     out.push_back({str(m.vehicle_id), std::move(s)});
   });
   return out;

@@ -83,7 +83,10 @@ class TunnelMap {
 class FakeVehicle {
  public:
   explicit FakeVehicle(const Options& o)
-      : options_(o), link_(make_link_config(o)), gate_(make_gate_config()), map_(o.tunnel_length_m) {}
+      : options_(o),
+        link_(make_link_config(o)),
+        gate_(make_gate_config()),
+        map_(o.tunnel_length_m) {}
 
   void run() {
     const double t0 = wall_s();
@@ -135,7 +138,8 @@ class FakeVehicle {
 
   void publish_static() {
     messages::TrajectorySample centre{1, messages::TrajectoryKind::kCentreLine, wall_s(), {}};
-    for (double x = -0.5; x <= map_.length_m() + 1e-9; x += 0.25) centre.points.emplace_back(x, 0, kAxisZ);
+    for (double x = -0.5; x <= map_.length_m() + 1e-9; x += 0.25)
+      centre.points.emplace_back(x, 0, kAxisZ);
     link_.publish_trajectory(centre);
     messages::MarkerSample markers{wall_s(), {1, 2, 3, 4}, {}, {0, 0, 0, 0}};
     for (double y : {-0.45, 0.45})
@@ -190,11 +194,21 @@ class FakeVehicle {
 
   void execute(const OperatorCommand& c, double now) {
     switch (c.kind) {
-      case CommandKind::kConfirmEntrance: set_state(MissionState::kApproach, now, "operator confirmed"); break;
-      case CommandKind::kSetSpeed: speed_setpoint_ = c.value; break;
-      case CommandKind::kHold: held_ = true; break;
-      case CommandKind::kResume: held_ = false; break;
-      case CommandKind::kAbort: set_state(MissionState::kAbort, now, "operator abort"); break;
+      case CommandKind::kConfirmEntrance:
+        set_state(MissionState::kApproach, now, "operator confirmed");
+        break;
+      case CommandKind::kSetSpeed:
+        speed_setpoint_ = c.value;
+        break;
+      case CommandKind::kHold:
+        held_ = true;
+        break;
+      case CommandKind::kResume:
+        held_ = false;
+        break;
+      case CommandKind::kAbort:
+        set_state(MissionState::kAbort, now, "operator abort");
+        break;
     }
   }
 
@@ -202,18 +216,28 @@ class FakeVehicle {
     const double dt = last_fly_s_ > 0 ? now - last_fly_s_ : 0.0;
     last_fly_s_ = now;
     switch (state_) {
-      case MissionState::kInit: set_state(MissionState::kTakeoffHover, now, "takeoff"); break;
+      case MissionState::kInit:
+        set_state(MissionState::kTakeoffHover, now, "takeoff");
+        break;
       case MissionState::kTakeoffHover:
         p_.z() = std::min(kAxisZ, p_.z() + dt * 2.0);
-        if (elapsed > 0.3 * options_.await_after_s) set_state(MissionState::kLocaliseEntrance, now, "hovering");
+        if (elapsed > 0.3 * options_.await_after_s)
+          set_state(MissionState::kLocaliseEntrance, now, "hovering");
         break;
-      case MissionState::kLocaliseEntrance: localise(now, elapsed); break;
-      case MissionState::kAwaitOperator: break;
+      case MissionState::kLocaliseEntrance:
+        localise(now, elapsed);
+        break;
+      case MissionState::kAwaitOperator:
+        break;
       case MissionState::kApproach:
       case MissionState::kInTunnel:
-      case MissionState::kExit: advance(now, dt); break;
+      case MissionState::kExit:
+        advance(now, dt);
+        break;
       case MissionState::kHover:
-      case MissionState::kAbort: speed_now_ = 0.0; break;
+      case MissionState::kAbort:
+        speed_now_ = 0.0;
+        break;
     }
   }
 
@@ -221,10 +245,12 @@ class FakeVehicle {
     const double progress = std::clamp(elapsed / options_.await_after_s, 0.0, 1.0);
     for (int& c : markers_.counts) c += 1;
     markers_.t_s = now;
-    if (now - last_localise_pub_s_ > 0.2 || progress >= 1.0) {  // the final estimate always goes out
+    if (now - last_localise_pub_s_ > 0.2 ||
+        progress >= 1.0) {  // the final estimate always goes out
       link_.publish_markers(markers_);
-      link_.publish_entrance({now, Vec3(0, 0, kAxisZ), Vec3::UnitX(), 0.5 + 0.45 * progress,
-                              progress < 1.0 ? "localising from 4 markers" : "localised from 4 markers"});
+      link_.publish_entrance(
+          {now, Vec3(0, 0, kAxisZ), Vec3::UnitX(), 0.5 + 0.45 * progress,
+           progress < 1.0 ? "localising from 4 markers" : "localised from 4 markers"});
       last_localise_pub_s_ = now;
     }
     if (progress >= 1.0) set_state(MissionState::kAwaitOperator, now, "entrance localised");
@@ -233,9 +259,12 @@ class FakeVehicle {
   void advance(double now, double dt) {
     speed_now_ = held_ ? 0.0 : speed_setpoint_;
     p_.x() += speed_now_ * dt;
-    if (state_ == MissionState::kApproach && p_.x() >= 0.0) set_state(MissionState::kInTunnel, now, "entered");
-    if (state_ == MissionState::kInTunnel && p_.x() >= map_.length_m()) set_state(MissionState::kExit, now, "exit reached");
-    if (state_ == MissionState::kExit && p_.x() >= map_.length_m() + 0.5) set_state(MissionState::kHover, now, "done");
+    if (state_ == MissionState::kApproach && p_.x() >= 0.0)
+      set_state(MissionState::kInTunnel, now, "entered");
+    if (state_ == MissionState::kInTunnel && p_.x() >= map_.length_m())
+      set_state(MissionState::kExit, now, "exit reached");
+    if (state_ == MissionState::kExit && p_.x() >= map_.length_m() + 0.5)
+      set_state(MissionState::kHover, now, "done");
   }
 
   Options options_;
@@ -264,13 +293,15 @@ int main(int argc, char** argv) {
   CLI::App app{"TEST FIXTURE: scripted vehicle for ground-station tests"};
   Options o;
   app.add_option("--vehicle-id", o.vehicle_id);
-  app.add_option("--await-after", o.await_after_s, "Seconds until AWAIT_OPERATOR")->check(CLI::PositiveNumber);
+  app.add_option("--await-after", o.await_after_s, "Seconds until AWAIT_OPERATOR")
+      ->check(CLI::PositiveNumber);
   app.add_option("--state-rate", o.state_rate_hz)->check(CLI::Range(1.0, 1000.0));
   app.add_option("--tunnel-length", o.tunnel_length_m)->check(CLI::Range(0.5, 200.0));
   app.add_option("--map-period", o.map_period_s)->check(CLI::Range(0.01, 10.0));
   app.add_option("--full-every", o.full_every_m, "Metres of tunnel between full snapshots")
       ->check(CLI::Range(0.5, 1e6));
-  app.add_option("--duration", o.duration_s, "Exit after this many seconds (0: run until signalled)");
+  app.add_option("--duration", o.duration_s,
+                 "Exit after this many seconds (0: run until signalled)");
   app.add_option("--domain", o.domain_id)->check(CLI::Range(0, 230));
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, on_signal);

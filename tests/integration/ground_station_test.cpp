@@ -46,8 +46,9 @@ bool has_type(const std::vector<json>& ms, const std::string& type) {
 }
 
 // The latest message of a type satisfying pred, or null.
-json find_last(const std::vector<json>& ms, const std::string& type,
-               const std::function<bool(const json&)>& pred = [](const json&) { return true; }) {
+json find_last(
+    const std::vector<json>& ms, const std::string& type,
+    const std::function<bool(const json&)>& pred = [](const json&) { return true; }) {
   for (auto it = ms.rbegin(); it != ms.rend(); ++it) {
     if (it->is_object() && it->value("type", "") == type && pred(*it)) return *it;
   }
@@ -67,8 +68,8 @@ class GroundStationTest : public ::testing::Test {
 
   void start_ground() {
     port_ = free_local_port();
-    const std::string token_file = built_program("tests/integration/test_token_" +
-                                                 std::to_string(getpid()));
+    const std::string token_file =
+        built_program("tests/integration/test_token_" + std::to_string(getpid()));
     std::ofstream(token_file) << kToken << "\n";
     ground_ = std::make_unique<ChildProcess>(
         std::vector<std::string>{built_program("ground/tunnelfly-ground"), "--http",
@@ -90,12 +91,14 @@ class GroundStationTest : public ::testing::Test {
   // Sends a command and returns the ground's answer to it: an "error" or the vehicle's "ack".
   json command(WsTestClient& c, const std::string& kind, double value, double timeout_s = 5.0) {
     const uint64_t id = ++next_id_;
-    c.send_text(json{{"token", kToken}, {"kind", kind}, {"value", value}, {"command_id", id}}.dump());
+    c.send_text(
+        json{{"token", kToken}, {"kind", kind}, {"value", value}, {"command_id", id}}.dump());
     json answer;
     c.wait_until(
         [&](const std::vector<json>& ms) {
           answer = find_last(ms, "ack", [&](const json& m) {
-            return m.value("client_command_id", uint64_t{0}) == id && m.value("result", "") != "in_progress";
+            return m.value("client_command_id", uint64_t{0}) == id &&
+                   m.value("result", "") != "in_progress";
           });
           if (answer.is_null()) {
             answer = find_last(ms, "error", [&](const json& m) {
@@ -211,7 +214,9 @@ TEST_F(GroundStationTest, BadCommandsAreRefusedWithReasons) {
   EXPECT_EQ(next_error(*c, n).value("code", ""), "too_large");
 
   n = c->messages().size();
-  c->send_text(json{{"token", kToken}, {"kind", "set_speed"}, {"value", "fast"}, {"command_id", 902}}.dump());
+  c->send_text(
+      json{{"token", kToken}, {"kind", "set_speed"}, {"value", "fast"}, {"command_id", 902}}
+          .dump());
   EXPECT_EQ(next_error(*c, n).value("code", ""), "bad_value");
 
   // Refused by the vehicle's CommandGate, relayed as acks.
@@ -293,16 +298,18 @@ TEST_F(GroundStationTest, RestartedGroundGetsTheWholeMapBack) {
         << "map sequence " << c->map_sequence();
   }
   WsTestClient before(port_, kToken, origin());
-  ASSERT_TRUE(before.wait_map([](std::size_t n, uint64_t seq) { return seq == 80 && n > 0; }, 10.0));
+  ASSERT_TRUE(
+      before.wait_map([](std::size_t n, uint64_t seq) { return seq == 80 && n > 0; }, 10.0));
   const auto expected = before.map_voxels();
   ASSERT_GT(expected.size(), 30000u);
 
   ground_->kill();  // SIGKILL: no goodbye
   start_ground();
   auto after = connect();
-  ASSERT_TRUE(after->wait_map([&](std::size_t n, uint64_t seq) { return seq == 80 && n == expected.size(); },
-                              20.0))
-      << "after restart: " << after->map_voxels().size() << " voxels, seq " << after->map_sequence();
+  ASSERT_TRUE(after->wait_map(
+      [&](std::size_t n, uint64_t seq) { return seq == 80 && n == expected.size(); }, 20.0))
+      << "after restart: " << after->map_voxels().size() << " voxels, seq "
+      << after->map_sequence();
   EXPECT_EQ(after->map_voxels(), expected);
 }
 

@@ -71,10 +71,9 @@ ChildProcess::~ChildProcess() {
 }
 
 std::optional<std::string> ChildProcess::wait_for_line(const std::string& needle,
-                                                        double timeout_s) {
+                                                       double timeout_s) {
   std::unique_lock<std::mutex> lock(mutex_);
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   std::size_t checked = 0;
   for (;;) {
     for (; checked < lines_.size(); ++checked) {

@@ -59,9 +59,9 @@ int WsTestClient::on_data(mg_connection*, int bits, char* data, std::size_t len,
   } else {
     nlohmann::json m = nlohmann::json::parse(self->partial_, nullptr, false);
     if (m.is_object()) {
-      m["_rx_wall_s"] = std::chrono::duration<double>(
-                            std::chrono::system_clock::now().time_since_epoch())
-                            .count();
+      m["_rx_wall_s"] =
+          std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+              .count();
     }
     self->messages_.push_back(std::move(m));
   }

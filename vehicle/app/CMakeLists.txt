@@ -6,6 +6,7 @@ tunnelfly_module(app
   SOURCES
     flight_log.cpp
     flight_metrics.cpp
+    ground_bridge.cpp
     mission_flight.cpp
     reference_flight.cpp
     reference_trajectory.cpp
@@ -16,7 +17,7 @@ tunnelfly_module(app
   PUBLIC_LIBS
     tunnelfly::common tunnelfly::control tunnelfly::sim_world tunnelfly::sim_physics
     tunnelfly::sim_flight_controller tunnelfly::sim_sensors tunnelfly::mapping tunnelfly::estimation
-    tunnelfly::planning tunnelfly::mission
+    tunnelfly::planning tunnelfly::mission tunnelfly::transport
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
 add_executable(tunnelfly-vehicle main.cpp)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/log/log.h"
+#include "vehicle/app/ground_bridge.h"
 #include "vehicle/app/mission_flight.h"
 #include "vehicle/app/reference_flight.h"
 #include "vehicle/app/summary.h"
@@ -23,6 +24,8 @@ struct CliOptions {
   std::string world = "straight";
   bool reference = false;
   bool auto_confirm = false;
+  bool no_dds = false;
+  std::string vehicle_id = "tf1";
   bool help_params = false;
   std::string params_file;
   std::vector<std::string> overrides;
@@ -50,6 +53,8 @@ int main(int argc, char** argv) {
                "fly the true centre line with the true state (physics + control only)");
   app.add_flag("--auto-confirm", cli.auto_confirm,
                "confirm the entrance automatically (stands in for the operator)");
+  app.add_flag("--no-dds", cli.no_dds, "standalone: no link to a ground station");
+  app.add_option("--vehicle-id", cli.vehicle_id, "DDS key of this vehicle's samples");
   app.add_option("--speed", cli.flight.speed_mps, "desired speed in the tunnel [m/s]")
       ->check(CLI::Range(0.05, 3.0));
   app.add_option("--seed", cli.flight.seed, "simulation seed (same seed, same flight)");
@@ -89,7 +94,9 @@ int main(int argc, char** argv) {
       outcome = result.outcome;
     } else {
       app::MissionOptions options{cli.flight, cli.auto_confirm};
-      const app::MissionResult result = app::fly_mission(world, config, options);
+      const app::MissionResult result =
+          cli.no_dds ? app::fly_mission(world, config, options)
+                     : app::fly_mission_linked(world, config, options, cli.vehicle_id);
       json = app::mission_summary_json(world.spec().name, options, result);
       outcome = result.flight.outcome;
     }

@@ -51,6 +51,8 @@ void declare_all_params(ParamSet& params, VehicleConfig& c) {
   estimation::declare_params(params, c.entrance);
   planning::declare_params(params, c.planner);
   mission::declare_params(params, c.mission);
+  transport::declare_params(params, c.link);
+  declare_params(params, c.bridge);
 }
 
 }  // namespace tunnelfly::app

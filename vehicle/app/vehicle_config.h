@@ -3,6 +3,7 @@
 // (declare_params next to its config struct); this gathers them so --help-params, --params FILE and
 // --param key=value see one consistent set.
 #include "common/params/param_set.h"
+#include "vehicle/app/ground_bridge_config.h"
 #include "vehicle/app/reference_trajectory.h"
 #include "vehicle/app/truth_pose_estimator.h"
 #include "vehicle/estimation/entrance_config.h"
@@ -10,6 +11,7 @@
 #include "vehicle/mission/mission_config.h"
 #include "vehicle/planning/tunnel_planner.h"
 #include "vehicle/sim/sensors/camera_config.h"
+#include "vehicle/transport/vehicle_link.h"
 #include "vehicle/control/se3_controller.h"
 #include "vehicle/control/trajectory_server.h"
 #include "vehicle/sim/flight_controller/sim_flight_controller.h"
@@ -48,6 +50,9 @@ struct VehicleConfig {
   estimation::EntranceLocalizerConfig entrance;
   planning::PlannerConfig planner;
   mission::MissionConfig mission;
+  // The adapter to the ground station.
+  transport::VehicleLinkConfig link;
+  GroundBridgeConfig bridge;
 };
 
 // Declares every parameter of `config` into `params` (which keeps pointers into `config`: keep both

@@ -19,8 +19,8 @@ namespace {
 // means the same angle whatever the real lens and resolution are.
 constexpr double kReferenceWidthPx = 752.0;
 constexpr double kVirtualFocalPx = 460.0;
-constexpr int kMinRansacPoints = 8;  // eight-point algorithm
-constexpr float kBorderPx = 1.0f;    // VINS-Mono BORDER_SIZE
+constexpr int kMinRansacPoints = 8;      // eight-point algorithm
+constexpr float kBorderPx = 1.0f;        // VINS-Mono BORDER_SIZE
 constexpr double kClaheClipLimit = 3.0;  // VINS-Mono createCLAHE(3.0, 8x8)
 constexpr int kClaheTiles = 8;
 
@@ -78,8 +78,14 @@ void declare_params(ParamSet& p, FeatureTrackerConfig& c) {
         {k + "ransac_threshold", 1.0, 0.1, 10.0, "px",
          "Fundamental-matrix RANSAC inlier distance in a 460 px focal virtual camera "
          "(VINS-Mono F_THRESHOLD 1.0), independent of the real lens and resolution."});
-  p.add(&c.ransac_confidence, {k + "ransac_confidence", 0.99, 0.5, 0.9999, "1",
-                               "RANSAC confidence (VINS-Mono 0.99)."});
+  p.add(&c.ransac_confidence,
+        {k + "ransac_confidence", 0.99, 0.5, 0.9999, "1", "RANSAC confidence (VINS-Mono 0.99)."});
+  p.add_int(&c.flow_back, {k + "flow_back", 1, 0, 1, "1",
+                           "1: forward-backward KLT check (VINS-Fusion flow_back; VINS-Mono has "
+                           "none): rejects tracks on blur, noise and unrelated texture."});
+  p.add(&c.flow_back_max_px, {k + "flow_back_max", 0.5, 0.05, 5.0, "px",
+                              "Largest forward-backward round-trip error kept, full-resolution "
+                              "pixels (VINS-Fusion 0.5)."});
   p.add_int(&c.equalize, {k + "equalize", 1, 0, 1, "1",
                           "1: CLAHE (clip 3, 8x8 tiles) before tracking, as VINS-Mono's equalize "
                           "option; evens out the LED hot spot and the dark far tunnel."});
@@ -134,8 +140,8 @@ struct FeatureTracker::Impl {
 void FeatureTracker::Impl::check_frame(const GreyFrame& frame) const {
   const CameraIntrinsics& k = frame.intrinsics;
   if (k.width <= 0 || k.height <= 0 || frame.pixels.empty()) {
-    fail("FeatureTracker::track: empty frame (intrinsics " + size_text(k.width, k.height) +
-         ", " + std::to_string(frame.pixels.size()) + " pixels); expected a non-empty image");
+    fail("FeatureTracker::track: empty frame (intrinsics " + size_text(k.width, k.height) + ", " +
+         std::to_string(frame.pixels.size()) + " pixels); expected a non-empty image");
   }
   const size_t expected = static_cast<size_t>(k.width) * static_cast<size_t>(k.height);
   if (frame.pixels.size() != expected) {
@@ -151,8 +157,8 @@ void FeatureTracker::Impl::check_frame(const GreyFrame& frame) const {
   if (processed_w < config.klt_window_px || processed_h < config.klt_window_px) {
     fail("FeatureTracker::track: frame " + size_text(k.width, k.height) + " at downscale " +
          std::to_string(config.downscale) + " is " + size_text(processed_w, processed_h) +
-         ", smaller than estimation.features.klt_window = " +
-         std::to_string(config.klt_window_px) + " px");
+         ", smaller than estimation.features.klt_window = " + std::to_string(config.klt_window_px) +
+         " px");
   }
   if (!std::isfinite(frame.t_s)) fail("FeatureTracker::track: frame.t_s is not finite");
   if (!has_previous) return;
@@ -204,6 +210,23 @@ std::vector<cv::Point2f> FeatureTracker::Impl::track_klt(const std::vector<cv::M
   const cv::Size window(config.klt_window_px, config.klt_window_px);
   cv::calcOpticalFlowPyrLK(previous_pyramid, current, previous_points, current_points, status,
                            error, window, config.pyramid_levels);
+  if (config.flow_back) {
+    // VINS-Fusion's forward-backward check: a feature must track back to where it came from,
+    // which rejects KLT "successes" on blur, noise and unrelated texture.
+    std::vector<cv::Point2f> back_points = previous_points;
+    std::vector<uchar> back_status;
+    cv::calcOpticalFlowPyrLK(
+        current, previous_pyramid, current_points, back_points, back_status, error, window,
+        config.pyramid_levels,
+        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01),
+        cv::OPTFLOW_USE_INITIAL_FLOW);
+    const double max_sq =
+        config.flow_back_max_px / downscale() * config.flow_back_max_px / downscale();
+    for (size_t i = 0; i < status.size(); ++i) {
+      const cv::Point2f d = back_points[i] - previous_points[i];
+      status[i] = status[i] && back_status[i] && d.dot(d) <= max_sq;
+    }
+  }
   for (size_t i = 0; i < status.size(); ++i) {
     const cv::Point2f& p = current_points[i];
     const bool inside = p.x >= kBorderPx && p.y >= kBorderPx && p.x < size.width - kBorderPx &&
@@ -234,32 +257,43 @@ void FeatureTracker::Impl::reject_with_fundamental(std::vector<cv::Point2f>* pre
     return out;
   };
   std::vector<uchar> inlier;
-  const cv::Mat F = cv::findFundamentalMat(to_virtual(*previous_points), to_virtual(tracks.points),
-                                           cv::FM_RANSAC, config.ransac_threshold_px,
-                                           config.ransac_confidence, inlier);
+  const cv::Mat F =
+      cv::findFundamentalMat(to_virtual(*previous_points), to_virtual(tracks.points), cv::FM_RANSAC,
+                             config.ransac_threshold_px, config.ransac_confidence, inlier);
   if (F.empty() || inlier.size() != tracks.size()) return;  // degenerate: keep the KLT result
   tracks.keep(inlier, previous_points);
 }
 
-// VINS-Mono setMask: the longest tracks claim their neighbourhood first; a feature inside an
-// older one's min-distance disc is dropped. *free_mask marks where new corners may go.
+// VINS-Mono setMask, in two steps. Pruning: the longest tracks claim their place first and a
+// feature that has drifted within half the minimum distance of an older one (two tracks
+// collapsing onto the same texture) is dropped; VINS uses the full distance, which also drops
+// features that sub-pixel rounding moved just inside it. Then *free_mask blocks a disc of the
+// full minimum distance around every kept feature, where no new corner may go.
 void FeatureTracker::Impl::prune_crowded(const cv::Size& size, double min_distance_px,
                                          cv::Mat* free_mask) {
-  *free_mask = cv::Mat(size, CV_8UC1, cv::Scalar(255));
   std::vector<size_t> order(tracks.size());
   std::iota(order.begin(), order.end(), size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return tracks.lengths[a] > tracks.lengths[b];
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return tracks.lengths[a] > tracks.lengths[b]; });
+  const double prune_sq = 0.25 * min_distance_px * min_distance_px;
   std::vector<uchar> kept(tracks.size(), 0);
-  const int radius = std::max(1, static_cast<int>(std::lround(min_distance_px)));
+  std::vector<cv::Point2f> claimed;
   for (size_t i : order) {
-    const cv::Point pixel(cvRound(tracks.points[i].x), cvRound(tracks.points[i].y));
-    if (free_mask->at<uchar>(pixel) != 255) continue;
+    const cv::Point2f& p = tracks.points[i];
+    const bool crowded = std::any_of(claimed.begin(), claimed.end(), [&](const cv::Point2f& q) {
+      return (p - q).dot(p - q) < prune_sq;
+    });
+    if (crowded) continue;
     kept[i] = 1;
-    cv::circle(*free_mask, pixel, radius, cv::Scalar(0), cv::FILLED);
+    claimed.push_back(p);
   }
   tracks.keep(kept);
+  *free_mask = cv::Mat(size, CV_8UC1, cv::Scalar(255));
+  const int radius = std::max(1, static_cast<int>(std::lround(min_distance_px)));
+  for (const cv::Point2f& p : tracks.points) {
+    cv::circle(*free_mask, cv::Point(cvRound(p.x), cvRound(p.y)), radius, cv::Scalar(0),
+               cv::FILLED);
+  }
 }
 
 int FeatureTracker::Impl::detect_new(const cv::Mat& image, const cv::Mat& free_mask,

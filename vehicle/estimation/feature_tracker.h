@@ -1,9 +1,10 @@
 #pragma once
 // Front end of a VINS-Mono-style visual-inertial odometry (the paper flies VINS-Mono): sparse
-// corners tracked frame to frame with pyramidal KLT, outliers rejected with a fundamental-matrix
-// RANSAC, and the image topped up with new Shi-Tomasi corners kept a minimum distance apart. The
-// number of features carried from one frame to the next is the quantity the paper's speed
-// selection watches (Sec. IV-B, "minimum number of features tracked by the VIO system").
+// corners tracked frame to frame with pyramidal KLT, outliers rejected with a forward-backward KLT
+// check (VINS-Fusion's flow_back, optional) and a fundamental-matrix RANSAC, and the image topped
+// up with new Shi-Tomasi corners kept a minimum distance apart. The number of features carried from
+// one frame to the next is the quantity the paper's speed selection watches (Sec. IV-B, "minimum
+// number of features tracked by the VIO system").
 //
 // Deterministic: the only randomness is the RANSAC of cv::findFundamentalMat (FM_RANSAC), whose
 // OpenCV 4 implementation draws from a local cv::RNG seeded with a fixed state on every call; no
@@ -19,15 +20,17 @@
 namespace tunnelfly::estimation {
 
 struct FeatureTrackerConfig {
-  int max_features = 150;            // VINS-Mono max_cnt
+  int max_features = 150;             // VINS-Mono max_cnt
   double min_distance_ref_px = 30.0;  // VINS-Mono min_dist at 752 px width; scaled by width/752
-  int klt_window_px = 21;            // KLT search window side (odd)
-  int pyramid_levels = 3;            // KLT max pyramid level (0 = no pyramid)
-  double corner_quality = 0.01;      // goodFeaturesToTrack quality level, fraction of best corner
-  double ransac_threshold_px = 1.0;  // VINS-Mono F_THRESHOLD, in the 460 px virtual camera
+  int klt_window_px = 21;             // KLT search window side (odd)
+  int pyramid_levels = 3;             // KLT max pyramid level (0 = no pyramid)
+  double corner_quality = 0.01;       // goodFeaturesToTrack quality level, fraction of best corner
+  double ransac_threshold_px = 1.0;   // VINS-Mono F_THRESHOLD, in the 460 px virtual camera
   double ransac_confidence = 0.99;
-  int equalize = 1;    // 1: CLAHE before tracking (VINS-Mono equalize), for dim tunnel images
-  int downscale = 1;   // process the image at 1/downscale resolution (cost)
+  int flow_back = 1;              // 1: forward-backward KLT consistency check (VINS-Fusion)
+  double flow_back_max_px = 0.5;  // largest round-trip error kept [px, full resolution]
+  int equalize = 1;   // 1: CLAHE before tracking (VINS-Mono equalize), for dim tunnel images
+  int downscale = 1;  // process the image at 1/downscale resolution (cost)
 };
 
 // Declares every field under "estimation.features.*" with default, range, unit and reasoning.

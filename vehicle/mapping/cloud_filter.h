@@ -16,9 +16,14 @@ class CloudFilter {
   std::vector<Vec3> filter(const std::vector<Vec3>& points_world) const;
   // VoxelGrid only (for clearing-ray endpoints, which are sparse by design).
   std::vector<Vec3> voxelise(const std::vector<Vec3>& points_world) const;
+  // VoxelGrid only, with its own leaf size [m] (> 0) and the grid's corners at world
+  // (k + grid_offset) * leaf_m (grid_offset components in [0, 1)).
+  std::vector<Vec3> voxelise(const std::vector<Vec3>& points_world, double leaf_m,
+                             const Vec3& grid_offset) const;
 
  private:
-  std::vector<Vec3> run(const std::vector<Vec3>& points_world, bool remove_outliers_too) const;
+  std::vector<Vec3> run(const std::vector<Vec3>& points_world, const Vec3& origin, double leaf_m,
+                        bool remove_outliers_too) const;
   CloudFilterConfig config_;
 };
 

@@ -19,8 +19,6 @@ constexpr std::array<std::array<int, 3>, 26> make_neighbours() {
   return n;
 }
 constexpr auto kNeighbours = make_neighbours();
-constexpr std::array<std::array<int, 3>, 6> kFaces = {
-    {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
 
 Vec3i to_vec(const std::array<int, 3>& a) { return {a[0], a[1], a[2]}; }
 
@@ -105,48 +103,91 @@ EdfUpdateStats LocalEdf::update(const OccupancyMap& map, const std::vector<Voxel
 
 void LocalEdf::shift_to(const OccupancyMap& map, const Vec3i& origin, EdfUpdateStats* stats) {
   const Vec3i shift = origin - origin_;  // new local = old local - shift
-  const bool had_window = initialised_;
+  // The overlap of the old and new windows, in new local coordinates: [keep_lo, keep_hi).
+  Vec3i keep_lo = Vec3i::Zero(), keep_hi = Vec3i::Zero();
+  bool overlap = initialised_;
+  for (int a = 0; a < 3; ++a) {
+    keep_lo[a] = std::max(0, -shift[a]);
+    keep_hi[a] = std::min(dims_[a], dims_[a] - shift[a]);
+    overlap = overlap && keep_lo[a] < keep_hi[a];
+  }
   origin_ = origin;
   initialised_ = true;
   stats->shifted = true;
+
   std::swap(cells_, scratch_);  // scratch_ holds the old grid
-  auto stayed = [&](const Vec3i& local) { return had_window && inside(local + shift); };
+  Cell blank{};
+  blank.state = VoxelState::kUnknown;
+  clear_cell(blank);
+  std::fill(cells_.begin(), cells_.end(), blank);
+  if (overlap) copy_overlap(shift, keep_lo, keep_hi);
+
+  // Read the entering cells from the map: only known voxels are visited, so the first window
+  // and each slab cost what was observed there, not the box volume.
+  const auto entered = [&](const Vec3i& l) {
+    return !overlap || (l.array() < keep_lo.array()).any() || (l.array() >= keep_hi.array()).any();
+  };
+  const auto load = [&](const Vec3i& lo, const Vec3i& hi) {  // local box [lo, hi)
+    map.for_each_known(origin_ + lo, origin_ + hi - Vec3i::Ones(),
+                       [&](const VoxelIndex& index, VoxelState state) {
+                         const Vec3i l = index - origin_;
+                         if (!entered(l)) return;
+                         Cell& c = cell(l);
+                         c.state = state;
+                         if (state == VoxelState::kOccupied && c.dsq != 0) set_obstacle(l, c);
+                       });
+  };
+  stats->cells_loaded = static_cast<int>(dims_.prod());
+  if (!overlap) {
+    load(Vec3i::Zero(), dims_);
+    return;
+  }
+  stats->cells_loaded -= static_cast<int>((keep_hi - keep_lo).prod());
+  for (int a = 0; a < 3; ++a) {
+    if (shift[a] == 0) continue;
+    // The slab that entered along axis a, and the kept layer next to it whose distances flow in.
+    Vec3i lo = Vec3i::Zero(), hi = dims_;
+    if (shift[a] > 0) {
+      lo[a] = keep_hi[a];
+    } else {
+      hi[a] = keep_lo[a];
+    }
+    load(lo, hi);
+    push_layer(a, shift[a] > 0 ? keep_hi[a] - 1 : keep_lo[a], keep_lo, keep_hi);
+  }
+}
+
+// Copies the kept part of the old grid (scratch_) in z runs; a kept cell whose nearest obstacle
+// left the window is raised.
+void LocalEdf::copy_overlap(const Vec3i& shift, const Vec3i& keep_lo, const Vec3i& keep_hi) {
+  const int run = keep_hi.z() - keep_lo.z();
+  Vec3i l(0, 0, keep_lo.z());
+  for (l.x() = keep_lo.x(); l.x() < keep_hi.x(); ++l.x()) {
+    for (l.y() = keep_lo.y(); l.y() < keep_hi.y(); ++l.y()) {
+      const std::ptrdiff_t to = linear(l);
+      std::copy_n(scratch_.begin() + linear(l + shift), run, cells_.begin() + to);
+      for (int k = 0; k < run; ++k) {
+        Cell& c = cells_[static_cast<std::size_t>(to + k)];
+        if (c.dsq > max_dsq_) continue;
+        const Vec3i obstacle(l.x() + c.obst[0], l.y() + c.obst[1], l.z() + k + c.obst[2]);
+        if (!inside(obstacle)) push_raise(Vec3i(l.x(), l.y(), l.z() + k), c);
+      }
+    }
+  }
+}
+
+// Queues the kept cells of layer `at` along axis a for the lower wave into the entered slab.
+void LocalEdf::push_layer(int axis, int at, const Vec3i& keep_lo, const Vec3i& keep_hi) {
+  Vec3i lo = keep_lo, hi = keep_hi;
+  lo[axis] = at;
+  hi[axis] = at + 1;
   Vec3i l;
-  for (l.x() = 0; l.x() < dims_.x(); ++l.x()) {
-    for (l.y() = 0; l.y() < dims_.y(); ++l.y()) {
-      for (l.z() = 0; l.z() < dims_.z(); ++l.z()) {
-        Cell& c = cell(l);
-        if (stayed(l)) {
-          c = scratch_[static_cast<std::size_t>(linear(l + shift))];
-          continue;
-        }
-        ++stats->cells_loaded;
-        c.raise = 0;
-        c.state = map.state(origin_ + l);
-        clear_cell(c);
+  for (l.x() = lo.x(); l.x() < hi.x(); ++l.x())
+    for (l.y() = lo.y(); l.y() < hi.y(); ++l.y())
+      for (l.z() = lo.z(); l.z() < hi.z(); ++l.z()) {
+        const Cell& c = cell(l);
+        if (c.dsq <= max_dsq_ && !c.raise) push_lower(l, c.dsq);
       }
-    }
-  }
-  // Second pass, now that every cell holds its new content.
-  for (l.x() = 0; l.x() < dims_.x(); ++l.x()) {
-    for (l.y() = 0; l.y() < dims_.y(); ++l.y()) {
-      for (l.z() = 0; l.z() < dims_.z(); ++l.z()) {
-        Cell& c = cell(l);
-        if (stayed(l)) {
-          // Its nearest obstacle may have left with the slab behind: raise it.
-          const Vec3i obstacle = l + Vec3i(c.obst[0], c.obst[1], c.obst[2]);
-          if (c.dsq <= max_dsq_ && !inside(obstacle)) push_raise(l, c);
-          continue;
-        }
-        if (c.state == VoxelState::kOccupied) set_obstacle(l, c);
-        // Staying face neighbours carry their distances into the new slab.
-        for (const auto& f : kFaces) {
-          const Vec3i n = l + to_vec(f);
-          if (inside(n) && stayed(n) && cell(n).dsq <= max_dsq_) push_lower(n, cell(n).dsq);
-        }
-      }
-    }
-  }
 }
 
 void LocalEdf::apply_change(const VoxelChange& change) {

@@ -6,9 +6,11 @@
 // behind) / 2 * x. n_xy covers the diagonal of the heading box [-behind, ahead] x [-lateral,
 // lateral], so the heading box fits at any yaw without reallocating: 4.25 x 4.25 x 2.0 m with the
 // defaults (86 x 86 x 41 voxels at 0.05 m). Re-centring copies the overlapping part of the grid to
-// its new place (obstacle pointers are relative, so they stay valid), loads only the slabs that
-// enter from the map, and raises the cells whose nearest obstacle left; cost is one grid copy plus
-// work proportional to the slab volume (bench_mapping reports it).
+// its new place in z runs (obstacle pointers are relative, so they stay valid), raises the cells
+// whose nearest obstacle left, and reads the entering slabs from the map by iterating only the
+// map's known leaves there (unknown space costs nothing), then lets the kept layer next to each
+// slab lower into it. The first window is built the same way, so its cost follows the observed
+// volume, not the 300k-cell box (bench_mapping reports both).
 //
 // Unknown space: treated as free by the distance transform (so distances are not shortened by
 // unobserved space), but is_known() is false in unknown voxels and outside the window, so the
@@ -32,7 +34,7 @@ namespace tunnelfly::mapping {
 
 struct EdfUpdateStats {
   bool shifted = false;
-  int cells_loaded = 0;   // entered the window and were read from the map
+  int cells_loaded = 0;   // entered the window (their known voxels were read from the map)
   int cells_raised = 0;   // lost their nearest obstacle
   int cells_lowered = 0;  // lower-wave pops
 };
@@ -69,6 +71,9 @@ class LocalEdf final : public DistanceField {
 
   Eigen::Vector3i ideal_origin(const Vec3& p_world_body, const Quat& q_world_body) const;
   void shift_to(const OccupancyMap& map, const Eigen::Vector3i& origin, EdfUpdateStats* stats);
+  void copy_overlap(const Eigen::Vector3i& shift, const Eigen::Vector3i& keep_lo,
+                    const Eigen::Vector3i& keep_hi);
+  void push_layer(int axis, int at, const Eigen::Vector3i& keep_lo, const Eigen::Vector3i& keep_hi);
   void apply_change(const VoxelChange& change);
   void run_raise(EdfUpdateStats* stats);
   void run_lower(EdfUpdateStats* stats);

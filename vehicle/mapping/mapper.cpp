@@ -3,6 +3,8 @@
 #include <time.h>
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 
 #include "vehicle/mapping/depth_to_cloud.h"
 
@@ -57,22 +59,37 @@ MapperTimings Mapper::insert(const DepthFrame& frame, const Vec3& p_world_body,
 
   stage = Stopwatch();
   const std::vector<Vec3> points = filter_.filter(cloud.points_world);
-  const std::vector<Vec3> clear_endpoints = filter_.voxelise(cloud.clear_endpoints_world);
+  std::vector<Vec3> ray_ends = filter_.voxelise(cloud.clear_endpoints_world);
+  t.clear_rays = ray_ends.size();
+  ray_ends.insert(ray_ends.end(), points.begin(), points.end());
+  if (config_.filter.free_ray_leaf_m > 0.0) {
+    // The coarse grid moves by half a leaf per axis from frame to frame (8 anchors in turn), so
+    // a hovering vehicle still sends rays through every voxel within a few frames.
+    const int k = static_cast<int>(frames_inserted_ % 8);
+    const Vec3 offset(0.5 * (k & 1), 0.5 * ((k >> 1) & 1), 0.5 * ((k >> 2) & 1));
+    ray_ends = filter_.voxelise(ray_ends, config_.filter.free_ray_leaf_m, offset);
+  }
+  ++frames_inserted_;
   t.filter_time = stage.elapsed();
   t.points_filtered = points.size();
-  t.clear_rays = clear_endpoints.size();
 
   stage = Stopwatch();
-  const std::vector<VoxelChange> changes =
-      map_.insert(cloud.p_world_sensor, points, clear_endpoints);
+  const std::vector<VoxelChange> changes = map_.insert_scan(cloud.p_world_sensor, points, ray_ends);
   t.octomap_time = stage.elapsed();
   t.voxels_changed = changes.size();
+  t.rays = map_.last_insert_stats().rays;
+  t.ray_voxels = map_.last_insert_stats().ray_voxels;
+  t.free_voxels = map_.last_insert_stats().free_voxels;
 
   stage = Stopwatch();
   t.edf = edf_.update(map_, changes, p_world_body, q_world_body);
   t.edf_time = stage.elapsed();
 
   t.total_time = all.elapsed();
+  if (std::getenv("TF_MAPDBG")) {
+    std::fprintf(stderr, "MAPDBG lifted %zu hits %zu clear %zu rays %zu steps %zu free %zu changed %zu lowered %d raised %d shift %d cpu lift %.2f filt %.2f octo %.2f edf %.2f\n",
+        t.points_lifted, t.points_filtered, t.clear_rays, t.rays, t.ray_voxels, t.free_voxels, t.voxels_changed, t.edf.cells_lowered, t.edf.cells_raised, int(t.edf.shifted), t.lift_time.cpu_ms, t.filter_time.cpu_ms, t.octomap_time.cpu_ms, t.edf_time.cpu_ms);
+  }
   t.lift_ms = t.lift_time.wall_ms;
   t.filter_ms = t.filter_time.wall_ms;
   t.octomap_ms = t.octomap_time.wall_ms;

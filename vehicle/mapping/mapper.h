@@ -2,6 +2,7 @@
 // The mapping pipeline per depth frame: lift -> VoxelGrid + outlier filter -> OctoMap ray casting
 // -> local EDF update. Owns the map, the EDF and the transport encoder.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "common/map_codec/map_encoder.h"
@@ -32,6 +33,9 @@ struct MapperTimings {
   std::size_t points_lifted = 0;
   std::size_t points_filtered = 0;
   std::size_t clear_rays = 0;  // no-return rays after the voxel grid
+  std::size_t rays = 0;        // free-space rays cast (after the free-ray voxel grid)
+  std::size_t ray_voxels = 0;  // voxels stepped through by them, with repeats
+  std::size_t free_voxels = 0;  // distinct voxels updated as free
   std::size_t voxels_changed = 0;
   EdfUpdateStats edf;
 };
@@ -60,6 +64,7 @@ class Mapper {
   LocalEdf edf_;
   map_codec::MapEncoder encoder_;
   bool sent_full_ = false;
+  std::uint64_t frames_inserted_ = 0;  // selects the free-ray grid anchor
 };
 
 }  // namespace tunnelfly::mapping

@@ -37,9 +37,10 @@ void declare_params(ParamSet& params, CloudFilterConfig& config) {
       {"mapping.filter.voxel_leaf_m", 0.05, 0.005, 0.5, "m",
        "PCL VoxelGrid leaf; equal to the map resolution so each ray ends in its own voxel."});
   params.add_int(&config.outlier_filter,
-                 {"mapping.filter.outlier_filter", 1, 0, 2, "1",
-                  "0 none, 1 RadiusOutlierRemoval, 2 StatisticalOutlierRemoval; radius is the "
-                  "default: after the voxel grid it is cheaper than statistical (bench_mapping)."});
+                 {"mapping.filter.outlier_filter", 3, 0, 3, "1",
+                  "0 none, 1 PCL RadiusOutlierRemoval, 2 PCL StatisticalOutlierRemoval, 3 the "
+                  "radius filter's decision computed on a cell index (equal to 1, tested); 3 is "
+                  "the default: PCL's per-point FLANN query cost ~4 ms a frame (bench_mapping)."});
   params.add(
       &config.radius_m,
       {"mapping.filter.radius_m", 0.12, 0.01, 1.0, "m",
@@ -54,6 +55,13 @@ void declare_params(ParamSet& params, CloudFilterConfig& config) {
   params.add(&config.statistical_stddev,
              {"mapping.filter.statistical_stddev", 2.0, 0.1, 10.0, "1",
               "Statistical filter: points beyond mean + this many std devs are dropped."});
+  params.add(&config.free_ray_leaf_m,
+             {"mapping.filter.free_ray_leaf_m", 0.1, 0.0, 0.5, "m",
+              "Free-space rays are cast to a VoxelGrid of hits and no-return endpoints at this "
+              "leaf (every hit still updates as occupied): 2 voxels quarters the rays to far "
+              "surfaces, where one ray per voxel was most of the mapping cost (bench_mapping); "
+              "the rays converge towards the sensor, so the space near the vehicle is still "
+              "carved voxel by voxel. 0: one ray per filtered hit."});
 }
 
 void declare_params(ParamSet& params, OccupancyMapConfig& config) {

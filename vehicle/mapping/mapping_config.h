@@ -12,15 +12,20 @@ struct DepthToCloudConfig {
   double no_return_clear_m = 3.0;  // pixels without a return clear space this far; 0: off
 };
 
-enum class OutlierFilter : int { kNone = 0, kRadius = 1, kStatistical = 2 };
+// kRadius is pcl::RadiusOutlierRemoval; kRadiusGrid makes the same decision with a cell index
+// (tested equal) at a fraction of the cost; kStatistical is pcl::StatisticalOutlierRemoval.
+enum class OutlierFilter : int { kNone = 0, kRadius = 1, kStatistical = 2, kRadiusGrid = 3 };
 
 struct CloudFilterConfig {
   double voxel_leaf_m = 0.05;  // VoxelGrid leaf; ~ map resolution
-  int outlier_filter = static_cast<int>(OutlierFilter::kRadius);
+  int outlier_filter = static_cast<int>(OutlierFilter::kRadiusGrid);
   double radius_m = 0.12;        // RadiusOutlierRemoval search radius
   int radius_min_neighbors = 2;  // RadiusOutlierRemoval: fewer neighbours -> outlier
   int statistical_mean_k = 8;    // StatisticalOutlierRemoval: neighbours for the mean distance
   double statistical_stddev = 2.0;
+  // Free-space rays go to a VoxelGrid of hits and no-return endpoints at this leaf; every hit
+  // still counts as occupied. 0: one free ray per filtered hit (no thinning).
+  double free_ray_leaf_m = 0.1;
 };
 
 struct OccupancyMapConfig {

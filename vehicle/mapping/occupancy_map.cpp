@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "common/map_codec/voxels.h"
+#include "vehicle/mapping/flat_key_set.h"
 
 namespace tunnelfly::mapping {
 namespace {
@@ -25,6 +26,16 @@ VoxelIndex to_index(const octomap::OcTreeKey& key) {
   return {key[0] - kKeyOffset, key[1] - kKeyOffset, key[2] - kKeyOffset};
 }
 
+std::uint64_t pack(const octomap::OcTreeKey& key) {
+  return std::uint64_t{key[0]} | std::uint64_t{key[1]} << 16 | std::uint64_t{key[2]} << 32;
+}
+
+octomap::OcTreeKey unpack(std::uint64_t packed) {
+  return octomap::OcTreeKey(static_cast<octomap::key_type>(packed & 0xffff),
+                            static_cast<octomap::key_type>((packed >> 16) & 0xffff),
+                            static_cast<octomap::key_type>((packed >> 32) & 0xffff));
+}
+
 }  // namespace
 
 struct OccupancyMap::Impl {
@@ -40,6 +51,10 @@ struct OccupancyMap::Impl {
   }
   octomap::OcTree tree;
   std::unordered_set<VoxelIndex, IndexHash> pending_transport;
+  // Reused every scan (no per-voxel allocation): this scan's traversed and hit voxels.
+  FlatKeySet free_cells{1 << 16};
+  FlatKeySet occupied_cells{1 << 12};
+  octomap::KeyRay ray;
 };
 
 OccupancyMap::OccupancyMap(const OccupancyMapConfig& config) : config_(config) {
@@ -54,8 +69,17 @@ OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 std::vector<VoxelChange> OccupancyMap::insert(const Vec3& p_world_sensor,
                                               const std::vector<Vec3>& points_world,
                                               const std::vector<Vec3>& clear_endpoints_world) {
+  std::vector<Vec3> rays = points_world;
+  rays.insert(rays.end(), clear_endpoints_world.begin(), clear_endpoints_world.end());
+  return insert_scan(p_world_sensor, points_world, rays);
+}
+
+std::vector<VoxelChange> OccupancyMap::insert_scan(
+    const Vec3& p_world_sensor, const std::vector<Vec3>& hits_world,
+    const std::vector<Vec3>& free_ray_endpoints_world) {
   octomap::OcTree& tree = impl_->tree;
   std::vector<VoxelChange> changes;
+  stats_ = {};
   // The bound is a box, so rays from an origin inside it to points inside it stay inside.
   const double bound = config_.bound_half_extent_m;
   const auto in_bound = [bound](const Vec3& p) { return p.cwiseAbs().maxCoeff() <= bound; };
@@ -67,31 +91,37 @@ std::vector<VoxelChange> OccupancyMap::insert(const Vec3& p_world_sensor,
   const octomap::point3d origin = to_point(p_world_sensor);
   const double max_range = config_.max_insert_range_m;
 
-  // Same update as OccupancyOcTreeBase::computeUpdate without a BBX, plus free-only rays.
-  octomap::KeySet free_cells, occupied_cells;
-  octomap::KeyRay ray;
-  const auto clear_towards = [&](const Vec3& end) {
+  // Same update as OccupancyOcTreeBase::computeUpdate without a BBX, with the free-space rays
+  // given separately from the hits.
+  FlatKeySet& free_cells = impl_->free_cells;
+  FlatKeySet& occupied_cells = impl_->occupied_cells;
+  octomap::KeyRay& ray = impl_->ray;
+  free_cells.clear();
+  occupied_cells.clear();
+  for (const Vec3& p : hits_world) {
+    octomap::OcTreeKey key;
+    if (in_bound(p) && (p - p_world_sensor).norm() <= max_range &&
+        tree.coordToKeyChecked(to_point(p), key)) {
+      occupied_cells.insert(pack(key));
+    }
+  }
+  for (const Vec3& end : free_ray_endpoints_world) {
+    if (!in_bound(end)) continue;
     const Vec3 d = end - p_world_sensor;
     const double range = d.norm();
     const Vec3 clipped = range > max_range ? Vec3(p_world_sensor + d * (max_range / range)) : end;
-    if (tree.computeRayKeys(origin, to_point(clipped), ray))
-      free_cells.insert(ray.begin(), ray.end());
-  };
-  for (const Vec3& p : points_world) {
-    if (!in_bound(p)) continue;
-    clear_towards(p);
-    octomap::OcTreeKey key;
-    if ((p - p_world_sensor).norm() <= max_range && tree.coordToKeyChecked(to_point(p), key)) {
-      occupied_cells.insert(key);
-    }
+    if (!tree.computeRayKeys(origin, to_point(clipped), ray)) continue;
+    ++stats_.rays;
+    stats_.ray_voxels += ray.size();
+    for (const octomap::OcTreeKey& key : ray) free_cells.insert(pack(key));
   }
-  for (const Vec3& e : clear_endpoints_world) {
-    if (in_bound(e)) clear_towards(e);
+  for (std::uint64_t packed : free_cells.keys()) {
+    if (occupied_cells.contains(packed)) continue;
+    tree.updateNode(unpack(packed), false);
+    ++stats_.free_voxels;
   }
-  for (const octomap::OcTreeKey& key : free_cells) {
-    if (occupied_cells.find(key) == occupied_cells.end()) tree.updateNode(key, false);
-  }
-  for (const octomap::OcTreeKey& key : occupied_cells) tree.updateNode(key, true);
+  for (std::uint64_t packed : occupied_cells.keys()) tree.updateNode(unpack(packed), true);
+  stats_.hit_voxels = occupied_cells.size();
 
   changes.reserve(tree.numChangesDetected());
   for (auto it = tree.changedKeysBegin(); it != tree.changedKeysEnd(); ++it) {
@@ -122,6 +152,43 @@ VoxelState OccupancyMap::state(const VoxelIndex& index) const {
   const octomap::OcTreeNode* node = tree.search(key);
   if (node == nullptr) return VoxelState::kUnknown;
   return tree.isNodeOccupied(node) ? VoxelState::kOccupied : VoxelState::kFree;
+}
+
+void OccupancyMap::for_each_known(
+    const VoxelIndex& box_min, const VoxelIndex& box_max,
+    const std::function<void(const VoxelIndex&, VoxelState)>& visit) const {
+  const octomap::OcTree& tree = impl_->tree;
+  VoxelIndex lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(box_min[a], -kKeyOffset);
+    hi[a] = std::min(box_max[a], kKeyOffset - 1);
+    if (lo[a] > hi[a]) return;
+  }
+  const auto key_of = [](const VoxelIndex& i) {
+    return octomap::OcTreeKey(static_cast<octomap::key_type>(i.x() + kKeyOffset),
+                              static_cast<octomap::key_type>(i.y() + kKeyOffset),
+                              static_cast<octomap::key_type>(i.z() + kKeyOffset));
+  };
+  const double r = config_.resolution_m;
+  for (auto it = tree.begin_leafs_bbx(key_of(lo), key_of(hi)), end = tree.end_leafs_bbx();
+       it != end; ++it) {
+    const VoxelState state = tree.isNodeOccupied(*it) ? VoxelState::kOccupied : VoxelState::kFree;
+    // A pruned leaf spans n^3 voxels from its min corner.
+    const int n = static_cast<int>(std::lround(it.getSize() / r));
+    const octomap::point3d c = it.getCoordinate();
+    const VoxelIndex first(static_cast<int>(std::lround(c.x() / r - 0.5 * n)),
+                           static_cast<int>(std::lround(c.y() / r - 0.5 * n)),
+                           static_cast<int>(std::lround(c.z() / r - 0.5 * n)));
+    VoxelIndex from, to;
+    for (int a = 0; a < 3; ++a) {
+      from[a] = std::max(first[a], lo[a]);
+      to[a] = std::min(first[a] + n - 1, hi[a]);
+    }
+    VoxelIndex i;
+    for (i.x() = from.x(); i.x() <= to.x(); ++i.x())
+      for (i.y() = from.y(); i.y() <= to.y(); ++i.y())
+        for (i.z() = from.z(); i.z() <= to.z(); ++i.z()) visit(i, state);
+  }
 }
 
 VoxelIndex OccupancyMap::index_of(const Vec3& p_world) const {

@@ -4,6 +4,7 @@
 // grid as the OctoMap keys (index = key - 2^15).
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -41,10 +42,34 @@ class OccupancyMap {
   std::vector<VoxelChange> insert(const Vec3& p_world_sensor, const std::vector<Vec3>& points_world,
                                   const std::vector<Vec3>& clear_endpoints_world = {});
 
+  // The same update with the free-space rays decoupled from the hits: every hit within
+  // max_insert_range_m becomes more occupied, and only the rays towards free_ray_endpoints_world
+  // carve free space (clipped to the range; a voxel hit in this scan is never cleared by it). The
+  // mapper passes a coarser voxelisation of hits and no-return endpoints here, which bounds the
+  // ray count when the surfaces are far.
+  std::vector<VoxelChange> insert_scan(const Vec3& p_world_sensor,
+                                       const std::vector<Vec3>& hits_world,
+                                       const std::vector<Vec3>& free_ray_endpoints_world);
+
+  // Ray-casting work of the last insertion (for the benchmark and the run summary).
+  struct InsertStats {
+    std::size_t rays = 0;
+    std::size_t ray_voxels = 0;   // voxels stepped through, with repeats
+    std::size_t free_voxels = 0;  // distinct voxels updated as free
+    std::size_t hit_voxels = 0;   // distinct voxels updated as occupied
+  };
+  const InsertStats& last_insert_stats() const { return stats_; }
+
   VoxelState state(const VoxelIndex& index) const;
   VoxelState state_at(const Vec3& p_world) const { return state(index_of(p_world)); }
   bool is_occupied(const Vec3& p_world) const { return state_at(p_world) == VoxelState::kOccupied; }
   bool is_known(const Vec3& p_world) const { return state_at(p_world) != VoxelState::kUnknown; }
+
+  // Calls visit(index, state) once for every known voxel with box_min <= index <= box_max
+  // (inclusive, per axis), expanding pruned blocks; unknown voxels are never visited, so the cost
+  // follows the observed volume, not the box volume. Order: OctoMap's (deterministic).
+  void for_each_known(const VoxelIndex& box_min, const VoxelIndex& box_max,
+                      const std::function<void(const VoxelIndex&, VoxelState)>& visit) const;
 
   VoxelIndex index_of(const Vec3& p_world) const;
   Vec3 center_of(const VoxelIndex& index) const;
@@ -63,6 +88,7 @@ class OccupancyMap {
  private:
   struct Impl;
   OccupancyMapConfig config_;
+  InsertStats stats_;
   std::unique_ptr<Impl> impl_;
 };
 

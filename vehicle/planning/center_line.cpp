@@ -1,7 +1,9 @@
 #include "vehicle/planning/center_line.h"
 
 #include <algorithm>
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -36,9 +38,15 @@ const std::vector<ParamField<C>>& table() {
        "1: samples descend the EDF along the sphere (Algorithm 1's SphereGradientDescend) and "
        "gather on the sphere's contact with the walls, the cross-section; 0: free descent to the "
        "nearest wall, whose plane fit lags ~0.5 rad in a 1.5 m-radius circular bend."},
+      {&C::sphere_margin_m, nullptr, "sphere_margin", 0.0, 0.25, "m",
+       "The samples descend on a sphere of radius EDF(p) + this. A voxel map's EDF measures to "
+       "occupied voxel centres and its trilinear interpolant is flat near a square tunnel's centre, "
+       "so EDF(p) reads up to a voxel short of the walls and a sphere of exactly EDF(p) reaches only "
+       "the nearest wall; half a voxel brings the others within descent_tolerance (exact fields "
+       "only see the contact ring split into two rings about the cross-section)."},
       {&C::descent_tolerance_m, nullptr, "descent_tolerance", 1e-4, 0.25, "m",
-       "A descended sample counts as touching a wall when its EDF ends below this: half a voxel, "
-       "the resolution of the map's surface."},
+       "A descended sample counts as touching a wall when its EDF ends below this: one voxel, the "
+       "resolution of the map's surface (its walls sit up to a voxel off the true surface)."},
       {&C::descent_min_step_m, nullptr, "descent_min_step", 1e-5, 0.01, "m",
        "On-sphere descent stops once its halved step falls below this, like the ascent (4e-4 m)."},
       {nullptr, &C::descent_max_steps, "descent_max_steps", 1, 200, "1",
@@ -59,6 +67,15 @@ const std::vector<ParamField<C>>& table() {
       {&C::max_turn_per_step_rad, nullptr, "max_turn_per_step", 0.01, 1.57, "rad",
        "Degenerate when the fitted normal turns more than this from the previous direction in one "
        "step: 0.35 rad per 0.05 m is a bend radius of 0.14 m, sharper than any flyable tunnel."},
+      {&C::min_collinear_spread_m, nullptr, "min_collinear_spread", 0.0, 1.0, "m",
+       "Descended points that are collinear (only two opposite walls touched) still fix the "
+       "direction to the plane normal to their line, resolved by the previous direction, when they "
+       "lie at least this far apart (one voxel); closer points are a cluster that fixes nothing."},
+      {nullptr, &C::max_consecutive_fallbacks, "max_consecutive_fallbacks", 0, 40, "1",
+       "Steps in a row whose direction needed a fallback (collinear fit resolved by the previous "
+       "direction; previous direction kept for a clustered, ambiguous or sharply turning fit or too "
+       "few wall samples) before the search stops degenerate: 4 steps = 0.2 m, two voxels of rough "
+       "map bridged, never a whole slot or open space."},
       {&C::exit_margin_m, nullptr, "exit_margin", 0.0, 0.5, "m",
        "Exit when EDF(p) > D/2 + this: half a voxel of map quantisation so the centre of a tunnel "
        "of exactly D does not read as its exit."},
@@ -97,6 +114,12 @@ void check_input(const CenterLineInput& input) {
     throw std::invalid_argument(
         describe("CenterLineExtractor: v_des_mps", input.v_des_mps, "must be > 0"));
   }
+}
+
+double polyline_length(const std::vector<Vec3>& points) {
+  double length = 0.0;
+  for (size_t i = 1; i < points.size(); ++i) length += (points[i] - points[i - 1]).norm();
+  return length;
 }
 
 }  // namespace
@@ -232,74 +255,167 @@ CenterLineExtractor::Descent CenterLineExtractor::descend_freely(
 struct CenterLineExtractor::StepResult {
   bool ok = false;
   CenterLineStop stop = CenterLineStop::kDegenerate;
-  std::string detail;
+  std::string detail;  // why there is no direction (ok false) or why a fallback was needed
   Vec3 dir = Vec3::UnitX();
   int samples = 0;
+  // Set when the direction did not come from a clean plane fit: the kind of fallback.
+  std::string fallback;
 };
 
 CenterLineExtractor::StepResult CenterLineExtractor::next_direction(
-    const Vec3& p_world, const Vec3& dir, double radius, const mapping::DistanceField& field) {
+    const Vec3& p_world, const Vec3& dir, double edf, const Vec3& p_line_start,
+    const mapping::DistanceField& field) {
   StepResult r;
+  const double radius = edf + config_.sphere_margin_m;
   std::vector<Vec3> points = sphere_random_sample(p_world, dir, radius);
   r.samples = static_cast<int>(points.size());
   std::vector<Vec3> on_wall;
   on_wall.reserve(points.size());
-  int unknown = 0;
+  int unknown = 0, behind = 0;
   for (Vec3& q : points) {
+    // Samples starting behind the line's start probe space already passed: near the entrance it
+    // lies outside the tube, where no wall is in reach. They count only if they find a wall.
+    const bool starts_behind = (q - p_line_start).dot(dir) < 0.0;
     const Descent outcome = sphere_gradient_descend(&q, p_world, radius, field);
-    if (outcome == Descent::kOnSurface) on_wall.push_back(q);
-    if (outcome == Descent::kUnknownSpace) ++unknown;
+    if (outcome == Descent::kOnSurface) {
+      on_wall.push_back(q);
+    } else if (starts_behind) {
+      ++behind;
+    } else if (outcome == Descent::kUnknownSpace) {
+      ++unknown;
+    }
   }
+  const int considered = r.samples - behind;
   const int needed =
-      std::max(3, static_cast<int>(std::ceil(config_.min_valid_sample_fraction * r.samples)));
+      std::max(3, static_cast<int>(std::ceil(config_.min_valid_sample_fraction * considered)));
   if (static_cast<int>(on_wall.size()) < needed) {
-    r.stop = unknown > 0 ? CenterLineStop::kMapFrontier : CenterLineStop::kDegenerate;
     std::ostringstream os;
-    os << on_wall.size() << " of " << r.samples << " sphere samples reached a wall (" << unknown
-       << " in unknown space), need " << needed;
+    os << on_wall.size() << " of " << considered << " sphere samples reached a wall (" << unknown
+       << " in unknown space";
+    if (behind > 0) os << ", " << behind << " more behind the start ignored";
+    os << "), need " << needed;
     r.detail = os.str();
+    if (unknown > 0) {
+      r.stop = CenterLineStop::kMapFrontier;
+      return r;
+    }
+    // A patch of rough or missing wall: carry on along the previous direction (bounded by
+    // max_consecutive_fallbacks), so a gap of a voxel or two does not end the line.
+    r.ok = true;
+    r.dir = dir;
+    r.fallback = "too few wall samples, previous direction kept";
     return r;
   }
-  r.ok = fitted_direction(on_wall, dir, &r.dir, &r.detail);
+  fitted_direction(on_wall, dir, &r);
   return r;
 }
 
-bool CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall, const Vec3& dir,
-                                           Vec3* new_dir, std::string* why_not) const {
+void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall, const Vec3& dir,
+                                           StepResult* r) const {
   const PlaneFit fit = fit_plane(on_wall);
   if (!fit.ok || fit.conditioning < config_.min_plane_conditioning) {
-    *why_not = describe(
-        "plane fit ill-defined: descended points nearly collinear, conditioning", fit.conditioning,
-        "< min_plane_conditioning " + std::to_string(config_.min_plane_conditioning));
-    return false;
+    collinear_direction(on_wall, dir, fit.conditioning, r);
+    return;
   }
+  r->ok = true;
   const double ambiguity = fit.singular_values[2] / fit.singular_values[1];
   if (ambiguity > config_.max_normal_ambiguity) {
-    *why_not = describe("plane fit normal ill-defined: singular value ratio", ambiguity,
-                        "> max_normal_ambiguity " + std::to_string(config_.max_normal_ambiguity));
-    return false;
+    r->dir = dir;
+    r->fallback = "ambiguous plane normal, previous direction kept";
+    r->detail = describe("plane fit normal ill-defined: singular value ratio", ambiguity,
+                         "> max_normal_ambiguity " + std::to_string(config_.max_normal_ambiguity));
+    return;
   }
   const Vec3 normal = fit.normal.dot(dir) < 0.0 ? Vec3(-fit.normal) : fit.normal;
   const double turn = std::acos(std::clamp(normal.dot(dir), -1.0, 1.0));
   if (turn > config_.max_turn_per_step_rad) {
-    *why_not = describe("fitted direction turns", turn,
-                        "rad > max_turn_per_step " + std::to_string(config_.max_turn_per_step_rad));
-    return false;
+    r->dir = dir;
+    r->fallback = "sharp turn rejected, previous direction kept";
+    r->detail = describe("fitted direction turns", turn,
+                         "rad > max_turn_per_step " + std::to_string(config_.max_turn_per_step_rad));
+    return;
   }
   const double blend = config_.direction_blend_new;
-  *new_dir = (blend * normal + (1.0 - blend) * dir).normalized();
-  return true;
+  r->dir = (blend * normal + (1.0 - blend) * dir).normalized();
 }
+
+void CenterLineExtractor::collinear_direction(const std::vector<Vec3>& on_wall, const Vec3& dir,
+                                              double conditioning, StepResult* r) const {
+  // The sphere touched only two opposite walls (or one): the points lie on a line L across the
+  // tunnel. The tunnel runs in the plane normal to L; take the direction in it closest to the
+  // previous one, n = normalize(dir - (dir . L) L).
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& q : on_wall) centroid += q;
+  centroid /= static_cast<double>(on_wall.size());
+  Mat3 scatter = Mat3::Zero();
+  for (const Vec3& q : on_wall) scatter += (q - centroid) * (q - centroid).transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(scatter);
+  const Vec3 line = eig.eigenvectors().col(2);
+  const double spread = 2.0 * std::sqrt(eig.eigenvalues()(2) / on_wall.size());  // ~2 sigma
+  const std::string why =
+      describe("descended points nearly collinear, conditioning", conditioning,
+               "< min_plane_conditioning " + std::to_string(config_.min_plane_conditioning));
+  r->ok = true;
+  if (spread < config_.min_collinear_spread_m) {
+    r->dir = dir;
+    r->fallback = "descended points clustered, previous direction kept";
+    r->detail = describe(why + "; spread", spread,
+                         "m < min_collinear_spread " +
+                             std::to_string(config_.min_collinear_spread_m));
+    return;
+  }
+  const Vec3 projected = dir - dir.dot(line) * line;
+  if (projected.norm() < std::sin(config_.max_turn_per_step_rad)) {
+    r->ok = false;  // the line of contacts runs along the travel direction: nothing to resolve
+    r->detail = "plane fit ill-defined: " + why + ", and their line is the travel direction";
+    return;
+  }
+  r->dir = projected.normalized();
+  r->fallback = "collinear fit resolved with the previous direction";
+  r->detail = why;
+}
+
+namespace {
+
+// Fallback steps of one line, by kind, with the first occurrence's numbers.
+class FallbackNotes {
+ public:
+  void add(const std::string& kind, const std::string& detail, size_t waypoint) {
+    auto [it, inserted] = kinds_.try_emplace(kind, Entry{0, waypoint, detail});
+    ++it->second.count;
+  }
+  std::string str() const {
+    std::ostringstream os;
+    for (const auto& [kind, e] : kinds_) {
+      if (os.tellp() > 0) os << "; ";
+      os << kind << " x" << e.count << " (first at waypoint " << e.first_waypoint << ": "
+         << e.detail << ")";
+    }
+    return os.str();
+  }
+
+ private:
+  struct Entry {
+    int count;
+    size_t first_waypoint;
+    std::string detail;
+  };
+  std::map<std::string, Entry> kinds_;
+};
+
+}  // namespace
 
 CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
                                         const mapping::DistanceField& field) {
   check_input(input);
   CenterLine line;
+  FallbackNotes notes;
   const Vec3& p_start = input.p_start_world;
   const double speed = input.v_start_world.norm();
   auto finish = [&](CenterLineStop stop, std::string detail) {
     line.stop = stop;
     line.detail = std::move(detail);
+    line.notes = notes.str();
     if (line.waypoints_world.size() >= 2) {
       line.spline = UniformBSpline::fit(
           config_.spline_degree, config_.step_length_m / input.v_des_mps, line.waypoints_world);
@@ -323,6 +439,7 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
   // Enough steps for the range even if the ascent shortens some; a cap, never the normal exit.
   const int max_steps =
       static_cast<int>(std::ceil(4.0 * config_.plan_range_m / config_.step_length_m));
+  int consecutive_fallbacks = 0;
   Ascent next = gradient_ascend(p_start + config_.step_length_m * dir, dir, field);
   for (int step = 0; step < max_steps; ++step) {
     if (!next.known) return finish(CenterLineStop::kMapFrontier, "next step lies in unknown space");
@@ -338,10 +455,31 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
     line.length_m = length;
     line.waypoints_world.push_back(next.p_world);
     line.distance_m.push_back(next.distance_m);
-    line.direction_world.push_back(dir);  // replaced by the fitted one below when it succeeds
-    const StepResult turn = next_direction(next.p_world, dir, next.distance_m, field);
+    line.direction_world.push_back(dir);  // replaced by the new one below when there is one
+    const StepResult turn = next_direction(next.p_world, dir, next.distance_m, p_start, field);
     line.samples_drawn += turn.samples;
     if (!turn.ok) return finish(turn.stop, turn.detail);
+    if (turn.fallback.empty()) {
+      consecutive_fallbacks = 0;
+    } else {
+      ++line.fallback_steps;
+      notes.add(turn.fallback, turn.detail, line.waypoints_world.size() - 1);
+      if (++consecutive_fallbacks > config_.max_consecutive_fallbacks) {
+        // The run never found the walls again: drop the waypoints it placed on borrowed
+        // directions, so the line ends at the last one a fit (or the start) vouched for.
+        const size_t keep = line.waypoints_world.size() - config_.max_consecutive_fallbacks;
+        line.waypoints_world.resize(keep);
+        line.distance_m.resize(keep);
+        line.direction_world.resize(keep);
+        line.end_direction_world = line.direction_world.back();
+        line.length_m = polyline_length(line.waypoints_world);
+        return finish(CenterLineStop::kDegenerate,
+                      turn.detail + " (" + std::to_string(consecutive_fallbacks) +
+                          " fallback steps in a row > max_consecutive_fallbacks " +
+                          std::to_string(config_.max_consecutive_fallbacks) + ": " +
+                          turn.fallback + "; their waypoints dropped)");
+      }
+    }
     dir = turn.dir;
     line.direction_world.back() = dir;
     line.end_direction_world = dir;

@@ -24,7 +24,8 @@ struct CenterLineConfig {
   int ascent_max_iterations = 100;
   int min_samples = 32;                // sphere samples drawn, 8 (one per octant) per round
   int descent_on_sphere = 1;           // 1: descend along the sphere; 0: free descent
-  double descent_tolerance_m = 0.025;  // a descended sample counts as on the wall below this EDF
+  double sphere_margin_m = 0.025;      // sphere radius = EDF(p) + this
+  double descent_tolerance_m = 0.05;   // a descended sample counts as on the wall below this EDF
   double descent_min_step_m = 4e-4;    // on-sphere descent stops when its step halves below this
   int descent_max_steps = 40;
   double min_plane_conditioning = 0.1;  // in-plane spread of the fit (0 = collinear points)
@@ -32,6 +33,8 @@ struct CenterLineConfig {
   double direction_blend_new = 0.85;   // dir <- blend * fitted + (1 - blend) * previous
   double max_normal_ambiguity = 0.95;  // smallest / middle singular value of the fit
   double max_turn_per_step_rad = 0.35;
+  double min_collinear_spread_m = 0.05;  // a collinear fit needs its points this far apart
+  int max_consecutive_fallbacks = 4;     // steps in a row on the previous direction, then stop
   double exit_margin_m = 0.025;       // exit when EDF(p) > D / 2 + margin
   double min_start_speed_mps = 0.05;  // below this V gives no direction
   int spline_degree = 3;
@@ -68,6 +71,7 @@ struct CenterLine {
   // Steps that succeeded only by a fallback (e.g. a collinear fit resolved with the previous
   // direction), with counts; empty when every step was a clean fit.
   std::string notes;
+  int fallback_steps = 0;  // steps whose direction came from a fallback (see notes)
   double length_m = 0.0;                     // polyline length of W (the plan distance d_p)
   Vec3 end_direction_world = Vec3::UnitX();  // direction_world.back(), V's direction if empty
   int samples_drawn = 0;                     // total sphere samples, for timing and diagnostics
@@ -113,11 +117,13 @@ class CenterLineExtractor {
   Descent descend_on_sphere(Vec3* p_world, const Vec3& center_world, double radius,
                             const mapping::DistanceField& field) const;
   Descent descend_freely(Vec3* p_world, const mapping::DistanceField& field) const;
-  // Sample, descend and fit at waypoint p: the next travel direction, or why there is none.
-  StepResult next_direction(const Vec3& p_world, const Vec3& dir, double radius,
-                            const mapping::DistanceField& field);
-  bool fitted_direction(const std::vector<Vec3>& on_wall, const Vec3& dir, Vec3* new_dir,
-                        std::string* why_not) const;
+  // Sample, descend and fit at waypoint p (the line started at p_line_start): the next travel
+  // direction, how it was found, or why there is none.
+  StepResult next_direction(const Vec3& p_world, const Vec3& dir, double edf,
+                            const Vec3& p_line_start, const mapping::DistanceField& field);
+  void fitted_direction(const std::vector<Vec3>& on_wall, const Vec3& dir, StepResult* r) const;
+  void collinear_direction(const std::vector<Vec3>& on_wall, const Vec3& dir, double conditioning,
+                           StepResult* r) const;
 
   CenterLineConfig config_;
   std::mt19937_64 rng_;

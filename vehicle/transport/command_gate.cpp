@@ -34,10 +34,10 @@ void declare_params(ParamSet& params, CommandGateConfig& config) {
              {"transport.gate.speed_max_mps", 2.0, 0.1, 3.0, "m/s",
               "Highest speed setpoint an operator may set; wall contact starts above 2.0 m/s in a "
               "0.6 m tunnel (paper: 0% fails up to 2.0, 10% at 2.1)"});
-  params.add_int(&config.remembered_ids,
-                 {"transport.gate.remembered_ids", 4096, 16, 1 << 20, "1",
-                  "Command ids kept to answer duplicates once; far more than a flight issues",
-                  true});
+  params.add_int(
+      &config.remembered_ids,
+      {"transport.gate.remembered_ids", 4096, 16, 1 << 20, "1",
+       "Command ids kept to answer duplicates once; far more than a flight issues", true});
 }
 
 CommandGate::CommandGate(const CommandGateConfig& config) : config_(config) {
@@ -47,8 +47,8 @@ CommandGate::CommandGate(const CommandGateConfig& config) : config_(config) {
                                 "] m/s must satisfy 0 < speed_min_mps <= speed_max_mps");
   }
   if (config.remembered_ids < 1) {
-    throw std::invalid_argument("CommandGate: remembered_ids = " +
-                                std::to_string(config.remembered_ids) + " must be >= 1");
+    throw std::invalid_argument(
+        "CommandGate: remembered_ids = " + std::to_string(config.remembered_ids) + " must be >= 1");
   }
 }
 
@@ -70,16 +70,19 @@ GateDecision CommandGate::evaluate(const OperatorCommand& command, MissionState 
 CommandAck CommandGate::decide(const OperatorCommand& c, MissionState state) {
   const std::string in_state = " in " + std::string(to_string(state));
   switch (c.kind) {
-    case CommandKind::kHold: return accepted(c.command_id, "hold accepted" + in_state);
-    case CommandKind::kAbort: return accepted(c.command_id, "abort accepted" + in_state);
+    case CommandKind::kHold:
+      return accepted(c.command_id, "hold accepted" + in_state);
+    case CommandKind::kAbort:
+      return accepted(c.command_id, "abort accepted" + in_state);
     case CommandKind::kConfirmEntrance:
       if (state != MissionState::kAwaitOperator) {
-        return rejected(c.command_id, "confirm entrance only in AWAIT_OPERATOR, vehicle is" +
-                                          in_state);
+        return rejected(c.command_id,
+                        "confirm entrance only in AWAIT_OPERATOR, vehicle is" + in_state);
       }
       return accepted(c.command_id, "entrance confirmed");
     case CommandKind::kSetSpeed:
-      if (state == MissionState::kAbort) return rejected(c.command_id, "set speed refused in ABORT");
+      if (state == MissionState::kAbort)
+        return rejected(c.command_id, "set speed refused in ABORT");
       if (!std::isfinite(c.value) || c.value < config_.speed_min_mps ||
           c.value > config_.speed_max_mps) {
         return rejected(c.command_id, "speed " + fmt(c.value) + " m/s outside [" +
@@ -92,8 +95,7 @@ CommandAck CommandGate::decide(const OperatorCommand& c, MissionState state) {
       if (!held_) return rejected(c.command_id, "resume only after a hold");
       return accepted(c.command_id, "resumed" + in_state);
   }
-  return rejected(c.command_id,
-                  "unknown command kind " + std::to_string(static_cast<int>(c.kind)));
+  return rejected(c.command_id, "unknown command kind " + std::to_string(static_cast<int>(c.kind)));
 }
 
 bool CommandGate::remember(uint64_t command_id) {

@@ -3,10 +3,10 @@
 // ack the vehicle sends back. Plain C++ (no DDS): the mission wires it between VehicleLink and its
 // inbox, and it is unit-tested on its own.
 //
-// Rules: hold and abort are always accepted; confirm-entrance only in AWAIT_OPERATOR; set-speed only
-// with a finite value inside [speed_min_mps, speed_max_mps] and not after an abort; resume only after
-// an accepted hold and not after an abort. A command id seen before is answered once only: the
-// duplicate is neither executed nor acked again.
+// Rules: hold and abort are always accepted; confirm-entrance only in AWAIT_OPERATOR; set-speed
+// only with a finite value inside [speed_min_mps, speed_max_mps] and not after an abort; resume
+// only after an accepted hold and not after an abort. A command id seen before is answered once
+// only: the duplicate is neither executed nor acked again.
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -24,7 +24,7 @@ namespace tunnelfly::transport {
 struct CommandGateConfig {
   double speed_min_mps = 0.5;  // accepted speed setpoint range [m/s]
   double speed_max_mps = 2.0;
-  int remembered_ids = 4096;   // command ids kept for duplicate detection
+  int remembered_ids = 4096;  // command ids kept for duplicate detection
 };
 
 // Declares transport.gate.* parameters with defaults, ranges and reasons.

@@ -18,17 +18,17 @@ using messages::Topic;
 void declare_params(ParamSet& params, VehicleLinkConfig& config) {
   params.add_int(&config.domain_id, {"transport.link.domain_id", 0, 0, 230, "1",
                                      "DDS domain id shared with the ground station", true});
-  params.add(&config.heartbeat_period_s,
-             {"transport.link.heartbeat_period_s", 1.0, 0.1, 10.0, "s",
-              "Vehicle heartbeat period; MAVLink convention is 1 Hz"});
+  params.add(&config.heartbeat_period_s, {"transport.link.heartbeat_period_s", 1.0, 0.1, 10.0, "s",
+                                          "Vehicle heartbeat period; MAVLink convention is 1 Hz"});
   params.add(&config.link_loss_timeout_s,
              {"transport.link.link_loss_timeout_s", 5.0, 1.0, 60.0, "s",
               "Ground heartbeat age after which the link counts as lost (MAVLink: 4-5 missed "
               "1 Hz heartbeats)"});
   params.add(&config.speed_min_mps, {"transport.link.speed_min_mps", 0.5, 0.1, 3.0, "m/s",
                                      "Lowest speed the ground's slider offers (same as the gate)"});
-  params.add(&config.speed_max_mps, {"transport.link.speed_max_mps", 2.0, 0.1, 3.0, "m/s",
-                                     "Highest speed the ground's slider offers (same as the gate)"});
+  params.add(&config.speed_max_mps,
+             {"transport.link.speed_max_mps", 2.0, 0.1, 3.0, "m/s",
+              "Highest speed the ground's slider offers (same as the gate)"});
   params.add(&config.map_cache_max_bytes,
              {"transport.link.map_cache_max_bytes", 16e6, 1e5, 1e9, "B",
               "Region updates kept since the last full snapshot for replay to a new ground; past "
@@ -90,8 +90,7 @@ struct VehicleLink::Impl {
   }
 
   void read_ground_heartbeats(double now_s) {
-    for (const messages::HeartbeatSample& hb :
-         messages::take_heartbeats(ground_heartbeat_reader)) {
+    for (const messages::HeartbeatSample& hb : messages::take_heartbeats(ground_heartbeat_reader)) {
       if (hb.vehicle_id != config.vehicle_id) continue;
       last_ground_rx_s = now_s;
       have_ground = true;
@@ -168,14 +167,14 @@ VehicleLink::VehicleLink(const VehicleLinkConfig& config) {
   if (config.vehicle_id.empty()) throw std::invalid_argument("VehicleLink: vehicle_id is empty");
   if (!(config.heartbeat_period_s > 0.0) ||
       !(config.link_loss_timeout_s > config.heartbeat_period_s)) {
-    throw std::invalid_argument("VehicleLink: link_loss_timeout_s = " +
-                                std::to_string(config.link_loss_timeout_s) +
-                                " must exceed heartbeat_period_s = " +
-                                std::to_string(config.heartbeat_period_s) + " > 0");
+    throw std::invalid_argument(
+        "VehicleLink: link_loss_timeout_s = " + std::to_string(config.link_loss_timeout_s) +
+        " must exceed heartbeat_period_s = " + std::to_string(config.heartbeat_period_s) + " > 0");
   }
   if (!(config.speed_min_mps > 0.0) || !(config.speed_min_mps <= config.speed_max_mps)) {
-    throw std::invalid_argument("VehicleLink: speed range [" + std::to_string(config.speed_min_mps) +
-                                ", " + std::to_string(config.speed_max_mps) + "] m/s is invalid");
+    throw std::invalid_argument("VehicleLink: speed range [" +
+                                std::to_string(config.speed_min_mps) + ", " +
+                                std::to_string(config.speed_max_mps) + "] m/s is invalid");
   }
   impl_ = std::make_unique<Impl>(config);
 }
@@ -217,9 +216,9 @@ bool VehicleLink::publish_markers(const MarkerSample& markers) {
 }
 
 bool VehicleLink::publish_entrance(const EntranceSample& entrance) {
-  return impl_->check(messages::write_entrance(impl_->writer(Topic::kEntrance),
-                                               impl_->config.vehicle_id, entrance),
-                      Topic::kEntrance);
+  return impl_->check(
+      messages::write_entrance(impl_->writer(Topic::kEntrance), impl_->config.vehicle_id, entrance),
+      Topic::kEntrance);
 }
 
 bool VehicleLink::publish_event(const EventSample& event) {

@@ -31,7 +31,7 @@ struct VehicleLinkConfig {
   int domain_id = 0;               // DDS domain
   double heartbeat_period_s = 1.0;
   double link_loss_timeout_s = 5.0;
-  double speed_min_mps = 0.5;      // advertised to the ground (slider range)
+  double speed_min_mps = 0.5;  // advertised to the ground (slider range)
   double speed_max_mps = 2.0;
   double map_cache_max_bytes = 16e6;  // region updates cached since the last full snapshot [B]
 };
@@ -41,9 +41,9 @@ void declare_params(ParamSet& params, VehicleLinkConfig& config);
 
 struct LinkStats {
   uint64_t writes_ok = 0;
-  uint64_t write_failures = 0;      // dds_write returned an error (e.g. DDS_RETCODE_TIMEOUT)
-  std::string last_write_error;     // "<topic>: <retcode>"
-  uint64_t map_replays = 0;         // cache republished for a new ground session
+  uint64_t write_failures = 0;   // dds_write returned an error (e.g. DDS_RETCODE_TIMEOUT)
+  std::string last_write_error;  // "<topic>: <retcode>"
+  uint64_t map_replays = 0;      // cache republished for a new ground session
   uint64_t commands_received = 0;
   uint64_t duplicate_commands = 0;  // dropped by poll_commands
   uint64_t invalid_commands = 0;    // unknown kind: rejected by the link itself

@@ -51,13 +51,13 @@ int main(int argc, char** argv) {
   const int port = free_local_port();
 
   ChildProcess vehicle({built_program("tests/integration/fake_vehicle_fixture"), "--vehicle-id",
-                        "bench", "--domain", domain, "--state-rate", rate, "--tunnel-length",
-                        "40", "--map-period", "0.1", "--full-every", "10"},
+                        "bench", "--domain", domain, "--state-rate", rate, "--tunnel-length", "40",
+                        "--map-period", "0.1", "--full-every", "10"},
                        {});
-  ChildProcess ground({built_program("ground/tunnelfly-ground"), "--http",
-                       "127.0.0.1:" + std::to_string(port), "--vehicle-id", "bench", "--domain",
-                       domain, "--token-file", token_file},
-                      {});
+  ChildProcess ground(
+      {built_program("ground/tunnelfly-ground"), "--http", "127.0.0.1:" + std::to_string(port),
+       "--vehicle-id", "bench", "--domain", domain, "--token-file", token_file},
+      {});
   if (!vehicle.wait_for_line("ready", 10) || !ground.wait_for_line("dashboard", 10)) {
     std::fprintf(stderr, "bench: processes did not start\n");
     return 1;
@@ -83,16 +83,19 @@ int main(int argc, char** argv) {
   vehicle.terminate();
   const auto summary = vehicle.wait_for_line("summary", 5);
   std::size_t dds_map_bytes = 0;
-  if (summary) std::sscanf(summary->c_str() + summary->find("map_bytes=") + 10, "%zu", &dds_map_bytes);
+  if (summary)
+    std::sscanf(summary->c_str() + summary->find("map_bytes=") + 10, "%zu", &dds_map_bytes);
   std::printf("bench_ground_link: %.1f s, vehicle state %s Hz, 40 m tunnel map in 80 updates\n",
               wall, rate.c_str());
   std::printf("  state vehicle->browser latency: n=%zu p50=%.2f ms p99=%.2f ms max=%.2f ms\n",
               latency_ms.size(), percentile(latency_ms, 0.5), percentile(latency_ms, 0.99),
               percentile(latency_ms, 1.0));
-  std::printf("  map: DDS zstd payload %.1f kB/s, browser frames %.1f kB/s, %zu voxels at seq %llu\n",
-              dds_map_bytes / wall / 1e3, browser_map_bytes / wall / 1e3, client.map_voxels().size(),
-              static_cast<unsigned long long>(client.map_sequence()));
-  std::printf("  ground CPU: %.1f %% of one core (%.2f s over %.1f s)\n", 100 * cpu / wall, cpu, wall);
+  std::printf(
+      "  map: DDS zstd payload %.1f kB/s, browser frames %.1f kB/s, %zu voxels at seq %llu\n",
+      dds_map_bytes / wall / 1e3, browser_map_bytes / wall / 1e3, client.map_voxels().size(),
+      static_cast<unsigned long long>(client.map_sequence()));
+  std::printf("  ground CPU: %.1f %% of one core (%.2f s over %.1f s)\n", 100 * cpu / wall, cpu,
+              wall);
   unlink(token_file.c_str());
   return 0;
 }

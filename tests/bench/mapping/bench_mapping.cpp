@@ -83,7 +83,8 @@ std::unique_ptr<tfm::Mapper> run_pipeline(const Frames& frames, const std::strin
                                           const tfm::MapperConfig& config) {
   auto mapper = std::make_unique<tfm::Mapper>(config);
   StageSamples lift, filter, octo, edf, total, shifted_edf;
-  std::size_t points = 0, changed = 0, clear = 0, lowered = 0, raised = 0;
+  std::size_t points = 0, changed = 0, clear = 0, lowered = 0, raised = 0, rays = 0, steps = 0,
+              free = 0;
   std::printf("%s\n", name.c_str());
   for (std::size_t i = 0; i < frames.depth.size(); ++i) {
     const tfm::MapperTimings t =
@@ -104,6 +105,9 @@ std::unique_ptr<tfm::Mapper> run_pipeline(const Frames& frames, const std::strin
     clear += t.clear_rays;
     points += t.points_filtered;
     changed += t.voxels_changed;
+    rays += t.rays;
+    steps += t.ray_voxels;
+    free += t.free_voxels;
     lowered += static_cast<std::size_t>(t.edf.cells_lowered);
     raised += static_cast<std::size_t>(t.edf.cells_raised);
   }
@@ -115,9 +119,11 @@ std::unique_ptr<tfm::Mapper> run_pipeline(const Frames& frames, const std::strin
   total.print("total");
   const double n = static_cast<double>(total.cpu.size());
   std::printf(
-      "    %zu shift frames; per frame %.0f rays + %.0f clearing rays, %.0f changed voxels, %.0f "
-      "lowered, %.0f raised cells\n",
-      shifted_edf.cpu.size(), points / n, clear / n, changed / n, lowered / n, raised / n);
+      "    %zu shift frames; per frame %.0f hits + %.0f no-return endpoints -> %.0f free rays "
+      "stepping %.0f voxels (%.0f distinct free), %.0f changed voxels, %.0f lowered, %.0f raised "
+      "cells\n",
+      shifted_edf.cpu.size(), points / n, clear / n, rays / n, steps / n, free / n, changed / n,
+      lowered / n, raised / n);
   return mapper;
 }
 
@@ -212,6 +218,12 @@ int main(int argc, char** argv) {
   tfm::MapperConfig c;
   cases.emplace_back("default", c);
   c = {};
+  c.filter.free_ray_leaf_m = 0.0;
+  cases.emplace_back("one free ray per hit", c);
+  c = {};
+  c.filter.outlier_filter = 1;
+  cases.emplace_back("PCL radius filter", c);
+  c = {};
   c.filter.outlier_filter = 0;
   cases.emplace_back("no outlier filter", c);
   c = {};
@@ -220,9 +232,11 @@ int main(int argc, char** argv) {
   c = {};
   c.cloud.pixel_stride = 1;
   cases.emplace_back("pixel stride 1", c);
-  c = {};
-  c.map.max_insert_range_m = 4.0;
-  cases.emplace_back("max insert range 4 m", c);
+  for (double range : {3.0, 3.5, 4.0}) {
+    c = {};
+    c.map.max_insert_range_m = range;
+    cases.emplace_back("max insert range " + std::to_string(range).substr(0, 3) + " m", c);
+  }
   c = {};
   c.map.resolution_m = 0.04;
   c.filter.voxel_leaf_m = 0.04;

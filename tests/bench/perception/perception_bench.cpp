@@ -2,8 +2,8 @@
 // 1 m/s sampled at 30 Hz (true pose, level, yaw along the velocity):
 //   depth render 320x240 and grey render 640x480 (blur_subframes = default and 1) per frame,
 //   Mapper::insert (lift, filter, OctoMap, EDF) per frame over the whole flight,
-//   marker detection (MarkerDetector::detect, EntranceLocalizer::add_frames) on the approach frames,
-//   the compressed full map after the whole flight (zstd bytes, occupied voxels).
+//   marker detection (MarkerDetector::detect, EntranceLocalizer::add_frames) on the approach
+//   frames, the compressed full map after the whole flight (zstd bytes, occupied voxels).
 // A plain binary (p50/p99 need the distribution). CPU = process CPU time (all threads), the honest
 // figure on a shared machine; wall includes other processes' slices.
 #include <time.h>
@@ -112,19 +112,22 @@ void run() {
   }
   print_row("depth 320x240", depth);
   print_row("map insert + EDF update", insert);
-  std::printf("  stages (wall, p50/p99 ms): lift %.2f/%.2f filter %.2f/%.2f octomap %.2f/%.2f "
-              "edf %.2f/%.2f\n",
-              pct(lift, 0.5), pct(lift, 0.99), pct(filter, 0.5), pct(filter, 0.99),
-              pct(octo, 0.5), pct(octo, 0.99), pct(edf, 0.5), pct(edf, 0.99));
+  std::printf(
+      "  stages (wall, p50/p99 ms): lift %.2f/%.2f filter %.2f/%.2f octomap %.2f/%.2f "
+      "edf %.2f/%.2f\n",
+      pct(lift, 0.5), pct(lift, 0.99), pct(filter, 0.5), pct(filter, 0.99), pct(octo, 0.5),
+      pct(octo, 0.99), pct(edf, 0.5), pct(edf, 0.99));
 
-  // Compressed full map of the whole tunnel.
+  // Compressed full map of the whole tunnel; encoded three times (the first call may pay one-off
+  // costs such as OctoMap's bounding-box recomputation).
   Samples encode;
   map_codec::MapUpdate full;
-  time_call(&encode, [&] { full = mapper.next_map_update(true); });
-  std::printf("full map: %zu zstd bytes, %zu occupied voxels, %zu leaves, encode cpu %.2f ms "
-              "wall %.2f ms\n",
-              full.zstd_bytes.size(), mapper.occupied_centers().size(),
-              mapper.occupancy().num_leaves(), encode.cpu_ms[0], encode.wall_ms[0]);
+  for (int i = 0; i < 3; ++i) time_call(&encode, [&] { full = mapper.next_map_update(true); });
+  std::printf("full map: %zu zstd bytes, %zu occupied voxels, %zu leaves\n", full.zstd_bytes.size(),
+              mapper.occupied_centers().size(), mapper.occupancy().num_leaves());
+  std::printf("  next_map_update(true) cpu %.2f / %.2f / %.2f ms, wall %.2f / %.2f / %.2f ms\n",
+              encode.cpu_ms[0], encode.cpu_ms[1], encode.cpu_ms[2], encode.wall_ms[0],
+              encode.wall_ms[1], encode.wall_ms[2]);
 
   bench_grey(world, config, states, config.camera.grey.blur_subframes, 4);
   bench_grey(world, config, states, 1, 4);
@@ -147,7 +150,7 @@ void run() {
   print_row("MarkerDetector::detect 640x480", detect);
   print_row("EntranceLocalizer::add_frames", add);
   const EntranceEstimate e = localizer.estimate();
-  std::printf("  %zu markers detected over %zu frames; estimate valid=%d, centre error %.1f mm\n",
+  std::printf("  %zu markers detected over %zu frames; estimate valid=%d, centre error %.2f mm\n",
               detections, detect.cpu_ms.size(), e.valid ? 1 : 0,
               1e3 * (e.center_world - world.entrance_center()).norm());
 }

@@ -6,7 +6,8 @@
 // stop reasons, the worst centre-line distance to the true axis, and planning time. A diagnostic
 // of the centre line on real maps; never run by ctest.
 //
-// Usage: planning_real_map_bench [--world NAME]... [--param key=value]... [--verbose]
+// Usage: planning_real_map_bench [--world NAME]... [--param key=value]... [--max-s S] [--verbose]
+// (--max-s: stop after this much of the axis [m])
 #include <algorithm>
 #include <cstdio>
 #include <map>
@@ -67,6 +68,30 @@ double axis_error(const sim::World& world, const planning::CenterLine& line) {
   return worst;
 }
 
+// The line's waypoints in the tunnel frame, and the EDF across the tunnel at its first waypoint.
+void print_profile(const sim::World& world, const mapping::DistanceField& field,
+                   const planning::PlanResult& r) {
+  std::printf("    waypoints (s, lateral, vertical, EDF, direction error [deg]):");
+  const planning::CenterLine& line = r.center_line;
+  for (size_t i = 0; i < line.waypoints_world.size(); i += 2) {
+    const sim::SectionQuery q = world.section(line.waypoints_world[i]);
+    const double err = std::acos(std::clamp(line.direction_world[i].dot(q.tangent), -1.0, 1.0));
+    std::printf(" (%.2f %.3f %.3f %.3f %.1f)", q.s, q.lateral, q.vertical, line.distance_m[i],
+                err * 57.2958);
+  }
+  std::printf("\n");
+  if (line.waypoints_world.size() < 2) return;
+  const sim::SectionQuery q = world.section(line.waypoints_world[1]);
+  for (const Vec3& axis : {q.left, q.up}) {
+    std::printf("    EDF along %s:", axis == q.left ? "left" : "up");
+    for (double o = -0.1; o <= 0.1001; o += 0.0125) {
+      const Vec3 p = q.p_axis + o * axis;
+      std::printf(" %.3f%s", field.distance(p), field.is_known(p) ? "" : "?");
+    }
+    std::printf("\n");
+  }
+}
+
 struct Tally {
   std::map<std::string, int> status, stop;
   std::vector<double> total_ms, axis_error_m;
@@ -74,7 +99,8 @@ struct Tally {
   int plans = 0;
 };
 
-void run_world(const std::string& name, const std::vector<std::string>& overrides, bool verbose) {
+void run_world(const std::string& name, const std::vector<std::string>& overrides, bool verbose,
+               double max_s) {
   const sim::World world(sim::resolve_world(name));
   ParamSet params;
   app::VehicleConfig config;
@@ -93,7 +119,8 @@ void run_world(const std::string& name, const std::vector<std::string>& override
   Tally tally;
   double next_probe_s = -0.05;
   int frame = 0;
-  for (double s = -approach_m; s < world.length(); s += frame_m, ++frame) {
+  const double end_s = std::min(world.length(), max_s);
+  for (double s = -approach_m; s < end_s; s += frame_m, ++frame) {
     const Pose pose = path_at(world, s);
     RigidBodyState body;
     body.t_s = frame / config.camera.depth.image.rate_hz;
@@ -118,6 +145,7 @@ void run_world(const std::string& name, const std::vector<std::string>& override
       tally.axis_error_m.push_back(axis_error(world, r.center_line));
       if (!r.center_line.notes.empty()) ++tally.notes;
       const bool odd = !r.ok() || tally.axis_error_m.back() > 0.05;
+      if (verbose && dl == 0.0 && du == 0.0) print_profile(world, mapper.distance_field(), r);
       if (verbose || (odd && start_pose.s < world.length() - 1.0)) {
         std::printf("  s=%.2f off=(%.3f,%.3f) %s len=%.2f err=%.3f stop=%s: %s %s\n", start_pose.s,
                     dl, du, planning::to_string(r.status), r.center_line.length_m,
@@ -142,21 +170,24 @@ void run_world(const std::string& name, const std::vector<std::string>& override
 int main(int argc, char** argv) {
   std::vector<std::string> worlds, overrides;
   bool verbose = false;
+  double max_s = 1e9;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--world" && i + 1 < argc) {
       worlds.push_back(argv[++i]);
     } else if (a == "--param" && i + 1 < argc) {
       overrides.push_back(argv[++i]);
+    } else if (a == "--max-s" && i + 1 < argc) {
+      max_s = std::stod(argv[++i]);
     } else if (a == "--verbose") {
       verbose = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--world NAME]... [--param key=value]... [--verbose]\n",
+      std::fprintf(stderr, "usage: %s [--world NAME]... [--param key=value]... [--max-s S] [--verbose]\n",
                    argv[0]);
       return 2;
     }
   }
   if (worlds.empty()) worlds = {"straight", "curved_1", "curved_2", "curved_3", "vent_1", "vent_2"};
-  for (const std::string& w : worlds) run_world(w, overrides, verbose);
+  for (const std::string& w : worlds) run_world(w, overrides, verbose, max_s);
   return 0;
 }

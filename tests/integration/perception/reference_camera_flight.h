@@ -23,14 +23,27 @@ std::vector<RigidBodyState> reference_body_states(const sim::World& world, doubl
                                                   const app::ReferencePlanConfig& plan_config,
                                                   double rate_hz);
 
-// EDF against World::signed_distance at the centres of the EDF window's voxels that the map holds
-// as known and free and whose exact distance lies in (0, max_distance).
+// EDF - exact distance statistics over one set of voxels.
 struct EdfError {
   std::size_t samples = 0;
   double rms_m = 0.0;
   double max_abs_m = 0.0;
   double mean_m = 0.0;  // signed mean of EDF - exact (bias)
 };
-EdfError compare_edf_to_world(const mapping::Mapper& mapper, const sim::World& world);
+
+// EDF against World::signed_distance at the centres of the EDF window's voxels that the map holds
+// as known and free and whose exact distance lies in (0, max_distance), in three sets:
+//   all:          every such voxel (issue 3's set as written);
+//   seen_surface: those whose nearest solid surface point lies inside the EDF window and was
+//                 itself observed (an occupied map voxel within half a voxel of it along the
+//                 surface normal). A free voxel whose nearest wall was never seen (the back of the
+//                 entrance face, the outside of the tube, walls beyond the sensor's range) or lies
+//                 outside the local window cannot get its distance from the local EDF: a property
+//                 of the observations and of the window, not an error of the distance transform;
+//   in_tunnel:    those inside the tube's inner cross-section (where the planner flies).
+struct EdfComparison {
+  EdfError all, seen_surface, in_tunnel;
+};
+EdfComparison compare_edf_to_world(const mapping::Mapper& mapper, const sim::World& world);
 
 }  // namespace tunnelfly::perception_testing

@@ -52,8 +52,7 @@ double texture(double x, double y, uint64_t seed) {
 GreyFrame make_frame(double t_s, int width, int height) {
   GreyFrame f;
   f.t_s = t_s;
-  f.intrinsics = {width, height, 0.78 * width, 0.78 * width, (width - 1) / 2.0,
-                  (height - 1) / 2.0};
+  f.intrinsics = {width, height, 0.78 * width, 0.78 * width, (width - 1) / 2.0, (height - 1) / 2.0};
   f.pixels.assign(static_cast<size_t>(width) * height, 0);
   return f;
 }
@@ -122,6 +121,8 @@ TEST(FeatureTracker, SubPixelTranslationKeepsNearlyAllFeaturesAndMeasuresTheShif
   FeatureTracker tracker(FeatureTrackerConfig{});
   const double step_u = 0.35, step_v = -0.22;  // px per frame
   int previous_total = tracker.track(textured(0.0, 0.0, 0.0)).total;
+  double error_sum = 0.0, max_error = 0.0;
+  int comparisons = 0;
   for (int i = 1; i <= 10; ++i) {
     const auto before = by_id(tracker.features());
     const FeatureTrackResult r = tracker.track(textured(i / 30.0, i * step_u, i * step_v));
@@ -132,14 +133,24 @@ TEST(FeatureTracker, SubPixelTranslationKeepsNearlyAllFeaturesAndMeasuresTheShif
     for (const auto& f : tracker.features()) {
       const auto it = before.find(f.id);
       if (it == before.end()) continue;
-      EXPECT_NEAR(f.u_px - it->second.u_px, step_u, 0.1) << "feature " << f.id;
-      EXPECT_NEAR(f.v_px - it->second.v_px, step_v, 0.1) << "feature " << f.id;
+      const double error =
+          std::hypot(f.u_px - it->second.u_px - step_u, f.v_px - it->second.v_px - step_v);
+      error_sum += error;
+      max_error = std::max(max_error, error);
       EXPECT_EQ(f.track_length, it->second.track_length + 1);
       ++compared;
     }
     EXPECT_EQ(compared, r.tracked);
+    comparisons += compared;
     previous_total = r.total;
   }
+  // Per-feature motion error: CLAHE's fixed tiles and 8-bit rounding make each frame's intensities
+  // differ slightly from a pure shift, so single features err by up to ~0.2 px.
+  const double mean_error = error_sum / comparisons;
+  std::printf("per-feature shift error: mean %.3f px, max %.3f px over %d tracks\n", mean_error,
+              max_error, comparisons);
+  EXPECT_LT(mean_error, 0.05);
+  EXPECT_LT(max_error, 0.3);
   // Ten frames of survivors: the average feature has been seen for most of the run.
   EXPECT_GT(tracker.features().front().track_length, 10);
 }
@@ -190,6 +201,18 @@ TEST(FeatureTracker, UnrelatedImageTracksAlmostNothing) {
   EXPECT_GE(r.detected_new, 100);  // the budget is refilled from the new image
 }
 
+TEST(FeatureTracker, ForwardBackwardCheckRejectsKltFalseMatchesRansacAloneKeeps) {
+  FeatureTrackerConfig config;
+  config.flow_back = 0;  // KLT + RANSAC only, as VINS-Mono
+  FeatureTracker tracker(config);
+  const int first = tracker.track(textured(0.0, 0.0, 0.0, 7)).total;
+  const FeatureTrackResult r = tracker.track(textured(0.1, 0.0, 0.0, 12345));
+  std::printf("unrelated image without flow_back: %d of %d tracked\n", r.tracked, first);
+  // A 7-point fundamental matrix always explains its own sample, so RANSAC keeps a handful.
+  EXPECT_GE(r.tracked, 7);
+  EXPECT_LE(r.tracked, first / 5);
+}
+
 TEST(FeatureTracker, SameFramesGiveTheSameResult) {
   std::vector<GreyFrame> frames;
   for (int i = 0; i < 6; ++i) frames.push_back(textured(i / 30.0, 1.3 * i, 0.4 * i, 7, 1.0, 3.0));
@@ -232,8 +255,9 @@ TEST(FeatureTracker, RejectsBadFramesNamingTheProblem) {
 
   GreyFrame short_buffer = textured(0.0, 0.0, 0.0);
   short_buffer.pixels.resize(100);
-  EXPECT_NE(track_error(tracker, short_buffer).find("has 100 bytes but intrinsics 320x240 need 76800"),
-            std::string::npos);
+  EXPECT_NE(
+      track_error(tracker, short_buffer).find("has 100 bytes but intrinsics 320x240 need 76800"),
+      std::string::npos);
 
   GreyFrame no_focal = textured(0.0, 0.0, 0.0);
   no_focal.intrinsics.fx = 0.0;

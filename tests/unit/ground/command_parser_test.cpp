@@ -14,9 +14,9 @@ std::string code_of(const std::string& text) {
 
 TEST(CommandParser, AcceptsEveryKindWithTheRightToken) {
   for (const char* kind : {"confirm_entrance", "hold", "abort", "resume"}) {
-    const auto r = parse_command(std::string(R"({"token":")") + kToken + R"(","kind":")" + kind +
-                                     R"(","command_id":7})",
-                                 kToken);
+    const auto r = parse_command(
+        std::string(R"({"token":")") + kToken + R"(","kind":")" + kind + R"(","command_id":7})",
+        kToken);
     ASSERT_TRUE(r.command) << kind << ": " << r.error->message;
     EXPECT_EQ(command_kind_name(r.command->kind), kind);
     EXPECT_EQ(r.command->client_command_id, 7u);
@@ -78,11 +78,11 @@ TEST(RateLimiter, AllowsABurstThenTheAverageRate) {
   EXPECT_TRUE(limiter.allow(0.0));
   EXPECT_TRUE(limiter.allow(0.0));
   EXPECT_TRUE(limiter.allow(0.0));
-  EXPECT_FALSE(limiter.allow(0.0));   // burst spent
-  EXPECT_FALSE(limiter.allow(0.1));   // 0.5 token back
-  EXPECT_TRUE(limiter.allow(0.2));    // 1 token back
+  EXPECT_FALSE(limiter.allow(0.0));  // burst spent
+  EXPECT_FALSE(limiter.allow(0.1));  // 0.5 token back
+  EXPECT_TRUE(limiter.allow(0.2));   // 1 token back
   EXPECT_FALSE(limiter.allow(0.2));
-  EXPECT_TRUE(limiter.allow(10.0));   // refilled, capped at the burst
+  EXPECT_TRUE(limiter.allow(10.0));  // refilled, capped at the burst
   EXPECT_TRUE(limiter.allow(10.0));
   EXPECT_TRUE(limiter.allow(10.0));
   EXPECT_FALSE(limiter.allow(10.0));

@@ -72,8 +72,8 @@ TEST(VoxelMap, DeltaFramesCarryOnlyTheChange) {
   EXPECT_EQ(first.kind, MapFrameKind::kFull);  // first voxel size seen
   EXPECT_EQ(first.added_xyz.size(), 6u);
   // One voxel stays, one goes, one comes; a duplicate centre counts once.
-  const MapFrame second = map.update(
-      2, s, {Vec3(0.02, 0.02, 0.02), Vec3(0.10, 0.02, 0.02), Vec3(0.10, 0.02, 0.02)});
+  const MapFrame second =
+      map.update(2, s, {Vec3(0.02, 0.02, 0.02), Vec3(0.10, 0.02, 0.02), Vec3(0.10, 0.02, 0.02)});
   EXPECT_EQ(second.kind, MapFrameKind::kDelta);
   ASSERT_EQ(second.added_xyz.size(), 3u);
   ASSERT_EQ(second.removed_xyz.size(), 3u);

@@ -148,8 +148,8 @@ TEST_F(StationCoreTest, StateIsPushedAtABoundedRate) {
 }
 
 TEST_F(StationCoreTest, LateralErrorIsTheDistanceToTheCentreLine) {
-  core_.on_trajectory("tf1", {1, messages::TrajectoryKind::kCentreLine, 0.0,
-                              {Vec3(0, 0, 1), Vec3(6, 0, 1)}});
+  core_.on_trajectory(
+      "tf1", {1, messages::TrajectoryKind::kCentreLine, 0.0, {Vec3(0, 0, 1), Vec3(6, 0, 1)}});
   messages::StateSample s;
   s.p_world_body = Vec3(2.0, 0.05, 1.0);
   core_.on_state("tf1", s, 1.0);
@@ -170,8 +170,8 @@ TEST_F(StationCoreTest, MapUpdatesBecomeDeltaFramesAndNewcomersGetTheWholeMap) {
   tree.updateNode(octomap::point3d(0.35f, 0.05f, 0.05f), true);
   const octomap::OcTreeKey k = tree.coordToKey(0.35, 0.05, 0.05);
   core_.on_map("tf1",
-               {0.1, encoder.encode_region(tree, {Eigen::Vector3i(k[0] - 32768, k[1] - 32768,
-                                                                 k[2] - 32768)})},
+               {0.1, encoder.encode_region(
+                         tree, {Eigen::Vector3i(k[0] - 32768, k[1] - 32768, k[2] - 32768)})},
                1.0);
   core_.tick(1.0);
   f = frames(core_.take_outgoing());

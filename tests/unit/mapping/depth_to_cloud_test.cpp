@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "tests/unit/mapping/synthetic_depth.h"
 #include "vehicle/mapping/cloud_filter.h"
@@ -124,12 +125,48 @@ TEST(CloudFilter, OutlierFiltersDropAnIsolatedPoint) {
   for (int i = 0; i < 40; ++i)
     for (int j = 0; j < 40; ++j) points.emplace_back(2.0, 0.01 * i, 0.01 * j);
   points.emplace_back(4.0, 1.0, 1.0);  // flying pixel 2 m behind the wall
-  for (int kind : {1, 2}) {
+  for (int kind : {1, 2, 3}) {
     CloudFilterConfig config;
     config.outlier_filter = kind;
     const std::vector<Vec3> out = CloudFilter(config).filter(points);
     EXPECT_FALSE(out.empty());
     for (const Vec3& p : out) EXPECT_LT(p.x(), 2.1) << "filter " << kind << " kept the outlier";
+  }
+}
+
+// The cell-index radius filter must make exactly PCL RadiusOutlierRemoval's decisions: clusters,
+// sparse scatter and points near the radius, over several radii and neighbour counts.
+TEST(CloudFilter, GridRadiusFilterEqualsPclRadiusOutlierRemoval) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Vec3> points;
+  for (int i = 0; i < 3000; ++i) {
+    const double spread = i % 3 == 0 ? 2.0 : 0.4;  // a third sparse, the rest a dense cluster
+    points.emplace_back(3.0 + spread * u(rng), spread * u(rng), spread * u(rng));
+  }
+  for (double radius : {0.06, 0.12, 0.2}) {
+    for (int min_neighbors : {1, 2, 5}) {
+      CloudFilterConfig config;
+      config.voxel_leaf_m = 0.03;
+      config.radius_m = radius;
+      config.radius_min_neighbors = min_neighbors;
+      config.outlier_filter = static_cast<int>(OutlierFilter::kRadius);
+      const std::vector<Vec3> pcl_out = CloudFilter(config).filter(points);
+      config.outlier_filter = static_cast<int>(OutlierFilter::kRadiusGrid);
+      const std::vector<Vec3> grid_out = CloudFilter(config).filter(points);
+      ASSERT_EQ(grid_out.size(), pcl_out.size()) << "radius " << radius << " k " << min_neighbors;
+      for (std::size_t i = 0; i < pcl_out.size(); ++i) EXPECT_EQ(grid_out[i], pcl_out[i]);
+      // The case is not trivial: some points are dropped, some kept.
+      const std::size_t voxelised = CloudFilter([&] {
+                                      CloudFilterConfig c = config;
+                                      c.outlier_filter = 0;
+                                      return c;
+                                    }())
+                                        .filter(points)
+                                        .size();
+      EXPECT_LT(pcl_out.size(), voxelised) << "radius " << radius << " k " << min_neighbors;
+      EXPECT_GT(pcl_out.size(), 0u) << "radius " << radius << " k " << min_neighbors;
+    }
   }
 }
 

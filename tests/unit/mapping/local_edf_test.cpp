@@ -185,7 +185,9 @@ TEST(LocalEdf, ShiftedWindowEqualsAFreshlyBuiltOne) {
 }
 
 TEST(LocalEdf, RemovedObstacleRaisesTheDistance) {
-  Mapper mapper{MapperConfig{}};
+  MapperConfig config;
+  config.filter.free_ray_leaf_m = 0.0;  // one ray per hit: the wall clears in a few frames
+  Mapper mapper{config};
   const auto wall_at = [](double x) {
     return std::vector<testing::PlanePatch>{
         {Vec3::UnitX(), x, Vec3(-10, -1.0, -1.0), Vec3(10, 1.0, 1.0)}};
@@ -198,6 +200,37 @@ TEST(LocalEdf, RemovedObstacleRaisesTheDistance) {
   // The nearest wall is now 1.1 m away: saturated at max_distance (1.0 m).
   EXPECT_NEAR(mapper.distance_field().distance(probe), mapper.distance_field().max_distance(),
               1e-9);
+}
+
+// With thinned free-space rays (the default) a hovering vehicle still clears a removed wall: the
+// coarse ray grid changes anchor every frame, so every voxel is crossed within a few frames.
+TEST(LocalEdf, ThinnedFreeRaysClearARemovedWallWhileHovering) {
+  Mapper mapper{MapperConfig{}};
+  ASSERT_GT(MapperConfig{}.filter.free_ray_leaf_m, MapperConfig{}.map.resolution_m);
+  const auto wall_at = [](double x) {
+    return std::vector<testing::PlanePatch>{
+        {Vec3::UnitX(), x, Vec3(-10, -1.0, -1.0), Vec3(10, 1.0, 1.0)}};
+  };
+  fly(&mapper, wall_at(2.02), Vec3::Zero(), Quat::Identity());
+  const Vec3 probe(1.925, 0.025, 0.025);
+  ASSERT_NEAR(mapper.distance_field().distance(probe), 0.1, 1e-9);
+  // The old wall's voxels in a 0.6 m patch in front of the camera.
+  std::vector<Vec3> old_wall;
+  for (double y = -0.275; y < 0.3; y += 0.05)
+    for (double z = -0.275; z < 0.3; z += 0.05) old_wall.emplace_back(2.025, y, z);
+  for (const Vec3& v : old_wall) ASSERT_TRUE(mapper.occupancy().is_occupied(v)) << v.transpose();
+  int frames = 0;
+  const auto any_occupied = [&] {
+    for (const Vec3& v : old_wall)
+      if (mapper.occupancy().is_occupied(v)) return true;
+    return false;
+  };
+  while (any_occupied() && frames < 24) {
+    fly(&mapper, wall_at(3.02), Vec3::Zero(), Quat::Identity());
+    ++frames;
+  }
+  EXPECT_FALSE(any_occupied()) << "after " << frames << " frames";
+  EXPECT_GT(mapper.distance_field().distance(probe), 0.25);
 }
 
 TEST(LocalEdf, RejectsMaxDistanceBeyondTheOffsetRange) {

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
+#include <tuple>
+
+#include "vehicle/mapping/flat_key_set.h"
 
 namespace tunnelfly::mapping {
 namespace {
@@ -80,6 +84,62 @@ TEST(OccupancyMap, TransportChangesAccumulateUntilTaken) {
   const auto taken = map.take_changes_since_last_take();
   EXPECT_EQ(taken.size(), first.size());
   EXPECT_TRUE(map.take_changes_since_last_take().empty());
+}
+
+TEST(OccupancyMap, ForEachKnownVisitsExactlyTheKnownVoxelsOfTheBox) {
+  OccupancyMap map(OccupancyMapConfig{});
+  // Repeated scans clamp the free space, so OctoMap prunes it into larger blocks.
+  for (int i = 0; i < 8; ++i) map.insert(Vec3::Zero(), wall_points(2.02));
+  ASSERT_LT(map.num_leaves(), 20000u);
+  const VoxelIndex lo(-5, -13, -9), hi(45, 11, 7);  // cuts through pruned blocks
+  std::map<std::tuple<int, int, int>, VoxelState> visited;
+  map.for_each_known(lo, hi, [&](const VoxelIndex& i, VoxelState s) {
+    EXPECT_TRUE(visited.emplace(std::make_tuple(i.x(), i.y(), i.z()), s).second) << "twice";
+  });
+  std::size_t known = 0;
+  VoxelIndex i;
+  for (i.x() = lo.x(); i.x() <= hi.x(); ++i.x())
+    for (i.y() = lo.y(); i.y() <= hi.y(); ++i.y())
+      for (i.z() = lo.z(); i.z() <= hi.z(); ++i.z()) {
+        const VoxelState s = map.state(i);
+        if (s == VoxelState::kUnknown) continue;
+        ++known;
+        const auto it = visited.find(std::make_tuple(i.x(), i.y(), i.z()));
+        ASSERT_NE(it, visited.end()) << i.transpose();
+        EXPECT_EQ(it->second, s) << i.transpose();
+      }
+  EXPECT_GT(known, 1000u);
+  EXPECT_EQ(visited.size(), known);  // nothing outside the box or unknown
+}
+
+TEST(OccupancyMap, InsertScanMarksHitsWithoutTheirOwnRays) {
+  OccupancyMap map(OccupancyMapConfig{});
+  // One free ray along the axis, hits on the whole wall patch.
+  map.insert_scan(Vec3::Zero(), wall_points(2.02), {Vec3(2.02, 0.01, 0.01)});
+  EXPECT_TRUE(map.is_occupied(Vec3(2.02, 0.3, 0.3)));
+  EXPECT_EQ(map.state_at(Vec3(1.0, 0.01, 0.01)), VoxelState::kFree);
+  EXPECT_EQ(map.state_at(Vec3(1.0, 0.15, 0.15)), VoxelState::kUnknown);  // no ray went there
+  EXPECT_EQ(map.last_insert_stats().rays, 1u);
+  EXPECT_EQ(map.last_insert_stats().free_voxels, 40u);  // 2.0 m of 0.05 m voxels
+}
+
+TEST(FlatKeySet, InsertsOnceKeepsOrderAndClearsForReuse) {
+  FlatKeySet set(4);
+  for (std::uint64_t k = 0; k < 5000; ++k) EXPECT_TRUE(set.insert(k * 7919));
+  EXPECT_FALSE(set.insert(7919));
+  EXPECT_EQ(set.size(), 5000u);
+  EXPECT_EQ(set.keys()[3], 3u * 7919);
+  EXPECT_TRUE(set.contains(4999u * 7919));
+  EXPECT_FALSE(set.contains(1));
+  set.clear();
+  EXPECT_TRUE(set.empty());
+  EXPECT_FALSE(set.contains(7919));
+  for (int pass = 0; pass < 3; ++pass) {  // a few keys after a large set: per-key clearing
+    EXPECT_TRUE(set.insert(42));
+    EXPECT_TRUE(set.contains(42));
+    set.clear();
+    EXPECT_FALSE(set.contains(42));
+  }
 }
 
 TEST(OccupancyMap, RejectsInconsistentConfig) {

@@ -154,7 +154,11 @@ void AnalyticTube::evaluate(const Vec3& p, double* distance, Vec3* gradient) con
   const Vec3 offset = rel - rel.dot(ap.tangent) * ap.tangent;
   Vec3 grad_c;
   const double c = clearance(offset, ap.tangent, &grad_c);
-  if (beyond > 1e-12) {
+  const bool before_entrance = ap.piece == 0 && ap.s <= 0.0 && beyond > 1e-12;
+  if (entrance_plate_ && before_entrance && c <= 0.0) {
+    *distance = beyond;  // in front of the plate, outside the opening: the plate is nearest
+    *gradient = outward;
+  } else if (beyond > 1e-12) {
     *distance = std::hypot(beyond, c);
     *gradient = (beyond * outward + c * grad_c) / *distance;
   } else {
@@ -179,6 +183,47 @@ Vec3 AnalyticTube::gradient(const Vec3& p) const {
   Vec3 g;
   evaluate(p, &d, &g);
   return g;
+}
+
+void QuantisedField::cell(const Vec3& p, double d[2][2][2], Vec3* t) const {
+  const Vec3 v = p / voxel_ - Vec3::Constant(0.5);  // node (voxel centre) i sits at v = i
+  const Vec3 base(std::floor(v.x()), std::floor(v.y()), std::floor(v.z()));
+  *t = v - base;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k) {
+        const Vec3 node = (base + Vec3(i, j, k) + Vec3::Constant(0.5)) * voxel_;
+        d[i][j][k] = std::max(0.0, exact_.distance(node) - inset_);
+      }
+}
+
+double QuantisedField::distance(const Vec3& p) const {
+  double d[2][2][2];
+  Vec3 t;
+  cell(p, d, &t);
+  const double wx[2] = {1.0 - t.x(), t.x()}, wy[2] = {1.0 - t.y(), t.y()},
+               wz[2] = {1.0 - t.z(), t.z()};
+  double sum = 0.0;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k) sum += wx[i] * wy[j] * wz[k] * d[i][j][k];
+  return sum;
+}
+
+Vec3 QuantisedField::gradient(const Vec3& p) const {
+  double d[2][2][2];
+  Vec3 t;
+  cell(p, d, &t);
+  const double wx[2] = {1.0 - t.x(), t.x()}, wy[2] = {1.0 - t.y(), t.y()},
+               wz[2] = {1.0 - t.z(), t.z()};
+  Vec3 g = Vec3::Zero();
+  for (int j = 0; j < 2; ++j)
+    for (int k = 0; k < 2; ++k) {
+      g.x() += wy[j] * wz[k] * (d[1][j][k] - d[0][j][k]);
+      g.y() += wx[j] * wz[k] * (d[j][1][k] - d[j][0][k]);
+      g.z() += wx[j] * wy[k] * (d[j][k][1] - d[j][k][0]);
+    }
+  return g / voxel_;
 }
 
 }  // namespace tunnelfly::planning::testing

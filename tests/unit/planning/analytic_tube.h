@@ -4,7 +4,9 @@
 // Inside, distance = cross-section clearance to the nearest wall (exact for a smooth axis whose
 // bend radius exceeds the half width); beyond an open end, distance to the rim. The gradient is
 // analytic (the unit vector away from the nearest wall point; the mean of the active walls on a
-// square's diagonal). An optional half-space frontier marks space beyond it as unknown.
+// square's diagonal). An optional half-space frontier marks space beyond it as unknown; an optional
+// entrance plate closes the plane of the first end outside the opening (a tunnel in a wall).
+// QuantisedField turns any of them into what a voxel map's EDF looks like.
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -60,6 +62,9 @@ class AnalyticTube : public mapping::DistanceField {
 
   // Space with (p - point) . normal > 0 is unknown.
   void set_frontier(const Vec3& point, const Vec3& normal);
+  // A wall plate in the plane of the first end, everywhere outside the opening (the entrance face
+  // the tunnel is cut into).
+  void set_entrance_plate() { entrance_plate_ = true; }
 
   double distance(const Vec3& p_world) const override;
   Vec3 gradient(const Vec3& p_world) const override;
@@ -86,6 +91,31 @@ class AnalyticTube : public mapping::DistanceField {
   double half_width_;
   double max_distance_;
   std::optional<std::pair<Vec3, Vec3>> frontier_;
+  bool entrance_plate_ = false;
+};
+
+// A distance field as the onboard voxel map presents it: `exact` sampled at the voxel centres
+// (i + 1/2) * voxel and interpolated trilinearly, with the analytic gradient of the interpolant
+// (as mapping::LocalEdf does). wall_inset shifts every wall towards the free space (node value
+// max(0, d - inset)): the map's occupied voxel centres lie up to a voxel inside the true surface,
+// so in a 0.6 m square tunnel whose walls are on voxel boundaries the real EDF reads 0.25 m at the
+// centre. Square tunnels whose axis lies on voxel boundaries then have a flat top a voxel wide.
+class QuantisedField : public mapping::DistanceField {
+ public:
+  QuantisedField(const mapping::DistanceField& exact, double voxel_m, double wall_inset_m = 0.0)
+      : exact_(exact), voxel_(voxel_m), inset_(wall_inset_m) {}
+  double distance(const Vec3& p_world) const override;
+  Vec3 gradient(const Vec3& p_world) const override;
+  bool is_known(const Vec3& p_world) const override { return exact_.is_known(p_world); }
+  double max_distance() const override { return exact_.max_distance(); }
+
+ private:
+  // Node values around p and p's fractional position in that cell.
+  void cell(const Vec3& p, double d[2][2][2], Vec3* t) const;
+
+  const mapping::DistanceField& exact_;
+  double voxel_;
+  double inset_;
 };
 
 // A field with no walls in reach and no gradient: constant distance everywhere.

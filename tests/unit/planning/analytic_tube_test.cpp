@@ -77,5 +77,47 @@ TEST(AnalyticTube, FrontierMarksSpaceBeyondAsUnknown) {
   EXPECT_FALSE(tube.is_known(Vec3(1.01, 0.1, 0)));
 }
 
+TEST(AnalyticTube, EntrancePlateClosesTheFaceAroundTheOpening) {
+  AnalyticTube tube = AnalyticTube::straight_square(0.0, 3.0, 0.3);
+  const Vec3 beside(-0.1, 0.5, 0.0);  // in front of the face, outside the opening
+  EXPECT_NEAR(tube.distance(beside), std::hypot(0.1, 0.2), 1e-12);  // open end: the rim
+  tube.set_entrance_plate();
+  EXPECT_NEAR(tube.distance(beside), 0.1, 1e-12);  // the plate
+  EXPECT_TRUE((tube.gradient(beside) - Vec3(-1, 0, 0)).norm() < 1e-12);
+  // In front of the opening the nearest plate point is its rim, as for the open end.
+  EXPECT_NEAR(tube.distance(Vec3(-0.1, 0.2, 0.0)), std::hypot(0.1, 0.1), 1e-12);
+  EXPECT_NEAR(tube.distance(Vec3(1.0, 0.1, 0.0)), 0.2, 1e-12);  // inside: unchanged
+}
+
+TEST(QuantisedField, MatchesTheExactFieldAtNodesAndInterpolatesBetween) {
+  const AnalyticTube tube = AnalyticTube::straight_square(-0.5, 3.0, 0.3);
+  const QuantisedField grid(tube, 0.05), inset(tube, 0.05, 0.025);
+  const Vec3 node(1.025, 0.125, -0.075);  // a voxel centre
+  EXPECT_NEAR(grid.distance(node), tube.distance(node), 1e-12);
+  EXPECT_NEAR(inset.distance(node), tube.distance(node) - 0.025, 1e-12);
+  // The axis y = z = 0 lies on voxel boundaries: a flat top between the centres at +-0.025 m,
+  // 0.275 m (0.25 m with the walls inset by half a voxel, as the real map reads there).
+  EXPECT_NEAR(grid.distance(Vec3(1.0, 0.0, 0.0)), 0.275, 1e-12);
+  EXPECT_NEAR(grid.distance(Vec3(1.0, 0.02, -0.01)), 0.275, 1e-12);
+  EXPECT_NEAR(inset.distance(Vec3(1.0, 0.0, 0.0)), 0.25, 1e-12);
+  EXPECT_LT(grid.gradient(Vec3(1.0, 0.01, 0.01)).norm(), 1e-12);
+}
+
+TEST(QuantisedField, GradientIsTheInterpolantsDerivative) {
+  const AnalyticTube bend =
+      AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, 0.0, 1.0, 1.5, kPi / 2, 1.0);
+  const QuantisedField grid(bend, 0.05, 0.025);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int i = 0; i < 200; ++i) {
+    const Vec3 p(1.0 + unit(rng), 0.5 + 0.5 * unit(rng), 0.2 * unit(rng));
+    // Within a cell the interpolant is smooth; keep the difference off the cell faces.
+    const Vec3 v = p / 0.05 - Vec3::Constant(0.5);
+    const Vec3 frac = v - v.array().floor().matrix();
+    if ((frac.array() < 1e-4).any() || (frac.array() > 1.0 - 1e-4).any()) continue;
+    EXPECT_LT((grid.gradient(p) - numeric_gradient(grid, p)).norm(), 1e-6) << p.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace tunnelfly::planning::testing

@@ -143,10 +143,15 @@ TEST(CenterLine, SlotBetweenTwoWallsIsDegenerate) {
   const testing::SlotField slot(0.3);
   CenterLineExtractor extractor({});
   const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), slot);
-  // The sphere touches the two walls at two points only: the descended points are collinear.
+  // Nothing but the previous direction defines a direction along the slot: every step is a
+  // fallback, and the search stops once max_consecutive_fallbacks of them came in a row.
   EXPECT_EQ(line.stop, CenterLineStop::kDegenerate);
-  EXPECT_NE(line.detail.find("collinear"), std::string::npos) << line.detail;
+  EXPECT_NE(line.detail.find("fallback steps in a row"), std::string::npos) << line.detail;
+  EXPECT_EQ(line.fallback_steps, extractor.config().max_consecutive_fallbacks + 1);
+  EXPECT_FALSE(line.notes.empty());
+  // The waypoints placed on borrowed directions are dropped: W_0 = P and the first step remain.
   EXPECT_EQ(line.waypoints_world.size(), 2u);
+  EXPECT_NEAR(line.length_m, 0.05, 1e-9);
 }
 
 TEST(CenterLine, FieldWithoutGradientIsDegenerate) {

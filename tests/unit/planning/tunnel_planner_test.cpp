@@ -118,7 +118,7 @@ TEST(TunnelPlanner, DegenerateGeometryIsACentreLineFailureWithTheReason) {
   TunnelPlanner planner({});
   const PlanResult r = planner.plan(moving_at(Vec3::Zero(), Vec3(1, 0, 0)), 1.0, 0.6, slot);
   EXPECT_EQ(r.status, PlanStatus::kCenterLineFailed);
-  EXPECT_NE(r.detail.find("collinear"), std::string::npos) << r.detail;
+  EXPECT_NE(r.detail.find("fallback steps in a row"), std::string::npos) << r.detail;
 }
 
 TEST(TunnelPlanner, BadSpeedOrDimensionThrows) {

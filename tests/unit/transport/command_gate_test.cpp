@@ -15,9 +15,9 @@ OperatorCommand cmd(uint64_t id, CommandKind kind, double value = 0.0) {
 }
 
 constexpr MissionState kAllStates[] = {
-    MissionState::kInit,     MissionState::kTakeoffHover, MissionState::kLocaliseEntrance,
-    MissionState::kAwaitOperator, MissionState::kApproach, MissionState::kInTunnel,
-    MissionState::kExit,     MissionState::kHover,        MissionState::kAbort};
+    MissionState::kInit,          MissionState::kTakeoffHover, MissionState::kLocaliseEntrance,
+    MissionState::kAwaitOperator, MissionState::kApproach,     MissionState::kInTunnel,
+    MissionState::kExit,          MissionState::kHover,        MissionState::kAbort};
 
 TEST(CommandGate, HoldAndAbortAreAcceptedInEveryState) {
   CommandGate gate({});
@@ -94,8 +94,8 @@ TEST(CommandGate, ADuplicateIdIsAnsweredOnceOnly) {
   EXPECT_FALSE(again.execute);
   // A rejected command's id is spent too: re-sending it does not get a second chance.
   EXPECT_FALSE(gate.evaluate(cmd(43, CommandKind::kConfirmEntrance), MissionState::kHover).execute);
-  EXPECT_TRUE(
-      gate.evaluate(cmd(43, CommandKind::kConfirmEntrance), MissionState::kAwaitOperator).duplicate);
+  EXPECT_TRUE(gate.evaluate(cmd(43, CommandKind::kConfirmEntrance), MissionState::kAwaitOperator)
+                  .duplicate);
 }
 
 TEST(CommandGate, ForgetsTheOldestIdsBeyondItsMemory) {

@@ -52,10 +52,9 @@ std::string to_text(Writer&& write) {
 
 void print_progress(const tunnelfly::app::SweepFlight& f, int done, int total) {
   std::fprintf(stderr, "[%d/%d] %s %.2f m/s seed %llu: %s lat %.1f cm max lat %.1f cm (%.0fx)\n",
-               done, total, f.world.c_str(), f.speed_mps,
-               static_cast<unsigned long long>(f.seed), f.result.outcome.c_str(),
-               100.0 * f.result.rmse.lateral, 100.0 * f.result.max_lateral_error_m,
-               f.result.realtime_factor);
+               done, total, f.world.c_str(), f.speed_mps, static_cast<unsigned long long>(f.seed),
+               f.result.outcome.c_str(), 100.0 * f.result.rmse.lateral,
+               100.0 * f.result.max_lateral_error_m, f.result.realtime_factor);
 }
 
 }  // namespace
@@ -70,7 +69,8 @@ int main(int argc, char** argv) {
   app.add_option("--speeds", cli.speeds, "first:last:step or a comma list [m/s]");
   app.add_option("--seeds", cli.seeds, "tunnel flights per speed (seeds 1..N)");
   app.add_option("--open-seeds", cli.open_seeds, "open-air flights per speed (default: --seeds)");
-  app.add_option("--jobs", cli.jobs, "flights run in parallel threads (results do not depend on it)");
+  app.add_option("--jobs", cli.jobs,
+                 "flights run in parallel threads (results do not depend on it)");
   app.add_option("--mode", cli.mode, "reference (true state on the true centre line)");
   app.add_option("--out", cli.out_dir, "write flights.csv, summary.csv and summary.md here");
   app.add_option("--params", cli.params_file, "YAML file of parameter overrides");

@@ -38,8 +38,8 @@ std::vector<double> parse_range(const std::vector<std::string>& parts, const std
     throw std::invalid_argument("--speeds '" + spec + "': step " + parts[2] + " must be > 0");
   }
   if (last < first) {
-    throw std::invalid_argument("--speeds '" + spec + "': last " + parts[1] +
-                                " is below first " + parts[0]);
+    throw std::invalid_argument("--speeds '" + spec + "': last " + parts[1] + " is below first " +
+                                parts[0]);
   }
   // Index-based so 0.1:2.5:0.1 gives exactly 25 values without accumulated rounding; each value
   // is rounded to 1e-9 m/s so the printed speeds are the intended decimals.

@@ -97,10 +97,9 @@ void write_summary_table(std::ostream& out, const std::vector<SpeedSummary>& row
   for (const SpeedSummary& r : rows) {
     const AxisFigures& t = r.tunnel_median_rmse;
     out << "| " << fmt("%.1f", r.speed_mps) << " | " << r.flights << " | "
-        << fmt("%.0f", 100.0 * r.fail_rate()) << (r.timeouts ? " (+" + std::to_string(r.timeouts) +
-                                                                   " timeout)"
-                                                             : "")
-        << " | " << cm(t.longitudinal) << " | " << cm(t.lateral) << " | " << cm(t.vertical);
+        << fmt("%.0f", 100.0 * r.fail_rate())
+        << (r.timeouts ? " (+" + std::to_string(r.timeouts) + " timeout)" : "") << " | "
+        << cm(t.longitudinal) << " | " << cm(t.lateral) << " | " << cm(t.vertical);
     if (r.open_median_rmse) {
       const AxisFigures& o = *r.open_median_rmse;
       out << " | " << cm(o.longitudinal) << " | " << cm(o.lateral) << " | " << cm(o.vertical)

@@ -17,9 +17,9 @@ struct AxisFigures {
 
 struct SpeedSummary {
   double speed_mps = 0.0;
-  int flights = 0;    // tunnel flights
-  int failures = 0;   // contact or crash
-  int timeouts = 0;   // neither failed nor arrived (reported apart)
+  int flights = 0;   // tunnel flights
+  int failures = 0;  // contact or crash
+  int timeouts = 0;  // neither failed nor arrived (reported apart)
   AxisFigures tunnel_median_rmse;
   std::optional<AxisFigures> open_median_rmse;  // absent without open-air flights at this speed
   double tunnel_median_max_lateral_m = 0.0;
@@ -31,8 +31,7 @@ bool is_failure(const FlightResult& r);  // wall contact or crash
 
 // One summary per speed of the tunnel world, in ascending speed.
 std::vector<SpeedSummary> summarise(const std::vector<SweepFlight>& flights,
-                                    const std::string& tunnel_world,
-                                    const std::string& open_world);
+                                    const std::string& tunnel_world, const std::string& open_world);
 
 double median(std::vector<double> values);  // 0 for an empty list
 

@@ -17,8 +17,7 @@ namespace {
 void validate(const SweepPlan& plan) {
   if (plan.speeds_mps.empty()) throw std::invalid_argument("sweep: no speeds given");
   if (plan.seeds < 1) {
-    throw std::invalid_argument("sweep: --seeds = " + std::to_string(plan.seeds) +
-                                " must be >= 1");
+    throw std::invalid_argument("sweep: --seeds = " + std::to_string(plan.seeds) + " must be >= 1");
   }
   if (plan.open_seeds < 0) {
     throw std::invalid_argument("sweep: --open-seeds = " + std::to_string(plan.open_seeds) +

@@ -10,6 +10,11 @@
 namespace tunnelfly::sim {
 namespace {
 
+// The unsteady near-wall force draws from its own stream so the recirculation turbulence of a seed
+// stays what it was without it.
+constexpr uint64_t kWallNoiseSeedSalt = 0x9E3779B97F4A7C15ULL;
+constexpr double kMinConvectionSpeedMps = 0.1;
+
 double smoothstep01(double x) {
   x = std::clamp(x, 0.0, 1.0);
   return x * x * (3.0 - 2.0 * x);
@@ -60,11 +65,36 @@ void declare_params(ParamSet& params, AeroParams& c) {
               "lateral pull reported near walls (Conyers 2019, Wang 2021)."});
   params.add(&c.wall_blockage_speed_mps,
              {p + "wall_blockage_speed", d.wall_blockage_speed_mps, 0.05, 100.0, "m/s",
-              "The wall pull grows as 1 + (v/this)^2 with the axial airflow: the swept wake "
-              "blocks the rotor-wall gap and the gap flow's suction scales with dynamic "
-              "pressure. Calibrated (not measured): 0.8 m/s gives a destabilising stiffness on "
-              "the axis of 0.4/1.0/2.9/4.3 N/m at 0/1/2/2.5 m/s, i.e. half of a 5 1/s^2 "
-              "position loop's stiffness at 2 m/s, where the paper's vehicle starts to divert."});
+              "The wall pull grows as 1 + (|v|/this)^n with the axial airflow (n = "
+              "wall_blockage_exponent): the bypass flow through the rotor-wall gap is faster "
+              "than v because the vehicle and its wake block most of the section. Calibrated "
+              "against the paper's straight-tunnel flights (no published force figure): 1.05 m/s "
+              "gives a destabilising stiffness on the axis of 0.39/0.72/2.0/5.6/13.0 N/m at "
+              "0/1/1.5/2/2.5 m/s against the 6.2 N/m of the 5 1/s^2 position loop, so the centre "
+              "line loses static stability just above 2 m/s and an offset then grows at about "
+              "(k - 6.2)/5.7 1/s within the ~2.5 s in the tunnel: the paper's divert-then-"
+              "contact failures above 2.0 m/s (Sec. IV-B, Table I)."});
+  params.add(&c.wall_blockage_exponent,
+             {p + "wall_blockage_exponent", d.wall_blockage_exponent, 0.0, 8.0, "1",
+              "n in the airflow factor: 2 for the gap flow's dynamic pressure times 2 for the "
+              "blocked fraction of the gap growing linearly with the wake skew v/v_i (the wake "
+              "swept aft spreads toward the walls), squared in the suction. With n = 2 the "
+              "stiffness that makes 2.5 m/s fail would already destabilise 1.5 m/s, and the fail "
+              "rate became flat in speed (tunnelfly-sweep, docs/speed-selection.md)."});
+  params.add(&c.wall_unsteady_intensity,
+             {p + "wall_unsteady_intensity", d.wall_unsteady_intensity, 0.0, 2.0, "1",
+              "Standard deviation of each side wall's airflow-driven gap suction relative to "
+              "its mean, the two sides independent: the wake swept aft at speed impinges on the "
+              "wall and the gap flow separates and reattaches. Grows with speed and toward the "
+              "wall like the suction itself: the 'unsteady flow' that reaches the control "
+              "bandwidth at high speed (paper Sec. IV-B). Calibrated: 0.1 keeps 2.0 m/s "
+              "contact-free over 10 seeds; 0.15 already touches once at 2.0 m/s."});
+  params.add(&c.wall_unsteady_length_over_D,
+             {p + "wall_unsteady_length_over_D", d.wall_unsteady_length_over_D, 0.05, 10.0, "1",
+              "Correlation length of the gap-flow fluctuation relative to the tunnel size, "
+              "convected at the airspeed: tau = L/|v| = 0.3 s at 2 m/s in 0.6 m, a 0.5 Hz "
+              "disturbance within the ~0.35 Hz position loop's reach to feel it but not "
+              "reject it."});
   declare_params(params, c.turbulence);
 }
 
@@ -86,16 +116,30 @@ double wall_proximity_shape(double d_m, double R_m, double min_clearance_m, doub
   return r * r;
 }
 
+double wall_airflow_factor(double v_axial_mps, double blockage_speed_mps, double exponent) {
+  return 1.0 + std::pow(std::abs(v_axial_mps) / blockage_speed_mps, exponent);
+}
+
+double wall_unsteady_time_scale(double length_m, double v_axial_mps) {
+  return length_m / std::max(std::abs(v_axial_mps), kMinConvectionSpeedMps);
+}
+
 double tunnel_confinement(const World& world, const Vec3& p_world, double outside_decay_over_D) {
   return confinement_from_section(world.spec(), world.section(p_world), outside_decay_over_D);
 }
 
 AeroModel::AeroModel(const QuadrotorParams& quad, const AeroParams& aero, const World* world,
                      uint64_t seed)
-    : quad_(quad), aero_(aero), world_(world), seed_(seed), turbulence_(seed) {}
+    : quad_(quad),
+      aero_(aero),
+      world_(world),
+      seed_(seed),
+      turbulence_(seed),
+      wall_noise_(seed ^ kWallNoiseSeedSalt) {}
 
 void AeroModel::reset() {
   turbulence_.reset(seed_);
+  wall_noise_.reset(seed_ ^ kWallNoiseSeedSalt);
   last_ = AeroForces{};
 }
 
@@ -106,7 +150,10 @@ const AeroForces& AeroModel::update(const RigidBodyState& state,
   const SectionQuery sec = world_->section(state.p_world_body);
   const double v_axial = state.v_world.dot(sec.tangent);
   last_.axial_speed_mps = v_axial;
-  update_proximity(state, w_rotor_rad_s, sec.left, v_axial);
+  const std::array<double, 2> flow_suction =
+      update_proximity(state, w_rotor_rad_s, sec.left, v_axial);
+  update_wall_unsteady(flow_suction, sec.left, v_axial, dt_s);
+  last_.f_world_proximity = last_.f_world_wall_steady + last_.f_world_wall_unsteady;
 
   const TurbulenceParams& tp = aero_.turbulence;
   const double D = world_->spec().size_m;
@@ -122,11 +169,14 @@ const AeroForces& AeroModel::update(const RigidBodyState& state,
   return last_;
 }
 
-void AeroModel::update_proximity(const RigidBodyState& state, const std::array<double, 4>& w_rotor,
-                                 const Vec3& left_world, double v_axial) {
+std::array<double, 2> AeroModel::update_proximity(const RigidBodyState& state,
+                                                  const std::array<double, 4>& w_rotor,
+                                                  const Vec3& left_world, double v_axial) {
   const Mat3 R_world_body = state.q_world_body.toRotationMatrix();
   const double R = quad_.rotor_radius_m;
-  const double airflow = 1.0 + std::pow(v_axial / aero_.wall_blockage_speed_mps, 2);
+  const double airflow =
+      wall_airflow_factor(v_axial, aero_.wall_blockage_speed_mps, aero_.wall_blockage_exponent);
+  std::array<double, 2> flow_suction = {0.0, 0.0};  // airflow-driven part only: left, right
   for (int i = 0; i < kNumRotors; ++i) {
     const Vec3 p_hub = state.p_world_body + R_world_body * rotor_position_body(quad_, i);
     const Clearances cl = world_->clearances(p_hub);
@@ -139,11 +189,30 @@ void AeroModel::update_proximity(const RigidBodyState& state, const std::array<d
     }
     last_.thrust_factor[i] = factor;
     const double thrust_N = factor * quad_.thrust_coefficient * w_rotor[i] * w_rotor[i];
-    const double net_left =
-        wall_proximity_shape(cl.wall_left, R, aero_.min_clearance_m, aero_.cutoff_m) -
+    const double pull_left =
+        aero_.wall_k * thrust_N *
+        wall_proximity_shape(cl.wall_left, R, aero_.min_clearance_m, aero_.cutoff_m);
+    const double pull_right =
+        aero_.wall_k * thrust_N *
         wall_proximity_shape(cl.wall_right, R, aero_.min_clearance_m, aero_.cutoff_m);
-    last_.f_world_proximity += aero_.wall_k * thrust_N * airflow * net_left * left_world;
+    last_.f_world_wall_steady += airflow * (pull_left - pull_right) * left_world;
+    flow_suction[0] += (airflow - 1.0) * pull_left;
+    flow_suction[1] += (airflow - 1.0) * pull_right;
   }
+  return flow_suction;
+}
+
+void AeroModel::update_wall_unsteady(const std::array<double, 2>& flow_suction_N,
+                                     const Vec3& left_world, double v_axial, double dt_s) {
+  const double length_m = aero_.wall_unsteady_length_over_D * world_->spec().size_m;
+  Vec3 side_unit, unused;
+  // Always advanced, so the stream of a seed does not depend on where the vehicle has been.
+  wall_noise_.step(wall_unsteady_time_scale(std::max(length_m, 0.05), v_axial), dt_s, &side_unit,
+                   &unused);
+  const double I = aero_.wall_unsteady_intensity;
+  last_.wall_unsteady_std_N = I * std::hypot(flow_suction_N[0], flow_suction_N[1]);
+  last_.f_world_wall_unsteady =
+      I * (flow_suction_N[0] * side_unit.x() - flow_suction_N[1] * side_unit.y()) * left_world;
 }
 
 }  // namespace tunnelfly::sim

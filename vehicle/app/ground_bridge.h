@@ -1,0 +1,47 @@
+#pragma once
+// The thin adapter between the onboard stack and the DDS link (issue 5): publishes telemetry from
+// a running MissionFlight at bounded rates, feeds operator commands into the mission's one inbox and
+// sends their acks, and applies the link-loss policy. Single threaded: call service() between
+// physics steps.
+#include <cstdint>
+#include <string>
+
+#include "vehicle/app/ground_bridge_config.h"
+#include "vehicle/app/mission_flight.h"
+#include "vehicle/transport/vehicle_link.h"
+
+namespace tunnelfly::app {
+
+class GroundBridge {
+ public:
+  GroundBridge(const GroundBridgeConfig& config, transport::VehicleLink& link,
+               const std::string& vehicle_id);
+  // Publishes what is due at the flight's current time, takes commands, heartbeats.
+  void service(MissionFlight& flight);
+
+ private:
+  void publish_state(MissionFlight& flight, double t);
+  void publish_map(MissionFlight& flight, double t);
+  void publish_entrance(const MissionFlight& flight, double t);
+  void publish_plan(const MissionFlight& flight, double t);
+  void publish_events(MissionFlight& flight);
+  void take_commands(MissionFlight& flight);
+  void watch_link(MissionFlight& flight, double t);
+
+  GroundBridgeConfig config_;
+  transport::VehicleLink& link_;
+  std::string vehicle_id_;
+  double next_state_s_ = 0.0, next_map_s_ = 0.0, next_entrance_s_ = 0.0;
+  double published_plan_start_s_ = -1.0;
+  uint64_t trajectory_id_ = 0;
+  bool link_was_lost_ = false;
+  bool link_ever_up_ = false;
+  uint64_t link_command_id_ = 0;
+};
+
+// The mission with the DDS link: publishes, takes operator commands, lingers a moment after the
+// flight so the last samples reach the ground.
+MissionResult fly_mission_linked(const sim::World& world, const VehicleConfig& config,
+                                 const MissionOptions& options, const std::string& vehicle_id);
+
+}  // namespace tunnelfly::app
