@@ -11,7 +11,7 @@ template <class T>
 std::vector<FromVehicle<T>> keyed(std::vector<messages::Keyed<T>> in) {
   std::vector<FromVehicle<T>> out;
   out.reserve(in.size());
-  for (auto& k : in) out.push_back({std::move(k.vehicle_id), std::move(k.sample)});
+  for (auto& k : in) out.push_back({std::move(k.vehicle_id), std::move(k.sample), k.source_wall_s});
   return out;
 }
 

@@ -14,6 +14,7 @@ template <class T>
 struct FromVehicle {
   std::string vehicle_id;
   T sample;
+  double source_wall_s = 0.0;  // DDS source timestamp (vehicle wall clock) [s since the epoch]
 };
 
 // Everything taken from DDS in one wait.

@@ -94,7 +94,7 @@ struct GroundStation::Impl {
     with_core([&] {
       const double now = monotonic_s();
       for (const auto& h : in.heartbeats) core.on_vehicle_heartbeat(h, now);
-      for (const auto& s : in.states) core.on_state(s.vehicle_id, s.sample, now);
+      for (const auto& s : in.states) core.on_state(s.vehicle_id, s.sample, now, s.source_wall_s);
       for (const auto& m : in.maps) core.on_map(m.vehicle_id, m.sample, now);
       for (const auto& t : in.trajectories) core.on_trajectory(t.vehicle_id, t.sample);
       for (const auto& m : in.markers) core.on_markers(m.vehicle_id, m.sample);

@@ -126,10 +126,11 @@ std::vector<Outgoing> StationCore::take_outgoing() {
 }
 
 void StationCore::on_state(const std::string& vehicle_id, const messages::StateSample& s,
-                           double now_s) {
+                           double now_s, double sent_wall_s) {
   last_state_rx_by_vehicle_[vehicle_id] = now_s;
   if (vehicle_id != config_.vehicle_id) return;
   state_ = s;
+  state_sent_wall_s_ = sent_wall_s;
   lateral_error_m_ = distance_to_polyline(s.p_world_body, centre_line_);
   state_pending_ = true;
   push_state(now_s);  // sends now unless the rate limit says later (tick() sends it then)
@@ -140,6 +141,7 @@ std::string StationCore::state_json() const {
   return json{{"type", "state"},
               {"vehicle_id", config_.vehicle_id},
               {"t_s", s.t_s},
+              {"sent_wall_s", state_sent_wall_s_},
               {"p", vec(s.p_world_body)},
               {"v", vec(s.v_world)},
               {"q", json::array({s.q_world_body.w(), s.q_world_body.x(), s.q_world_body.y(),
@@ -166,6 +168,7 @@ void StationCore::push_state(double now_s) {
 void StationCore::on_map(const std::string& vehicle_id, const messages::MapSample& m,
                          double now_s) {
   if (vehicle_id != config_.vehicle_id) return;
+  map_rx_bytes_ += m.update.zstd_bytes.size();
   map_codec::ApplyResult r = decoder_->apply(m.update);
   // A decoder waiting for a full snapshot refuses an older one as stale; the vehicle's replay
   // starts from its last full snapshot, so start over from it with a fresh decoder.
@@ -321,6 +324,7 @@ std::string StationCore::link_json(double now_s) const {
               {"map_voxels", voxels_.voxel_count()},
               {"map_need_full", decoder_->needs_full_snapshot()},
               {"map_rejected", map_rejected_},
+              {"map_rx_bytes", map_rx_bytes_},
               {"map_status", last_map_message_},
               {"vehicles", vehicles}}
       .dump();

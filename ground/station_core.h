@@ -58,7 +58,10 @@ class StationCore {
   ~StationCore();
 
   // --- from DDS (now_s: ground monotonic clock [s]) ---
-  void on_state(const std::string& vehicle_id, const messages::StateSample& s, double now_s);
+  // sent_wall_s: the DDS source timestamp (vehicle wall clock, 0 if unknown); browsers get it as
+  // "sent_wall_s" so they can tell how old the state is (same-host or NTP-synchronised clocks).
+  void on_state(const std::string& vehicle_id, const messages::StateSample& s, double now_s,
+                double sent_wall_s = 0.0);
   void on_map(const std::string& vehicle_id, const messages::MapSample& m, double now_s);
   void on_trajectory(const std::string& vehicle_id, const messages::TrajectorySample& t);
   void on_markers(const std::string& vehicle_id, const messages::MarkerSample& m);
@@ -123,6 +126,7 @@ class StationCore {
 
   // Latest telemetry of the watched vehicle (JSON kept ready for newcomers).
   std::optional<messages::StateSample> state_;
+  double state_sent_wall_s_ = 0.0;
   bool state_pending_ = false;
   RateLimiter state_limiter_;
   double last_state_push_s_ = -1e9;
@@ -141,6 +145,7 @@ class StationCore {
   bool map_dirty_ = false;
   double last_map_push_s_ = -1e9;
   uint64_t map_rejected_ = 0;
+  uint64_t map_rx_bytes_ = 0;  // compressed map bytes received from the vehicle (this session)
   std::string last_map_message_;
 
   // Link.

@@ -1,6 +1,7 @@
 #include "common/messages/wire.h"
 
 #include <stdexcept>
+#include <type_traits>
 
 #include "tunnelfly_msgs.h"
 
@@ -63,7 +64,8 @@ Vec3 from_wire(const tunnelfly_msg_Vec3d& v) { return {v.x, v.y, v.z}; }
 char* c_str(const std::string& s) { return const_cast<char*>(s.c_str()); }
 std::string str(const char* s) { return s ? std::string(s) : std::string(); }
 
-// Takes all available samples of one wire type and hands each valid one to fn (loaned buffers).
+// Takes all available samples of one wire type and hands each valid one to fn (loaned buffers),
+// with its source timestamp [s since the epoch] when fn takes a second argument.
 template <class Wire, class Fn>
 void take_each(dds_entity_t reader, Fn&& fn) {
   for (;;) {
@@ -72,7 +74,13 @@ void take_each(dds_entity_t reader, Fn&& fn) {
     const dds_return_t n = dds_take(reader, samples, infos, kTakeBatch, kTakeBatch);
     if (n <= 0) return;
     for (dds_return_t i = 0; i < n; ++i) {
-      if (infos[i].valid_data) fn(*static_cast<const Wire*>(samples[i]));
+      if (!infos[i].valid_data) continue;
+      const Wire& wire = *static_cast<const Wire*>(samples[i]);
+      if constexpr (std::is_invocable_v<Fn, const Wire&, double>) {
+        fn(wire, static_cast<double>(infos[i].source_timestamp) * 1e-9);
+      } else {
+        fn(wire);
+      }
     }
     dds_return_loan(reader, samples, n);
     if (static_cast<uint32_t>(n) < kTakeBatch) return;
@@ -266,7 +274,8 @@ dds_return_t write_heartbeat(dds_entity_t writer, const HeartbeatSample& s) {
 
 std::vector<Keyed<StateSample>> take_states(dds_entity_t reader, int* dropped) {
   std::vector<Keyed<StateSample>> out;
-  take_each<tunnelfly_msg_VehicleState>(reader, [&](const tunnelfly_msg_VehicleState& m) {
+  take_each<tunnelfly_msg_VehicleState>(reader, [&](const tunnelfly_msg_VehicleState& m,
+                                                    double source_wall_s) {
     if (!valid_mission_state(m.mission_state)) {
       if (dropped) ++*dropped;
       return;
@@ -281,7 +290,7 @@ std::vector<Keyed<StateSample>> take_states(dds_entity_t reader, int* dropped) {
     s.clearance_m = m.clearance_m;
     s.tracked_features = m.tracked_features;
     s.estimator_health = str(m.estimator_health);
-    out.push_back({str(m.vehicle_id), std::move(s)});
+    out.push_back({str(m.vehicle_id), std::move(s), source_wall_s});
   });
   return out;
 }

@@ -35,11 +35,13 @@ class Participant {
   dds_entity_t topics_[kTopicCount] = {};
 };
 
-// A received sample with the vehicle_id key it carried.
+// A received sample with the vehicle_id key it carried and the writer's DDS source timestamp
+// (wall clock of the sending host when dds_write ran [s since the Unix epoch]; 0 when not known).
 template <class T>
 struct Keyed {
   std::string vehicle_id;
   T sample;
+  double source_wall_s = 0.0;
 };
 
 // Writes return the dds_write code (DDS_RETCODE_OK or negative, e.g. DDS_RETCODE_TIMEOUT).

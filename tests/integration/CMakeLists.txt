@@ -1,14 +1,18 @@
 # Multi-process tests over real DDS on localhost (deploy/cyclonedds/loopback.xml), label
-# "integration". fake_vehicle_fixture is a TEST FIXTURE (scripted vehicle on the real adapter);
-# the lead will add tests against the real tunnelfly-vehicle here.
+# "integration":
+#   vehicle_ground_integration  the REAL tunnelfly-vehicle + tunnelfly-ground, the test client
+#                               playing the browser (operator flight, ground restart, bad commands)
+#   ground_station_integration  ground-only behaviour against fake_vehicle_fixture (TEST FIXTURE:
+#                               scripted vehicle on the real VehicleLink)
 find_package(civetweb CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(octomap REQUIRED CONFIG)
 
 # Harness shared by the integration tests (and the ground bench): child processes, a WebSocket
-# client that plays the browser.
-add_library(tunnelfly_test_harness STATIC process_harness.cpp ws_test_client.cpp)
+# client that plays the browser, isolated domains, ground and vehicle launchers.
+add_library(tunnelfly_test_harness STATIC
+  process_harness.cpp ws_test_client.cpp ground_test_support.cpp)
 target_include_directories(tunnelfly_test_harness PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tunnelfly_test_harness
   PUBLIC nlohmann_json::nlohmann_json civetweb::civetweb tunnelfly::ground)
@@ -18,8 +22,20 @@ target_include_directories(fake_vehicle_fixture PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(fake_vehicle_fixture PRIVATE
   tunnelfly::transport tunnelfly::map_codec ${OCTOMAP_LIBRARIES} CLI11::CLI11)
 
-tunnelfly_gtest(ground_station_integration LABELS integration TIMEOUT 240
+set(tunnelfly_loopback_dds "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
+
+tunnelfly_gtest(ground_station_integration LABELS integration TIMEOUT 180
   SOURCES ground_station_test.cpp
   LIBS tunnelfly_test_harness
-  ENV "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
+  ENV "${tunnelfly_loopback_dds}")
 add_dependencies(ground_station_integration fake_vehicle_fixture tunnelfly-ground)
+
+# Three real flights of ~15 s simulated each (paced to the wall clock; ~40 s each on a loaded
+# 2-core machine).
+if(TARGET tunnelfly-vehicle)
+  tunnelfly_gtest(vehicle_ground_integration LABELS integration TIMEOUT 480
+    SOURCES vehicle_ground_test.cpp
+    LIBS tunnelfly_test_harness
+    ENV "${tunnelfly_loopback_dds}")
+  add_dependencies(vehicle_ground_integration tunnelfly-vehicle tunnelfly-ground)
+endif()

@@ -1,8 +1,9 @@
 // TEST FIXTURE, not the vehicle: a scripted stand-in for tunnelfly-vehicle at the edge of the
-// ground-station tests. It speaks the real wire through the real adapter (transport::VehicleLink),
-// judges commands with the real CommandGate and ships a real OctoMap of a straight 0.6 m tube via
-// map_codec. Only the flight itself is scripted: it hovers, "localises" the entrance, waits for the
-// operator, then moves along the tunnel axis at the commanded speed. Runs on the wall clock.
+// ground-only tests (map streaming and replay at volumes a real flight does not reach quickly,
+// rate limiting, the WebSocket handshake). It speaks the real wire through the real adapter
+// (transport::VehicleLink) and ships a real OctoMap of a straight 0.6 m tube via map_codec. The
+// flight is scripted and the command policy is a minimal stand-in (FixturePolicy below); the real
+// policy is vehicle/mission's, exercised by the tests against tunnelfly-vehicle. Wall clock.
 //
 //   fake_vehicle_fixture [--vehicle-id tf1] [--await-after 1.5] [--state-rate 20]
 //                        [--tunnel-length 6] [--map-period 0.2] [--full-every 2]
@@ -18,13 +19,37 @@
 #include <thread>
 
 #include "common/map_codec/map_encoder.h"
-#include "vehicle/transport/command_gate.h"
 #include "vehicle/transport/vehicle_link.h"
 
 namespace {
 
 using namespace tunnelfly;
 using transport::VehicleLink;
+
+// TEST FIXTURE policy, deliberately minimal: enough for the ground to relay accepted and rejected
+// acks. Not the product's rules (those are mission::Mission::handle's).
+struct FixtureDecision {
+  bool execute = false;
+  CommandAck ack;
+};
+
+FixtureDecision fixture_policy(const OperatorCommand& c, MissionState state,
+                               const transport::VehicleLinkConfig& link) {
+  const auto reject = [&](std::string why) {
+    return FixtureDecision{false, {c.command_id, CommandResult::kRejected, std::move(why)}};
+  };
+  if (c.kind == CommandKind::kConfirmEntrance && state != MissionState::kAwaitOperator) {
+    return reject("fixture: confirm only in AWAIT_OPERATOR");
+  }
+  if (c.kind == CommandKind::kSetSpeed &&
+      (!std::isfinite(c.value) || c.value < link.speed_min_mps || c.value > link.speed_max_mps)) {
+    return reject("fixture: speed outside the advertised range");
+  }
+  if (state == MissionState::kAbort && c.kind != CommandKind::kAbort) {
+    return reject("fixture: aborted");
+  }
+  return {true, {c.command_id, CommandResult::kAccepted, "fixture: ok"}};
+}
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
@@ -85,7 +110,6 @@ class FakeVehicle {
   explicit FakeVehicle(const Options& o)
       : options_(o),
         link_(make_link_config(o)),
-        gate_(make_gate_config()),
         map_(o.tunnel_length_m) {}
 
   void run() {
@@ -128,7 +152,6 @@ class FakeVehicle {
     c.domain_id = o.domain_id;
     return c;
   }
-  static transport::CommandGateConfig make_gate_config() { return {}; }
 
   void set_state(MissionState to, double now, const std::string& why) {
     if (to == state_) return;
@@ -185,8 +208,7 @@ class FakeVehicle {
 
   void handle_commands(double now) {
     for (const OperatorCommand& c : link_.poll_commands()) {
-      const transport::GateDecision d = gate_.evaluate(c, state_);
-      if (d.duplicate) continue;
+      const FixtureDecision d = fixture_policy(c, state_, link_.config());
       if (d.execute) execute(c, now);
       link_.ack(d.ack);
     }
@@ -269,7 +291,6 @@ class FakeVehicle {
 
   Options options_;
   VehicleLink link_;
-  transport::CommandGate gate_;
   TunnelMap map_;
   map_codec::MapEncoder encoder_;
   MissionState state_ = MissionState::kInit;

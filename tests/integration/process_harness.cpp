@@ -111,6 +111,15 @@ bool ChildProcess::running() {
   return true;
 }
 
+bool ChildProcess::wait_exit(double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (running()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
 std::string ChildProcess::output() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::string all;

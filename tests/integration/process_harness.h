@@ -24,6 +24,9 @@ class ChildProcess {
   void terminate();  // SIGTERM and wait
   void kill();       // SIGKILL and wait
   bool running();
+  // Waits up to timeout_s for the child to exit by itself; true if it did.
+  bool wait_exit(double timeout_s);
+  // The raw waitpid status (use WIFEXITED/WEXITSTATUS); -1 while running.
   int exit_status() const { return exit_status_; }
   pid_t pid() const { return pid_; }
   std::string output() const;

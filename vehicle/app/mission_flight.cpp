@@ -42,6 +42,7 @@ MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& confi
       camera_(world, config.camera, options.flight.seed * 104729 + 2),
       mapper_(config.mapping),
       localizer_(with_world_markers(config.entrance, world)),
+      tracker_(config.features),
       controller_(config.se3),
       server_(config.trajectory),
       planner_(config.planner),
@@ -55,6 +56,9 @@ MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& confi
   steps_per_control_ = std::max<int64_t>(
       1, std::llround(config.run.physics_rate_hz / config.run.control_rate_hz));
   frame_period_ns_ = std::llround(1e9 / config.camera.depth.image.rate_hz);
+  if (config.run.feature_rate_hz > 0.0) {
+    feature_period_ns_ = std::llround(1e9 / config.run.feature_rate_hz);
+  }
   server_.hold(world.spec().start_position, world.spec().start_yaw_rad);
   progress_anchor_ = world.spec().start_position;
   wall_start_ = std::chrono::steady_clock::now();
@@ -76,6 +80,7 @@ void MissionFlight::control_tick() {
   const RigidBodyState& truth = vehicle_.true_state();
   estimator_.observe_truth(truth);
   estimate_ = estimator_.estimate();
+  estimate_.tracked_features = tracked_features_;
   reference_ = server_.reference(truth.t_s);
   const double dt = steps_per_control_ * vehicle_.dt_s();
   vehicle_.flight_controller().send(controller_.compute(estimate_.state, reference_, dt));
@@ -101,9 +106,25 @@ void MissionFlight::mission_tick() {
   account("mission_planning", t0);
 }
 
+void MissionFlight::track_features(const GreyFrame& grey) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const estimation::FeatureTrackResult r = tracker_.track(grey);
+  account("feature_tracking", t0);
+  if (r.tracked == 0 && r.detected_new == r.total) return;  // the first frame only detects
+  tracked_features_ = r.tracked;
+  // The paper's metric: the minimum over the flight in the tunnel.
+  const MissionState s = mission_.state();
+  if (s == MissionState::kInTunnel || s == MissionState::kExit) {
+    result_.min_tracked_features = result_.min_tracked_features < 0
+                                       ? r.tracked
+                                       : std::min(result_.min_tracked_features, r.tracked);
+  }
+}
+
 void MissionFlight::camera_tick() {
   auto t0 = std::chrono::steady_clock::now();
   const RigidBodyState& truth = vehicle_.true_state();
+  const int64_t now_ns = std::llround(truth.t_s * 1e9);
   const DepthFrame depth = camera_.render_depth(truth, truth.t_s);
   account("render_depth", t0);
   t0 = std::chrono::steady_clock::now();
@@ -111,10 +132,18 @@ void MissionFlight::camera_tick() {
       mapper_.insert(depth, estimate_.state.p_world_body, estimate_.state.q_world_body);
   result_.mapping_ms.add(timing.total_ms);
   account("mapping", t0);
-  if (!mission_.wants_entrance_localisation()) return;
+  const bool localise = mission_.wants_entrance_localisation();
+  const bool track = feature_period_ns_ > 0 && now_ns >= next_feature_ns_;
+  if (!localise && !track) return;
   t0 = std::chrono::steady_clock::now();
+  // Blur follows the real motion: the camera extrapolates the state across the exposure.
   const GreyFrame grey = camera_.render_grey(std::vector<RigidBodyState>{truth}, truth.t_s);
   account("render_grey", t0);
+  if (track) {
+    next_feature_ns_ = now_ns + feature_period_ns_ - frame_period_ns_ / 2;
+    track_features(grey);
+  }
+  if (!localise) return;
   t0 = std::chrono::steady_clock::now();
   localizer_.add_frames(grey, depth, estimate_.state.p_world_body, estimate_.state.q_world_body);
   entrance_ = localizer_.estimate();
@@ -158,7 +187,7 @@ bool MissionFlight::step() {
 bool MissionFlight::finished() {
   const double t = now_s();
   const MissionState s = mission_.state();
-  if (vehicle_.physics().crashed()) {
+  if (vehicle_.crashed()) {
     result_.flight.outcome = "crash";
     return true;
   }

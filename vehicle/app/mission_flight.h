@@ -69,6 +69,7 @@ class MissionFlight {
  private:
   void control_tick();
   void camera_tick();
+  void track_features(const GreyFrame& grey);
   void mission_tick();
   bool finished();
   void account(const char* module, std::chrono::steady_clock::time_point since);
@@ -82,6 +83,7 @@ class MissionFlight {
   sim::RgbdCamera camera_;
   mapping::Mapper mapper_;
   estimation::EntranceLocalizer localizer_;
+  estimation::FeatureTracker tracker_;
   control::Se3Controller controller_;
   control::TrajectoryServer server_;
   planning::TunnelPlanner planner_;
@@ -91,6 +93,9 @@ class MissionFlight {
   int64_t steps_per_control_ = 1;
   int64_t next_frame_ns_ = 0;
   int64_t frame_period_ns_ = 0;
+  int64_t next_feature_ns_ = 0;
+  int64_t feature_period_ns_ = 0;  // 0: no feature tracking
+  int tracked_features_ = -1;
   PoseEstimate estimate_;
   EntranceEstimate entrance_;
   ReferenceState reference_;

@@ -31,9 +31,9 @@ TunnelFrame tunnel_frame_at(const sim::World& world, const Vec3& p_cmd, double* 
   return f;
 }
 
-std::string judge(const sim::QuadrotorSim& physics, bool finished) {
-  if (physics.crashed()) return "crash";
-  if (!physics.contacts().empty()) return "contact";
+std::string judge(const SimulatedVehicle& vehicle, bool finished) {
+  if (vehicle.crashed()) return "crash";
+  if (!vehicle.physics().contacts().empty()) return "contact";
   return finished ? "success" : "timeout";
 }
 
@@ -87,7 +87,7 @@ FlightResult fly_reference(const sim::World& world, const VehicleConfig& config,
     if (options.realtime) {
       std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(t));
     }
-    if (vehicle.physics().crashed()) break;
+    if (vehicle.crashed()) break;
     if (t >= t_done && settled_at(vehicle.true_state(), plan.trajectory->sample(1e9).p)) {
       finished = true;
       break;
@@ -95,7 +95,7 @@ FlightResult fly_reference(const sim::World& world, const VehicleConfig& config,
     if (t >= t_limit) break;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  result.outcome = judge(vehicle.physics(), finished);
+  result.outcome = judge(vehicle, finished);
   result.wall_contacts = static_cast<int>(vehicle.physics().contacts().size());
   result.duration_s = vehicle.true_state().t_s;
   result.rmse = errors.summary();

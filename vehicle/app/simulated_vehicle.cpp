@@ -24,6 +24,9 @@ SimulatedVehicle::SimulatedVehicle(const sim::World& world, const VehicleConfig&
 void SimulatedVehicle::step() {
   const sim::MotorCommand cmd = flight_controller_.update(quad_.state(), dt_s_);
   quad_.step(dt_s_, cmd);
+  const RigidBodyState& x = quad_.state();
+  finite_ = finite_ && x.p_world_body.allFinite() && x.v_world.allFinite() &&
+            x.q_world_body.coeffs().allFinite() && x.w_body.allFinite();
   imu_sample_.reset();
   imu_accumulator_s_ += dt_s_;
   if (imu_accumulator_s_ + 1e-12 >= imu_period_s_) {

@@ -29,6 +29,9 @@ class SimulatedVehicle {
   const std::optional<ImuSample>& imu() const { return imu_sample_; }
   double clearance_m() const { return quad_.clearance(); }
   const sim::QuadrotorSim& physics() const { return quad_; }
+  // The flight is over: a hard impact, or the integration left the finite numbers (a model fault
+  // that must end the flight as a crash rather than feed NaN poses to the sensors).
+  bool crashed() const { return quad_.crashed() || !finite_; }
 
  private:
   sim::QuadrotorSim quad_;
@@ -38,6 +41,7 @@ class SimulatedVehicle {
   double imu_period_s_;
   double imu_accumulator_s_ = 0.0;
   std::optional<ImuSample> imu_sample_;
+  bool finite_ = true;
 };
 
 RigidBodyState start_hover_state(const sim::World& world);

@@ -42,6 +42,7 @@ std::string mission_summary_json(const std::string& world, const MissionOptions&
   j["replan_ms"] = {{"p50", r.replan_ms_p50}, {"p99", r.replan_ms_p99}, {"max", r.replan_ms_max}};
   j["mapping_ms"] = {{"p50", r.mapping_ms.percentile(0.5)}, {"p99", r.mapping_ms.percentile(0.99)}};
   j["tunnel_time_s"] = r.tunnel_time_s;
+  j["min_tracked_features"] = r.min_tracked_features;
   if (!r.abort_reason.empty()) j["abort_reason"] = r.abort_reason;
   nlohmann::ordered_json modules;
   for (const auto& [name, seconds] : r.module_wall_s) modules[name] = seconds;

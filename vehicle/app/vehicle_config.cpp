@@ -20,6 +20,10 @@ void declare_params(ParamSet& p, RunConfig& c) {
   p.add(&c.stuck_window_s, {"run.stuck_window_s", 8.0, 1.0, 120.0, "s",
                             "autonomous mission: moving less than 5 cm for this long while flying "
                             "an approach or the tunnel is 'stuck'"});
+  p.add(&c.feature_rate_hz, {"run.feature_rate_hz", 0.0, 0.0, 30.0, "Hz",
+                             "VIO front-end (KLT) tracking on rendered grey frames, for the paper's "
+                             "tracked-features metric; 0 = off: a blurred 640x480 grey frame costs "
+                             "~45 ms of CPU, so the speed-selection experiments turn it on (30)"});
 }
 
 void declare_params(ParamSet& p, ReferencePlanConfig& c) {
@@ -49,6 +53,7 @@ void declare_all_params(ParamSet& params, VehicleConfig& c) {
   sim::declare_params(params, c.camera);
   mapping::declare_params(params, c.mapping);
   estimation::declare_params(params, c.entrance);
+  estimation::declare_params(params, c.features);
   planning::declare_params(params, c.planner);
   mission::declare_params(params, c.mission);
   transport::declare_params(params, c.link);

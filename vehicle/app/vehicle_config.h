@@ -7,6 +7,7 @@
 #include "vehicle/app/reference_trajectory.h"
 #include "vehicle/app/truth_pose_estimator.h"
 #include "vehicle/estimation/entrance_config.h"
+#include "vehicle/estimation/feature_tracker.h"
 #include "vehicle/mapping/mapping_config.h"
 #include "vehicle/mission/mission_config.h"
 #include "vehicle/planning/tunnel_planner.h"
@@ -30,6 +31,7 @@ struct RunConfig {
   double timeout_margin_s = 0.0; // extra time beyond the plan before a flight counts as timed out
   double mission_time_limit_s = 0.0;  // autonomous mission: simulated time before a timeout
   double stuck_window_s = 0.0;        // autonomous mission: no progress for this long = stuck
+  double feature_rate_hz = 0.0;       // VIO front-end tracking rate on grey frames (0 = off)
 };
 void declare_params(ParamSet& params, RunConfig& config);
 void declare_params(ParamSet& params, ReferencePlanConfig& config);
@@ -48,6 +50,7 @@ struct VehicleConfig {
   sim::RgbdCameraConfig camera;
   mapping::MapperConfig mapping;
   estimation::EntranceLocalizerConfig entrance;
+  estimation::FeatureTrackerConfig features;
   planning::PlannerConfig planner;
   mission::MissionConfig mission;
   // The adapter to the ground station.

@@ -56,12 +56,12 @@ void declare_params(ParamSet& params, CloudFilterConfig& config) {
              {"mapping.filter.statistical_stddev", 2.0, 0.1, 10.0, "1",
               "Statistical filter: points beyond mean + this many std devs are dropped."});
   params.add(&config.free_ray_leaf_m,
-             {"mapping.filter.free_ray_leaf_m", 0.1, 0.0, 0.5, "m",
-              "Free-space rays are cast to a VoxelGrid of hits and no-return endpoints at this "
-              "leaf (every hit still updates as occupied): 2 voxels quarters the rays to far "
-              "surfaces, where one ray per voxel was most of the mapping cost (bench_mapping); "
-              "the rays converge towards the sensor, so the space near the vehicle is still "
-              "carved voxel by voxel. 0: one ray per filtered hit."});
+             {"mapping.filter.free_ray_leaf_m", 0.0, 0.0, 0.5, "m",
+              "> 0: free-space rays are cast to a VoxelGrid of hits and no-return endpoints at "
+              "this leaf (every hit still updates as occupied; the grid anchor moves every "
+              "frame). 0.1 m cuts ray steps ~3x, but near-wall misses become rarer and the "
+              "straight-tunnel closed loop flew with 2.7x the lateral RMSE (0.043 vs 0.016 m), "
+              "so the default 0 casts one ray per filtered hit."});
 }
 
 void declare_params(ParamSet& params, OccupancyMapConfig& config) {
@@ -80,9 +80,10 @@ void declare_params(ParamSet& params, OccupancyMapConfig& config) {
   params.add(&config.occupancy_threshold, {"mapping.map.occupancy_threshold", 0.5, 0.1, 0.9, "1",
                                            "A voxel above this probability is occupied."});
   params.add(&config.max_insert_range_m,
-             {"mapping.map.max_insert_range_m", 4.0, 0.5, 20.0, "m",
-              "Rays are cast at most this far: the planner looks ~3 m ahead and ray cost grows "
-              "with length; longer returns only clear space up to this range."});
+             {"mapping.map.max_insert_range_m", 3.0, 0.5, 20.0, "m",
+              "Rays are cast at most this far: the EDF box reaches 3 m ahead and the planner "
+              "~2 m; ray cost grows with length (open air: ~15% fewer distinct voxels than 4 m); "
+              "longer returns only clear space up to this range."});
   params.add(&config.bound_half_extent_m,
              {"mapping.map.bound_half_extent_m", 200.0, 1.0, 1000.0, "m",
               "The map only grows within this half-extent around the world origin."});

@@ -23,9 +23,9 @@ struct CloudFilterConfig {
   int radius_min_neighbors = 2;  // RadiusOutlierRemoval: fewer neighbours -> outlier
   int statistical_mean_k = 8;    // StatisticalOutlierRemoval: neighbours for the mean distance
   double statistical_stddev = 2.0;
-  // Free-space rays go to a VoxelGrid of hits and no-return endpoints at this leaf; every hit
-  // still counts as occupied. 0: one free ray per filtered hit (no thinning).
-  double free_ray_leaf_m = 0.1;
+  // > 0: free-space rays go to a VoxelGrid of hits and no-return endpoints at this leaf; every
+  // hit still counts as occupied. 0 (default): one free ray per filtered hit.
+  double free_ray_leaf_m = 0.0;
 };
 
 struct OccupancyMapConfig {
@@ -35,7 +35,7 @@ struct OccupancyMapConfig {
   double clamp_min = 0.12;
   double clamp_max = 0.97;
   double occupancy_threshold = 0.5;
-  double max_insert_range_m = 4.0;     // rays longer than this only clear space up to it
+  double max_insert_range_m = 3.0;     // rays longer than this only clear space up to it
   double bound_half_extent_m = 200.0;  // map limited to |x|,|y|,|z| <= this around the world origin
 };
 

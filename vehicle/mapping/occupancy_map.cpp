@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "common/map_codec/voxels.h"
+#include "vehicle/mapping/clamped_key_cache.h"
 #include "vehicle/mapping/flat_key_set.h"
 
 namespace tunnelfly::mapping {
@@ -55,6 +56,7 @@ struct OccupancyMap::Impl {
   FlatKeySet free_cells{1 << 16};
   FlatKeySet occupied_cells{1 << 12};
   octomap::KeyRay ray;
+  ClampedKeyCache clamped_free;  // voxels at the lower clamping bound: a miss changes nothing
 };
 
 OccupancyMap::OccupancyMap(const OccupancyMapConfig& config) : config_(config) {
@@ -115,12 +117,19 @@ std::vector<VoxelChange> OccupancyMap::insert_scan(
     stats_.ray_voxels += ray.size();
     for (const octomap::OcTreeKey& key : ray) free_cells.insert(pack(key));
   }
+  ClampedKeyCache& clamped = impl_->clamped_free;
+  const float clamp_min_log_odds = tree.getClampingThresMinLog();
   for (std::uint64_t packed : free_cells.keys()) {
     if (occupied_cells.contains(packed)) continue;
-    tree.updateNode(unpack(packed), false);
     ++stats_.free_voxels;
+    if (clamped.contains(packed)) continue;  // OctoMap would return early from updateNode too
+    const octomap::OcTreeNode* node = tree.updateNode(unpack(packed), false);
+    if (node != nullptr && node->getLogOdds() <= clamp_min_log_odds) clamped.insert(packed);
   }
-  for (std::uint64_t packed : occupied_cells.keys()) tree.updateNode(unpack(packed), true);
+  for (std::uint64_t packed : occupied_cells.keys()) {
+    clamped.erase(packed);
+    tree.updateNode(unpack(packed), true);
+  }
   stats_.hit_voxels = occupied_cells.size();
 
   changes.reserve(tree.numChangesDetected());

@@ -1,7 +1,7 @@
-# Vehicle-side DDS adapter (VehicleLink) and the DDS-free CommandGate the mission uses.
+# Vehicle-side DDS adapter (VehicleLink). The command policy lives in the mission
+# (vehicle/mission), not here.
 tunnelfly_module(transport
   SOURCES
-    command_gate.cpp
     vehicle_link.cpp
   PUBLIC_LIBS tunnelfly::common
   PRIVATE_LIBS tunnelfly::messages)

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -24,11 +23,6 @@ void declare_params(ParamSet& params, VehicleLinkConfig& config) {
              {"transport.link.link_loss_timeout_s", 5.0, 1.0, 60.0, "s",
               "Ground heartbeat age after which the link counts as lost (MAVLink: 4-5 missed "
               "1 Hz heartbeats)"});
-  params.add(&config.speed_min_mps, {"transport.link.speed_min_mps", 0.5, 0.1, 3.0, "m/s",
-                                     "Lowest speed the ground's slider offers (same as the gate)"});
-  params.add(&config.speed_max_mps,
-             {"transport.link.speed_max_mps", 2.0, 0.1, 3.0, "m/s",
-              "Highest speed the ground's slider offers (same as the gate)"});
   params.add(&config.map_cache_max_bytes,
              {"transport.link.map_cache_max_bytes", 16e6, 1e5, 1e9, "B",
               "Region updates kept since the last full snapshot for replay to a new ground; past "
@@ -122,16 +116,6 @@ struct VehicleLink::Impl {
     echo_pending = false;
   }
 
-  bool first_time(uint64_t command_id) {
-    if (!seen_commands.insert(command_id).second) return false;
-    seen_order.push_back(command_id);
-    if (seen_order.size() > 4096) {
-      seen_commands.erase(seen_order.front());
-      seen_order.pop_front();
-    }
-    return true;
-  }
-
   VehicleLinkConfig config;
   messages::Participant participant;
   dds_entity_t writers[messages::kTopicCount] = {};
@@ -159,8 +143,6 @@ struct VehicleLink::Impl {
   int replay_next = -1;  // -1 none; 0 full first; k>0 region k-1 next
   double last_replay_request_s = -std::numeric_limits<double>::infinity();
 
-  std::unordered_set<uint64_t> seen_commands;
-  std::deque<uint64_t> seen_order;
 };
 
 VehicleLink::VehicleLink(const VehicleLinkConfig& config) {
@@ -235,10 +217,6 @@ std::vector<OperatorCommand> VehicleLink::poll_commands() {
   for (messages::RawCommand& raw : messages::take_commands(m.command_reader)) {
     if (raw.sample.vehicle_id != m.config.vehicle_id) continue;
     ++m.stats.commands_received;
-    if (!m.first_time(raw.sample.command.command_id)) {
-      ++m.stats.duplicate_commands;
-      continue;
-    }
     if (!raw.kind_valid) {
       ++m.stats.invalid_commands;
       ack({raw.sample.command.command_id, CommandResult::kRejected,

@@ -31,12 +31,15 @@ struct VehicleLinkConfig {
   int domain_id = 0;               // DDS domain
   double heartbeat_period_s = 1.0;
   double link_loss_timeout_s = 5.0;
-  double speed_min_mps = 0.5;  // advertised to the ground (slider range)
-  double speed_max_mps = 2.0;
+  // Speed range advertised to the ground (its slider). Not a parameter of its own: the app copies
+  // mission.speed.min/max here, so the ground offers exactly what the mission accepts.
+  double speed_min_mps = 0.1;
+  double speed_max_mps = 2.5;
   double map_cache_max_bytes = 16e6;  // region updates cached since the last full snapshot [B]
 };
 
-// Declares transport.link.* parameters (vehicle_id is a string and comes from the command line).
+// Declares transport.link.* parameters (vehicle_id is a string and comes from the command line;
+// the speed range comes from the mission).
 void declare_params(ParamSet& params, VehicleLinkConfig& config);
 
 struct LinkStats {
@@ -45,7 +48,6 @@ struct LinkStats {
   std::string last_write_error;  // "<topic>: <retcode>"
   uint64_t map_replays = 0;      // cache republished for a new ground session
   uint64_t commands_received = 0;
-  uint64_t duplicate_commands = 0;  // dropped by poll_commands
   uint64_t invalid_commands = 0;    // unknown kind: rejected by the link itself
   uint64_t ground_sessions = 0;     // distinct ground session ids seen
 };
@@ -69,8 +71,10 @@ class VehicleLink {
   // event.seq is assigned here.
   bool publish_event(const EventSample& event);
 
-  // Commands addressed to this vehicle that arrived since the last call, each command id once.
-  // Commands of an unknown kind are rejected with an ack here and not returned.
+  // Commands addressed to this vehicle that arrived since the last call, in arrival order. The
+  // link applies no command policy (the mission owns it, duplicates included: it re-acks them);
+  // only commands of an unknown kind, which OperatorCommand cannot carry, are rejected here with
+  // an ack and not returned.
   std::vector<OperatorCommand> poll_commands();
   // Stamped with the latest now_s given to heartbeat().
   bool ack(const CommandAck& ack);

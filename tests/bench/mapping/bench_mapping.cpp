@@ -218,8 +218,8 @@ int main(int argc, char** argv) {
   tfm::MapperConfig c;
   cases.emplace_back("default", c);
   c = {};
-  c.filter.free_ray_leaf_m = 0.0;
-  cases.emplace_back("one free ray per hit", c);
+  c.filter.free_ray_leaf_m = 0.1;
+  cases.emplace_back("free rays thinned to 0.1 m", c);
   c = {};
   c.filter.outlier_filter = 1;
   cases.emplace_back("PCL radius filter", c);

@@ -202,11 +202,12 @@ TEST(LocalEdf, RemovedObstacleRaisesTheDistance) {
               1e-9);
 }
 
-// With thinned free-space rays (the default) a hovering vehicle still clears a removed wall: the
-// coarse ray grid changes anchor every frame, so every voxel is crossed within a few frames.
+// With thinned free-space rays a hovering vehicle still clears a removed wall: the coarse ray
+// grid changes anchor every frame, so every voxel is crossed within a few frames.
 TEST(LocalEdf, ThinnedFreeRaysClearARemovedWallWhileHovering) {
-  Mapper mapper{MapperConfig{}};
-  ASSERT_GT(MapperConfig{}.filter.free_ray_leaf_m, MapperConfig{}.map.resolution_m);
+  MapperConfig config;
+  config.filter.free_ray_leaf_m = 0.1;
+  Mapper mapper{config};
   const auto wall_at = [](double x) {
     return std::vector<testing::PlanePatch>{
         {Vec3::UnitX(), x, Vec3(-10, -1.0, -1.0), Vec3(10, 1.0, 1.0)}};

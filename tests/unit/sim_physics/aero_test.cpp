@@ -89,10 +89,11 @@ TEST(Aero, DisabledModelIsZeroInsideTheTunnel) {
   EXPECT_EQ(f.thrust_factor[0], 1.0);
 }
 
+// Steady part of the near-wall pull (the unsteady part is tested on its own below).
 double lateral_pull(const World& world, double y, double v) {
   AeroModel model(QuadrotorParams{}, AeroParams{}, &world, 5);
   return model.update(at(Vec3(3.0, y, 0.5), Vec3(v, 0, 0)), hover_speeds(), kDt)
-      .f_world_proximity.y();
+      .f_world_wall_steady.y();
 }
 
 TEST(Aero, NearWallAttractionPullsTowardTheCloserWallAndFeedsItself) {
@@ -103,11 +104,85 @@ TEST(Aero, NearWallAttractionPullsTowardTheCloserWallAndFeedsItself) {
   // Super-linear in the offset: the pull per metre of offset grows toward the wall.
   EXPECT_GT(lateral_pull(straight, 0.12, 1.0) / 0.12,
             1.5 * lateral_pull(straight, 0.03, 1.0) / 0.03);
-  // Grows with the airflow along the tunnel as 1 + (v / v_blockage)^2.
-  const double vb = AeroParams{}.wall_blockage_speed_mps;
-  const double expected = (1.0 + std::pow(2.5 / vb, 2)) / (1.0 + std::pow(0.5 / vb, 2));
+  // Grows with the airflow along the tunnel as 1 + (|v| / v_blockage)^n, either direction.
+  const AeroParams a;
+  const double vb = a.wall_blockage_speed_mps, n = a.wall_blockage_exponent;
+  const double expected = (1.0 + std::pow(2.5 / vb, n)) / (1.0 + std::pow(0.5 / vb, n));
   EXPECT_NEAR(lateral_pull(straight, 0.05, 2.5) / lateral_pull(straight, 0.05, 0.5), expected,
               1e-6);
+  EXPECT_NEAR(lateral_pull(straight, 0.05, -2.5), lateral_pull(straight, 0.05, 2.5), 1e-12);
+}
+
+// On the axis of the straight tunnel, the destabilising stiffness d(pull)/d(offset) of the steady
+// near-wall pull stays below the 6.15 N/m of the reference position loop (m kp = 1.23 * 5) up to
+// 2.0 m/s and exceeds it by 2.5 m/s: the calibration that puts the paper's onset of divert-and-
+// contact failures just above 2.0 m/s (docs/speed-selection.md).
+TEST(Aero, NearWallStiffnessCrossesThePositionLoopBetweenTwoAndTwoAndAHalfMetresPerSecond) {
+  const World straight(resolve_world("straight"));
+  auto stiffness = [&](double v) {
+    return (lateral_pull(straight, 0.005, v) - lateral_pull(straight, -0.005, v)) / 0.01;
+  };
+  const double loop_stiffness = 1.23 * 5.0;
+  EXPECT_LT(stiffness(1.5), 0.5 * loop_stiffness);
+  EXPECT_LT(stiffness(2.0), loop_stiffness);
+  EXPECT_GT(stiffness(2.5), 1.5 * loop_stiffness);
+  EXPECT_LT(stiffness(0.0), 0.1 * loop_stiffness);  // the hover wall effect alone is weak
+}
+
+// Unsteady near-wall force at the middle of the straight tunnel: its sampled std over 20 s.
+double wall_unsteady_std(double y, double v, uint64_t seed, double* model_std) {
+  const World straight(resolve_world("straight"));
+  AeroModel model(QuadrotorParams{}, AeroParams{}, &straight, seed);
+  double sum2 = 0.0;
+  int n = 0;
+  for (double t = 0.0; t < 20.0; t += kDt) {
+    const AeroForces& f = model.update(at(Vec3(3.0, y, 0.5), Vec3(v, 0, 0)), hover_speeds(), kDt);
+    EXPECT_NEAR(f.f_world_wall_unsteady.x(), 0.0, 1e-12);  // lateral only in a straight tunnel
+    EXPECT_NEAR(f.f_world_wall_unsteady.z(), 0.0, 1e-12);
+    EXPECT_EQ(f.f_world_proximity, f.f_world_wall_steady + f.f_world_wall_unsteady);
+    if (t < 1.0) continue;
+    sum2 += f.f_world_wall_unsteady.squaredNorm();
+    *model_std = f.wall_unsteady_std_N;
+    ++n;
+  }
+  return std::sqrt(sum2 / n);
+}
+
+TEST(Aero, UnsteadyWallForceGrowsWithSpeedAndTowardTheWallAndIsZeroAtRest) {
+  double m0 = 0, m15 = 0, m25 = 0, m25_off = 0;
+  EXPECT_EQ(wall_unsteady_std(0.0, 0.0, 3, &m0), 0.0);  // no airflow, no gap-flow fluctuation
+  EXPECT_EQ(m0, 0.0);
+  const double s15 = wall_unsteady_std(0.0, 1.5, 3, &m15);
+  const double s25 = wall_unsteady_std(0.0, 2.5, 3, &m25);
+  const double s25_off = wall_unsteady_std(0.06, 2.5, 3, &m25_off);
+  EXPECT_GT(s15, 0.0);  // the two sides fluctuate independently: no cancellation on the axis
+  EXPECT_GT(s25, 3.0 * s15);
+  EXPECT_GT(s25_off, 1.2 * s25);  // model: 1.41x at 6 cm off the axis
+  // The sampled std follows the model's instantaneous std (Dryden filter of unit variance).
+  EXPECT_NEAR(s25 / m25, 1.0, 0.2);
+  EXPECT_NEAR(s25_off / m25_off, 1.0, 0.2);
+}
+
+TEST(Aero, UnsteadyWallForceIsRepeatableForASeedAndLeavesTheRecirculationStreamAlone) {
+  const World straight(resolve_world("straight"));
+  auto run = [&](uint64_t seed, double intensity, std::vector<double>* turbulence) {
+    AeroParams a;
+    a.wall_unsteady_intensity = intensity;
+    AeroModel model(QuadrotorParams{}, a, &straight, seed);
+    std::vector<double> wall;
+    for (int i = 0; i < 300; ++i) {
+      const AeroForces& f =
+          model.update(at(Vec3(3.0, 0.02, 0.5), Vec3(2.0, 0, 0)), hover_speeds(), kDt);
+      wall.push_back(f.f_world_wall_unsteady.y());
+      turbulence->push_back(f.f_world_turbulence.y());
+    }
+    return wall;
+  };
+  std::vector<double> ta, tb, tc, t_off;
+  EXPECT_EQ(run(4, 0.1, &ta), run(4, 0.1, &tb));
+  EXPECT_NE(run(4, 0.1, &ta), run(5, 0.1, &tc));
+  run(4, 0.0, &t_off);
+  EXPECT_EQ(tb, t_off);  // the recirculation turbulence is the same with or without it
 }
 
 TEST(Aero, NearWallAttractionAlsoActsInRoundPipes) {

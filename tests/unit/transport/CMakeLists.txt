@@ -1,4 +1,4 @@
 tunnelfly_gtest(transport_unit LABELS unit
-  SOURCES command_gate_test.cpp vehicle_link_test.cpp
+  SOURCES vehicle_link_test.cpp
   LIBS tunnelfly::transport tunnelfly::messages
   ENV "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")

@@ -60,7 +60,9 @@ TEST_F(VehicleLinkTest, StateArrivesKeyedByVehicleId) {
   EXPECT_EQ(link.stats().write_failures, 0u);
 }
 
-TEST_F(VehicleLinkTest, CommandsAreDeduplicatedFilteredAndUnknownKindsRejected) {
+// The link passes a repeated command id through: the mission owns the duplicate policy (it re-acks
+// with the first answer), so a ground that resends after a lost ack still gets its ack.
+TEST_F(VehicleLinkTest, CommandsAreFilteredByVehicleAndUnknownKindsRejected) {
   const dds_entity_t writer = ground_.create_writer(Topic::kCommand);
   const dds_entity_t acks = ground_.create_reader(Topic::kAck);
   VehicleLink link(config_);
@@ -85,11 +87,14 @@ TEST_F(VehicleLinkTest, CommandsAreDeduplicatedFilteredAndUnknownKindsRejected) 
   std::vector<OperatorCommand> got;
   ASSERT_TRUE(eventually([&] {
     for (auto& c : link.poll_commands()) got.push_back(c);
-    return link.stats().invalid_commands == 1 && link.stats().duplicate_commands == 1;
+    return link.stats().invalid_commands == 1 && got.size() == 2;
   }));
-  ASSERT_EQ(got.size(), 1u);
-  EXPECT_EQ(got[0].command_id, 1u);
-  EXPECT_EQ(got[0].kind, CommandKind::kHold);
+  ASSERT_EQ(got.size(), 2u);
+  for (const OperatorCommand& c : got) {
+    EXPECT_EQ(c.command_id, 1u);
+    EXPECT_EQ(c.kind, CommandKind::kHold);
+  }
+  EXPECT_EQ(link.stats().commands_received, 3u);  // not the one for someone_else
   std::vector<messages::AckSample> a;
   ASSERT_TRUE(eventually([&] {
     for (auto& x : messages::take_acks(acks)) a.push_back(x);
