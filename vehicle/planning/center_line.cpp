@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <Eigen/Eigenvalues>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -55,8 +53,10 @@ const std::vector<ParamField<C>>& table() {
        "Cap on descent steps per sample: an octant sample travels at most ~55 deg of arc to the "
        "contact circle, ~6 voxel steps plus ~7 halvings."},
       {&C::min_plane_conditioning, nullptr, "min_plane_conditioning", 0.0, 1.0, "1",
-       "Degenerate when the descended points are nearly collinear (smallest/largest in-plane "
-       "singular value below this), e.g. a slot where the sphere touches only two walls."},
+       "The descended points count as collinear (the plane normal is not trusted) when the "
+       "smallest/largest in-plane singular value is below this: a full cross-section gives ~1 (a "
+       "ring or four walls), a slot or a tunnel whose side walls are not yet mapped gives two "
+       "strips on opposite walls, 0.2-0.4 on the real map, whose normal is random."},
       {&C::min_valid_sample_fraction, nullptr, "min_valid_sample_fraction", 0.1, 1.0, "1",
        "Fraction of the samples that must reach a wall for the plane fit to be trusted; 0.5 keeps "
        "the rear half-sphere enough near a frontier."},
@@ -330,10 +330,6 @@ void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall, con
   }
   const Vec3 normal = fit.normal.dot(dir) < 0.0 ? Vec3(-fit.normal) : fit.normal;
   const double turn = std::acos(std::clamp(normal.dot(dir), -1.0, 1.0));
-  if (std::getenv("CL_DEBUG") && turn > 0.3) {  // DEBUG-REMOVE
-    std::fprintf(stderr, "DBG n=%zu sv=(%.3f %.3f %.3f) cent=(%.3f %.3f %.3f) normal=(%.3f %.3f %.3f) dir=(%.3f %.3f %.3f) turn=%.3f\n", on_wall.size(), fit.singular_values[0], fit.singular_values[1], fit.singular_values[2], fit.centroid.x(), fit.centroid.y(), fit.centroid.z(), normal.x(), normal.y(), normal.z(), dir.x(), dir.y(), dir.z(), turn);
-    if (std::getenv("CL_DEBUG2")) for (const Vec3& q : on_wall) std::fprintf(stderr, "   q=(%.3f %.3f %.3f)\n", q.x(), q.y(), q.z());
-  }
   if (turn > config_.max_turn_per_step_rad) {
     r->dir = dir;
     r->fallback = "sharp turn rejected, previous direction kept";
@@ -473,7 +469,6 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
       if (++consecutive_fallbacks > config_.max_consecutive_fallbacks) {
         // The run never found the walls again: drop the waypoints it placed on borrowed
         // directions, so the line ends at the last one a fit (or the start) vouched for.
-        if (std::getenv("CL_DEBUG")) std::fprintf(stderr, "DBG FAIL start=(%.3f %.3f %.3f) V=(%.3f %.3f %.3f) n=%zu\n", p_start.x(), p_start.y(), p_start.z(), input.v_start_world.x(), input.v_start_world.y(), input.v_start_world.z(), line.waypoints_world.size());  // DEBUG-REMOVE
         const size_t keep = line.waypoints_world.size() - config_.max_consecutive_fallbacks;
         line.waypoints_world.resize(keep);
         line.distance_m.resize(keep);

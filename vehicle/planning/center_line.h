@@ -28,7 +28,7 @@ struct CenterLineConfig {
   double descent_tolerance_m = 0.05;   // a descended sample counts as on the wall below this EDF
   double descent_min_step_m = 4e-4;    // on-sphere descent stops when its step halves below this
   int descent_max_steps = 40;
-  double min_plane_conditioning = 0.1;  // in-plane spread of the fit (0 = collinear points)
+  double min_plane_conditioning = 0.45;  // in-plane spread of the fit (0 = collinear points)
   double min_valid_sample_fraction = 0.5;
   double direction_blend_new = 0.85;   // dir <- blend * fitted + (1 - blend) * previous
   double max_normal_ambiguity = 0.95;  // smallest / middle singular value of the fit

@@ -114,7 +114,7 @@ void report_wall_stiffness(const World& world, double z_axis) {
       RigidBodyState s;
       s.p_world_body = Vec3(3.0, y, z_axis);
       s.v_world = Vec3(v, 0, 0);
-      return model.update(s, {w, w, w, w}, 0.001).f_world_proximity.y();
+      return model.update(s, {w, w, w, w}, 0.001).f_world_wall_steady.y();
     };
     std::printf("  %4.1f   %8.3f   %8.4f   %8.4f\n", v, (pull(0.005) - pull(-0.005)) / 0.01,
                 pull(0.05), pull(0.10));

@@ -123,6 +123,25 @@ TEST(OccupancyMap, InsertScanMarksHitsWithoutTheirOwnRays) {
   EXPECT_EQ(map.last_insert_stats().free_voxels, 40u);  // 2.0 m of 0.05 m voxels
 }
 
+// Misses on voxels at the lower clamping bound are skipped through a cache; a hit must take the
+// voxel out of it so that later misses count again. Log-odds (OctoMap defaults): clamp -1.99,
+// hit +0.85, miss -0.41.
+TEST(OccupancyMap, ClampedVoxelsFollowTheLogOddsAfterHits) {
+  OccupancyMap map(OccupancyMapConfig{});
+  const Vec3 v(2.02, 0.01, 0.01);
+  for (int i = 0; i < 10; ++i) map.insert(Vec3::Zero(), wall_points(3.02));  // clamped free
+  ASSERT_EQ(map.state_at(v), VoxelState::kFree);
+  map.insert(Vec3::Zero(), wall_points(2.02));  // -1.14
+  map.insert(Vec3::Zero(), wall_points(2.02));  // -0.30
+  EXPECT_EQ(map.state_at(v), VoxelState::kFree);
+  map.insert(Vec3::Zero(), wall_points(2.02));  // +0.55
+  EXPECT_EQ(map.state_at(v), VoxelState::kOccupied);
+  map.insert(Vec3::Zero(), wall_points(3.02));  // +0.14
+  EXPECT_EQ(map.state_at(v), VoxelState::kOccupied);
+  map.insert(Vec3::Zero(), wall_points(3.02));  // -0.26
+  EXPECT_EQ(map.state_at(v), VoxelState::kFree);
+}
+
 TEST(FlatKeySet, InsertsOnceKeepsOrderAndClearsForReuse) {
   FlatKeySet set(4);
   for (std::uint64_t k = 0; k < 5000; ++k) EXPECT_TRUE(set.insert(k * 7919));
