@@ -45,6 +45,18 @@ enum class CommandKind : uint8_t {
   kResume = 4,
 };
 
+// The names the dashboard's JSON and the logs use.
+constexpr std::string_view to_string(CommandKind k) {
+  switch (k) {
+    case CommandKind::kConfirmEntrance: return "confirm_entrance";
+    case CommandKind::kSetSpeed: return "set_speed";
+    case CommandKind::kHold: return "hold";
+    case CommandKind::kAbort: return "abort";
+    case CommandKind::kResume: return "resume";
+  }
+  return "unknown";
+}
+
 enum class CommandResult : uint8_t { kAccepted = 0, kRejected = 1, kInProgress = 2 };
 
 struct OperatorCommand {

@@ -1,8 +1,11 @@
 // End-to-end test of the dashboard in headless Chromium (Debian /usr/bin/chromium driven by
-// playwright-core; never a downloaded browser). Starts fake_vehicle_fixture (TEST FIXTURE: scripted
-// vehicle on the real VehicleLink) and tunnelfly-ground over loopback DDS, opens the dashboard,
-// waits for the entrance, confirms it with the two-step button, sets a speed, checks the acks and
-// the map, and saves a screenshot into the build tree.
+// playwright-core; never a downloaded browser) with the REAL vehicle: starts tunnelfly-vehicle
+// (straight world, no --auto-confirm, paced to the wall clock) and tunnelfly-ground over loopback
+// DDS, opens the dashboard, waits for the entrance, sets 1.2 m/s with the slider (bounded by the
+// vehicle's advertised 2.5 m/s), confirms the entrance with the two-step button, checks the acks,
+// follows the flight to HOVER, and saves a screenshot into the build tree
+// (tests/e2e/dashboard.png). The speed is set while the vehicle awaits the operator, the one state
+// where set_speed is always accepted, so the test does not race the flight.
 //   env: TUNNELFLY_BINARY_DIR, TUNNELFLY_SOURCE_DIR, [TUNNELFLY_CHROMIUM], E2E_NODE_MODULES
 // Exit 77 (ctest SKIP) only when Chromium is absent.
 import { spawn } from 'node:child_process';
@@ -60,7 +63,8 @@ function start(program, args, pattern, env) {
   });
 }
 
-const step = (text) => console.log(`e2e: ${text}`);
+const t0 = Date.now();
+const step = (text) => console.log(`e2e: [${((Date.now() - t0) / 1000).toFixed(1)} s] ${text}`);
 const pageErrors = [];
 let currentPage = null;
 
@@ -69,10 +73,16 @@ async function main() {
   const domain = String(1 + (process.pid % 200));
   const vehicleId = `e2e${process.pid}`;
   const port = await freePort();
-  await start(path.join(bin, 'tests/integration/fake_vehicle_fixture'),
-              ['--vehicle-id', vehicleId, '--domain', domain, '--await-after', '3', '--map-period', '0.1',
-               '--tunnel-length', '12'],
-              /ready/, env);
+  // The vehicle prints nothing on stdout until its summary: it is started, not waited for.
+  const vehicle = spawn(path.join(bin, 'vehicle/app/tunnelfly-vehicle'),
+                        ['--world', 'straight', '--speed', '1.0', '--seed', '1', '--realtime',
+                         '--vehicle-id', vehicleId, '--param', `transport.link.domain_id=${domain}`,
+                         '--param', 'run.mission_time_limit_s=1200'],
+                        { env: { ...process.env, ...env }, stdio: ['ignore', 'pipe', 'inherit'] });
+  children.push(vehicle);
+  let summary = '';
+  vehicle.stdout.on('data', (d) => { summary += d.toString(); });
+  const vehicleExit = new Promise((resolve) => vehicle.on('exit', (code) => resolve(code)));
   const line = await start(path.join(bin, 'ground/tunnelfly-ground'),
                            ['--http', `127.0.0.1:${port}`, '--vehicle-id', vehicleId, '--domain', domain],
                            /dashboard http:\/\//, env);
@@ -93,46 +103,60 @@ async function main() {
   page.on('console', (m) => { if (m.type() === 'error') pageErrors.push(m.text()); });
 
   await page.goto(url);
-  await page.waitForFunction(() => document.getElementById('entrance-status').textContent.includes('localised from'),
-                             null, { timeout: 20000 });
-  step('entrance shown');
-  await page.waitForFunction(() => document.getElementById('mission-state').textContent === 'AWAIT_OPERATOR',
-                             null, { timeout: 20000 });
+  const wait = (fn, arg, timeout) => page.waitForFunction(fn, arg, { timeout });
+  const logHas = (cls, text) => wait(([c, t]) => [...document.querySelectorAll(`#command-log li.${c}`)]
+    .some((li) => li.textContent.includes(t)), [cls, text], 20000);
+  await wait(() => document.getElementById('mission-state').textContent === 'AWAIT_OPERATOR', null, 150000);
+  await wait(() => document.getElementById('entrance-confidence').textContent !== '-', null, 20000);
+  step(`entrance shown: ${await page.$eval('#entrance-status', (e) => e.textContent)}`);
+
+  // The slider is bounded to the vehicle's range: asking for 9 m/s lands on its maximum, 2.5.
+  await wait(() => !document.getElementById('speed-slider').disabled, null, 20000);
+  const max = await page.$eval('#speed-slider', (s) => { s.value = '9'; s.dispatchEvent(new Event('input')); return s.value; });
+  if (Number(max) !== 2.5) throw new Error(`slider max ${max}, expected the vehicle's 2.5 m/s`);
+  const shown = await page.$eval('#speed-max', (e) => e.textContent);
+  if (shown !== '2.50') throw new Error(`speed range label shows "${shown}", expected 2.50`);
+  await page.$eval('#speed-slider', (s) => { s.value = '1.2'; s.dispatchEvent(new Event('input')); });
+  await page.click('#speed-send');
+  await logHas('accepted', 'set_speed');
+  await wait(() => document.getElementById('speed-setpoint').textContent === '1.20', null, 20000);
+  step('speed set to 1.2 m/s and acked');
+
   const confirm = page.locator('#confirm-btn');
-  await confirm.waitFor({ state: 'visible' });
-  await page.waitForFunction(() => !document.getElementById('confirm-btn').disabled, null, { timeout: 10000 });
-  step('confirm enabled');
+  await wait(() => !document.getElementById('confirm-btn').disabled, null, 20000);
   const armedAt = Date.now();
   // Real mouse clicks; force skips Playwright's wait for a "stable" element (two animation frames),
   // which on a loaded 2-core machine with software WebGL can exceed the 5 s confirm window.
+  // Arming is the branch that does not send, so "armed" after one click means nothing was sent.
   await confirm.click({ force: true });  // arm
   if (!(await confirm.getAttribute('class')).includes('armed')) throw new Error('confirm did not arm');
   await confirm.click({ force: true });  // confirm, within the 5 s window
   step(`armed and confirmed in ${Date.now() - armedAt} ms`);
-  await page.waitForFunction(() => [...document.querySelectorAll('#command-log li.accepted')]
-    .some((li) => li.textContent.includes('confirm_entrance')), null, { timeout: 10000 });
-  step('entrance confirmed and acked');
+  await logHas('accepted', 'approaching the entrance at 1.2 m/s');
+  step('entrance confirmed and acked: approach at 1.2 m/s');
 
-  // The slider is bounded to the vehicle's range: asking for 9 m/s lands on the maximum.
-  const max = await page.$eval('#speed-slider', (s) => { s.value = '9'; s.dispatchEvent(new Event('input')); return s.value; });
-  if (Number(max) > 2.0) throw new Error(`slider not bounded: ${max}`);
-  await page.$eval('#speed-slider', (s) => { s.value = '1.4'; s.dispatchEvent(new Event('input')); });
-  await page.click('#speed-send');
-  await page.waitForFunction(() => [...document.querySelectorAll('#command-log li.accepted')]
-    .some((li) => li.textContent.includes('set_speed')), null, { timeout: 10000 });
-  await page.waitForFunction(() => document.getElementById('speed-setpoint').textContent === '1.40',
-                             null, { timeout: 10000 });
-  step('speed set to 1.4 m/s and acked');
-  await page.waitForFunction(() => ['IN_TUNNEL', 'EXIT', 'HOVER'].includes(document.getElementById('mission-state').textContent),
-                             null, { timeout: 15000 });
-  await page.waitForFunction(() => parseInt(document.getElementById('map-voxels').textContent.replace(/\D+/g, ''), 10) > 5000,
-                             null, { timeout: 15000 });
+  await wait(() => document.getElementById('mission-state').textContent === 'HOVER', null, 240000);
+  step('flight ended in HOVER');
+  const events = await page.$eval('#event-log', (l) => l.textContent);
+  for (const t of ['-> APPROACH', '-> IN_TUNNEL', '-> EXIT', '-> HOVER']) {
+    if (!events.includes(t)) throw new Error(`event log lacks "${t}": ${events}`);
+  }
+  await wait(() => parseInt(document.getElementById('map-voxels').textContent.replace(/\D+/g, ''), 10) > 100,
+             null, 20000);
+  const rejected = await page.$$eval('#command-log li.rejected, #command-log li.timeout', (l) => l.map((li) => li.textContent));
+  if (rejected.length) throw new Error(`commands not accepted: ${rejected.join(' | ')}`);
   await page.waitForTimeout(1000);  // let the plots and the view catch up for the picture
   const shot = path.join(bin, 'tests/e2e/dashboard.png');
   await page.screenshot({ path: shot });
   step(`screenshot ${shot}`);
   await context.close();
   if (pageErrors.length) throw new Error(`errors in the page: ${pageErrors.join(' | ')}`);
+  const code = await Promise.race([vehicleExit, new Promise((r) => setTimeout(() => r('timeout'), 30000))]);
+  const result = JSON.parse(summary.trim().split('\n').pop() || '{}');
+  step(`vehicle exit ${code}: outcome ${result.outcome}, state ${result.state}, ${result.wall_contacts} wall contacts`);
+  if (code !== 0 || result.outcome !== 'success' || result.state !== 'HOVER') {
+    throw new Error(`vehicle flight failed: exit ${code}, summary ${summary}`);
+  }
   console.log('e2e: 1 passed, 0 failed');
 }
 

@@ -108,9 +108,7 @@ class TunnelMap {
 class FakeVehicle {
  public:
   explicit FakeVehicle(const Options& o)
-      : options_(o),
-        link_(make_link_config(o)),
-        map_(o.tunnel_length_m) {}
+      : options_(o), link_(make_link_config(o)), map_(o.tunnel_length_m) {}
 
   void run() {
     const double t0 = wall_s();

@@ -44,7 +44,7 @@ class GroundStationTest : public ::testing::Test {
 
   Isolation iso_;
   int port_ = 0;
-    std::unique_ptr<ChildProcess> vehicle_;
+  std::unique_ptr<ChildProcess> vehicle_;
   std::unique_ptr<GroundProcess> ground_;
 };
 

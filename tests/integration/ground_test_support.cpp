@@ -45,9 +45,8 @@ GroundProcess::GroundProcess(const Isolation& iso) : port_(free_local_port()) {
   std::ofstream(token_file) << kTestToken << "\n";
   child_ = std::make_unique<ChildProcess>(
       std::vector<std::string>{built_program("ground/tunnelfly-ground"), "--http",
-                               "127.0.0.1:" + std::to_string(port_), "--vehicle-id",
-                               iso.vehicle_id, "--domain", std::to_string(iso.domain),
-                               "--token-file", token_file},
+                               "127.0.0.1:" + std::to_string(port_), "--vehicle-id", iso.vehicle_id,
+                               "--domain", std::to_string(iso.domain), "--token-file", token_file},
       dds_env());
   started_ = child_->wait_for_line("dashboard http://", 20.0).has_value();
 }

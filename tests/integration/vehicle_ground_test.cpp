@@ -19,10 +19,10 @@ using nlohmann::json;
 
 // Wall-clock budgets: generous for a loaded 2-core machine (the vehicle then runs at ~0.4x real
 // time), never reached on a healthy run.
-constexpr double kToAwaitS = 120.0;   // settle 2 s + localise (simulated)
-constexpr double kToTunnelS = 60.0;   // approach ~3 s (simulated)
-constexpr double kToHoverS = 120.0;   // tunnel ~6 s + exit + stop (simulated)
-constexpr double kSummaryS = 30.0;    // linger 1.5 s, then the summary line
+constexpr double kToAwaitS = 120.0;  // settle 2 s + localise (simulated)
+constexpr double kToTunnelS = 60.0;  // approach ~3 s (simulated)
+constexpr double kToHoverS = 120.0;  // tunnel ~6 s + exit + stop (simulated)
+constexpr double kSummaryS = 30.0;   // linger 1.5 s, then the summary line
 
 bool contains(const json& m, const std::string& field, const std::string& text) {
   return m.is_object() && m.value(field, "").find(text) != std::string::npos;
@@ -161,8 +161,8 @@ TEST_F(VehicleGroundTest, GroundKilledMidFlightGivesTheBrowserTheWholeMapAgain) 
     voxels_after = mine.size();
   }
   ASSERT_TRUE(same) << "restarted ground's browser: " << op->ws().map_voxels().size()
-                    << " voxels at seq " << op->ws().map_sequence() << "; watcher's: "
-                    << watching.ws().map_voxels().size() << " at seq "
+                    << " voxels at seq " << op->ws().map_sequence()
+                    << "; watcher's: " << watching.ws().map_voxels().size() << " at seq "
                     << watching.ws().map_sequence();
   EXPECT_GE(voxels_after, voxels_before / 2) << "the map cannot shrink much in flight";
   // The link of the new ground reports an intact chain and the same voxel count.
@@ -179,9 +179,9 @@ TEST_F(VehicleGroundTest, GroundKilledMidFlightGivesTheBrowserTheWholeMapAgain) 
   EXPECT_NE(a.value("result", ""), "timeout") << a.dump();
   expect_flight_ends_in_hover(*op);
   EXPECT_TRUE(watcher.process().running());
-  EXPECT_TRUE(find_last(watching.ws().messages(), "event", [](const json& m) {
-                return contains(m, "text", "link lost");
-              }).is_null())
+  EXPECT_TRUE(find_last(watching.ws().messages(), "event",
+                        [](const json& m) { return contains(m, "text", "link lost"); })
+                  .is_null())
       << "ground A kept the link alive: no link-loss event expected";
 }
 
@@ -189,8 +189,8 @@ TEST_F(VehicleGroundTest, BadCommandsAreRefusedWhileTheFlightGoesOn) {
   start();
   Operator& op = *op_;
   // Confirm before the vehicle awaits the operator: the mission refuses it.
-  ASSERT_TRUE(op.ws().wait_until([](const std::vector<json>& ms) { return has_type(ms, "state"); },
-                                 30.0));
+  ASSERT_TRUE(
+      op.ws().wait_until([](const std::vector<json>& ms) { return has_type(ms, "state"); }, 30.0));
   if (op.last_state() != "AWAIT_OPERATOR") {
     const json a = op.command("confirm_entrance", 0);
     EXPECT_EQ(a.value("result", ""), "rejected") << a.dump();
@@ -198,21 +198,22 @@ TEST_F(VehicleGroundTest, BadCommandsAreRefusedWhileTheFlightGoesOn) {
   }
   // Refused by the ground before anything reaches DDS.
   EXPECT_EQ(op.send_expecting_error("{not json").value("code", ""), "malformed_json");
-  EXPECT_EQ(
-      op.send_expecting_error(json{{"token", "wrong"}, {"kind", "hold"}, {"command_id", 900}}.dump())
-          .value("code", ""),
-      "bad_token");
   EXPECT_EQ(op.send_expecting_error(
-                    json{{"token", kTestToken}, {"kind", "self_destruct"}, {"command_id", 901}}
-                        .dump())
+                  json{{"token", "wrong"}, {"kind", "hold"}, {"command_id", 900}}.dump())
                 .value("code", ""),
-            "unknown_kind");
+            "bad_token");
+  EXPECT_EQ(
+      op.send_expecting_error(
+            json{{"token", kTestToken}, {"kind", "self_destruct"}, {"command_id", 901}}.dump())
+          .value("code", ""),
+      "unknown_kind");
   EXPECT_EQ(op.send_expecting_error(std::string(200000, 'x')).value("code", ""), "too_large");
-  EXPECT_EQ(op.send_expecting_error(json{{"token", kTestToken},
-                                         {"kind", "set_speed"},
-                                         {"value", "fast"},
-                                         {"command_id", 902}}
-                                        .dump())
+  EXPECT_EQ(op
+                .send_expecting_error(json{
+                    {"token", kTestToken},
+                    {"kind", "set_speed"},
+                    {"value", "fast"},
+                    {"command_id", 902}}.dump())
                 .value("code", ""),
             "bad_value");
   // Refused by the mission, relayed as acks with its reasons.
@@ -222,7 +223,8 @@ TEST_F(VehicleGroundTest, BadCommandsAreRefusedWhileTheFlightGoesOn) {
   a = op.command("set_speed", 0.05);
   EXPECT_EQ(a.value("result", ""), "rejected") << a.dump();
   // The same browser command id twice: the second is refused by the ground, not re-sent.
-  const json cmd = {{"token", kTestToken}, {"kind", "set_speed"}, {"value", 1.1}, {"command_id", 4242}};
+  const json cmd = {
+      {"token", kTestToken}, {"kind", "set_speed"}, {"value", 1.1}, {"command_id", 4242}};
   op.ws().send_text(cmd.dump());
   EXPECT_EQ(op.send_expecting_error(cmd.dump()).value("code", ""), "duplicate_command_id");
 

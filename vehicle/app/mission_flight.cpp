@@ -122,18 +122,23 @@ void MissionFlight::track_features(const GreyFrame& grey) {
 }
 
 void MissionFlight::camera_tick() {
-  auto t0 = std::chrono::steady_clock::now();
   const RigidBodyState& truth = vehicle_.true_state();
   const int64_t now_ns = std::llround(truth.t_s * 1e9);
-  const DepthFrame depth = camera_.render_depth(truth, truth.t_s);
-  account("render_depth", t0);
-  t0 = std::chrono::steady_clock::now();
-  const mapping::MapperTimings timing =
-      mapper_.insert(depth, estimate_.state.p_world_body, estimate_.state.q_world_body);
-  result_.mapping_ms.add(timing.total_ms);
-  account("mapping", t0);
+  const bool map = mapper_.frame_due(truth.t_s);
   const bool localise = mission_.wants_entrance_localisation();
   const bool track = feature_period_ns_ > 0 && now_ns >= next_feature_ns_;
+  if (!map && !localise && !track) return;  // nobody needs this frame: do not render it
+  auto t0 = std::chrono::steady_clock::now();
+  const DepthFrame depth = camera_.render_depth(truth, truth.t_s);
+  account("render_depth", t0);
+  if (map) {
+    t0 = std::chrono::steady_clock::now();
+    const mapping::MapperTimings timing =
+        mapper_.insert(depth, estimate_.state.p_world_body, estimate_.state.q_world_body);
+    // CPU time of this thread: on a shared machine the wall time is mostly other processes.
+    result_.mapping_ms.add(timing.total_time.cpu_ms);
+    account("mapping", t0);
+  }
   if (!localise && !track) return;
   t0 = std::chrono::steady_clock::now();
   // Blur follows the real motion: the camera extrapolates the state across the exposure.

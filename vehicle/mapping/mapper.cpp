@@ -2,9 +2,11 @@
 
 #include <time.h>
 
+#include <cmath>
+
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
+#include <stdexcept>
+#include <string>
 
 #include "vehicle/mapping/depth_to_cloud.h"
 
@@ -34,6 +36,9 @@ class Stopwatch {
 };
 
 const MapperConfig& validated(const MapperConfig& c) {
+  if (!(c.rate_hz > 0.0)) {
+    throw std::invalid_argument("mapping.rate_hz = " + std::to_string(c.rate_hz) + " must be > 0");
+  }
   validate(c.cloud);
   validate(c.map);
   return c;
@@ -86,16 +91,20 @@ MapperTimings Mapper::insert(const DepthFrame& frame, const Vec3& p_world_body,
   t.edf_time = stage.elapsed();
 
   t.total_time = all.elapsed();
-  if (std::getenv("TF_MAPDBG")) {
-    std::fprintf(stderr, "MAPDBG lifted %zu hits %zu clear %zu rays %zu steps %zu free %zu changed %zu lowered %d raised %d shift %d cpu lift %.2f filt %.2f octo %.2f edf %.2f\n",
-        t.points_lifted, t.points_filtered, t.clear_rays, t.rays, t.ray_voxels, t.free_voxels, t.voxels_changed, t.edf.cells_lowered, t.edf.cells_raised, int(t.edf.shifted), t.lift_time.cpu_ms, t.filter_time.cpu_ms, t.octomap_time.cpu_ms, t.edf_time.cpu_ms);
-  }
   t.lift_ms = t.lift_time.wall_ms;
   t.filter_ms = t.filter_time.wall_ms;
   t.octomap_ms = t.octomap_time.wall_ms;
   t.edf_ms = t.edf_time.wall_ms;
   t.total_ms = t.total_time.wall_ms;
   return t;
+}
+
+bool Mapper::frame_due(double t_s) {
+  if (t_s + 1e-9 < next_due_s_) return false;
+  const double period_s = 1.0 / config_.rate_hz;
+  // Next slot on the fixed grid after t_s: no drift, and a late frame does not shift the grid.
+  next_due_s_ = (std::floor((t_s + 1e-9) / period_s) + 1.0) * period_s;
+  return true;
 }
 
 map_codec::MapUpdate Mapper::next_map_update(bool force_full) {

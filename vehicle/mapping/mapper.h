@@ -32,9 +32,9 @@ struct MapperTimings {
   StageTime lift_time, filter_time, octomap_time, edf_time, total_time;
   std::size_t points_lifted = 0;
   std::size_t points_filtered = 0;
-  std::size_t clear_rays = 0;  // no-return rays after the voxel grid
-  std::size_t rays = 0;        // free-space rays cast (after the free-ray voxel grid)
-  std::size_t ray_voxels = 0;  // voxels stepped through by them, with repeats
+  std::size_t clear_rays = 0;   // no-return rays after the voxel grid
+  std::size_t rays = 0;         // free-space rays cast (after the free-ray voxel grid)
+  std::size_t ray_voxels = 0;   // voxels stepped through by them, with repeats
   std::size_t free_voxels = 0;  // distinct voxels updated as free
   std::size_t voxels_changed = 0;
   EdfUpdateStats edf;
@@ -44,6 +44,11 @@ class Mapper {
  public:
   // Validates the whole config (std::invalid_argument naming the key and limit).
   explicit Mapper(const MapperConfig& config);
+
+  // Rate limiting for the caller (mapping.rate_hz): true when a frame sampled at t_s [s] should
+  // be inserted, on a fixed grid of 1 / rate_hz from t = 0. With the 30 Hz camera and 15 Hz it
+  // picks every other frame. Simulated time only, so it is deterministic.
+  bool frame_due(double t_s);
 
   // p_world_body, q_world_body: the estimated body pose at the frame's sample time.
   MapperTimings insert(const DepthFrame& frame, const Vec3& p_world_body, const Quat& q_world_body);
@@ -65,6 +70,7 @@ class Mapper {
   map_codec::MapEncoder encoder_;
   bool sent_full_ = false;
   std::uint64_t frames_inserted_ = 0;  // selects the free-ray grid anchor
+  double next_due_s_ = 0.0;
 };
 
 }  // namespace tunnelfly::mapping

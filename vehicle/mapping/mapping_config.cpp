@@ -107,6 +107,11 @@ void declare_params(ParamSet& params, LocalEdfConfig& config) {
 }
 
 void declare_params(ParamSet& params, MapperConfig& config) {
+  params.add(&config.rate_hz,
+             {"mapping.rate_hz", 15.0, 1.0, 120.0, "Hz",
+              "Depth frames inserted per second (Mapper::frame_due). 15, as the follow-up system "
+              "updated its EDF: at 1-2 m/s that is 7-13 cm of travel per update against a 3 m "
+              "box, and it halves the mapping cost of 30 (every L515 frame)."});
   declare_params(params, config.cloud);
   declare_params(params, config.filter);
   declare_params(params, config.map);

@@ -49,6 +49,7 @@ struct LocalEdfConfig {
 };
 
 struct MapperConfig {
+  double rate_hz = 15.0;  // frames inserted per second (Mapper::frame_due)
   DepthToCloudConfig cloud;
   CloudFilterConfig filter;
   OccupancyMapConfig map;

@@ -15,22 +15,6 @@ constexpr size_t kRememberedAcks = 4096;
 CommandAck accepted(std::string reason) { return {0, CommandResult::kAccepted, std::move(reason)}; }
 CommandAck rejected(std::string reason) { return {0, CommandResult::kRejected, std::move(reason)}; }
 
-const char* kind_name(CommandKind kind) {
-  switch (kind) {
-    case CommandKind::kConfirmEntrance:
-      return "confirm";
-    case CommandKind::kSetSpeed:
-      return "set-speed";
-    case CommandKind::kHold:
-      return "hold";
-    case CommandKind::kAbort:
-      return "abort";
-    case CommandKind::kResume:
-      return "resume";
-  }
-  return "unknown";
-}
-
 std::string in_state(MissionState s) {
   return std::string(" in state ") + std::string(to_string(s));
 }
@@ -51,7 +35,7 @@ CommandAck Mission::handle(const OperatorCommand& command, double t_s) {
   const bool ok = ack.result == CommandResult::kAccepted;
   ++(ok ? stats_.commands_accepted : stats_.commands_rejected);
   event(ok ? MissionEvent::Kind::kInfo : MissionEvent::Kind::kWarning, t_s,
-        std::string(kind_name(command.kind)) + " #" + std::to_string(command.command_id) +
+        std::string(to_string(command.kind)) + " #" + std::to_string(command.command_id) +
             " from '" + command.issuer + "' " + (ok ? "accepted: " : "rejected: ") + ack.reason);
   return ack;
 }

@@ -262,6 +262,7 @@ struct CenterLineExtractor::StepResult {
   int samples = 0;
   // Set when the direction did not come from a clean plane fit: the kind of fallback.
   std::string fallback;
+  bool walls_lost = false;  // the fallback was for too few samples reaching any wall
 };
 
 CenterLineExtractor::StepResult CenterLineExtractor::next_direction(
@@ -306,6 +307,7 @@ CenterLineExtractor::StepResult CenterLineExtractor::next_direction(
     r.ok = true;
     r.dir = dir;
     r.fallback = "too few wall samples, previous direction kept";
+    r.walls_lost = true;
     return r;
   }
   fitted_direction(on_wall, dir, &r);
@@ -441,7 +443,7 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
   // Enough steps for the range even if the ascent shortens some; a cap, never the normal exit.
   const int max_steps =
       static_cast<int>(std::ceil(4.0 * config_.plan_range_m / config_.step_length_m));
-  int consecutive_fallbacks = 0;
+  int consecutive_fallbacks = 0, walls_lost_run = 0;
   Ascent next = gradient_ascend(p_start + config_.step_length_m * dir, dir, field);
   for (int step = 0; step < max_steps; ++step) {
     if (!next.known) return finish(CenterLineStop::kMapFrontier, "next step lies in unknown space");
@@ -462,11 +464,23 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
     line.samples_drawn += turn.samples;
     if (!turn.ok) return finish(turn.stop, turn.detail);
     if (turn.fallback.empty()) {
-      consecutive_fallbacks = 0;
+      consecutive_fallbacks = walls_lost_run = 0;
     } else {
       ++line.fallback_steps;
       notes.add(turn.fallback, turn.detail, line.waypoints_world.size() - 1);
+      walls_lost_run = turn.walls_lost ? walls_lost_run + 1 : 0;
       if (++consecutive_fallbacks > config_.max_consecutive_fallbacks) {
+        const double d_run_start =
+            line.distance_m[line.distance_m.size() - static_cast<size_t>(consecutive_fallbacks)];
+        if (walls_lost_run == consecutive_fallbacks && next.distance_m > d_run_start) {
+          // No wall within reach for the whole run, none of it unobserved, and the inscribed
+          // sphere growing: the walls fell away, the tunnel ends here (exit, not a failure).
+          std::ostringstream os;
+          os << "walls fell away: " << consecutive_fallbacks
+             << " steps in a row with too few samples reaching a wall (none in unknown space), EDF "
+             << d_run_start << " -> " << next.distance_m << " m";
+          return finish(CenterLineStop::kExitReached, os.str());
+        }
         // The run never found the walls again: drop the waypoints it placed on borrowed
         // directions, so the line ends at the last one a fit (or the start) vouched for.
         const size_t keep = line.waypoints_world.size() - config_.max_consecutive_fallbacks;

@@ -48,7 +48,8 @@ void declare_params(ParamSet& params, CenterLineConfig& config,
 void validate(const CenterLineConfig& config, const std::string& prefix = "planning.center_line");
 
 enum class CenterLineStop {
-  kExitReached,   // EDF(p) > D / 2: the walls fell away, the tunnel ends here
+  kExitReached,   // EDF(p) > D / 2, or no sample finds a wall for max_consecutive_fallbacks + 1
+                  // steps while EDF(p) grows: the walls fell away, the tunnel ends here
   kRangeReached,  // plan distance d_p > R_p
   kMapFrontier,   // the search (or too many of its samples) reached unobserved space
   kDegenerate,    // no usable direction: too few samples on walls, ill-defined plane, sharp turn

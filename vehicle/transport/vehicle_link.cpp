@@ -142,7 +142,6 @@ struct VehicleLink::Impl {
   double region_bytes = 0.0;
   int replay_next = -1;  // -1 none; 0 full first; k>0 region k-1 next
   double last_replay_request_s = -std::numeric_limits<double>::infinity();
-
 };
 
 VehicleLink::VehicleLink(const VehicleLinkConfig& config) {

@@ -48,8 +48,8 @@ struct LinkStats {
   std::string last_write_error;  // "<topic>: <retcode>"
   uint64_t map_replays = 0;      // cache republished for a new ground session
   uint64_t commands_received = 0;
-  uint64_t invalid_commands = 0;    // unknown kind: rejected by the link itself
-  uint64_t ground_sessions = 0;     // distinct ground session ids seen
+  uint64_t invalid_commands = 0;  // unknown kind: rejected by the link itself
+  uint64_t ground_sessions = 0;   // distinct ground session ids seen
 };
 
 class VehicleLink {

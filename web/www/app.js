@@ -102,11 +102,13 @@ function setLink(ok, text) {
 
 function setSpeedRange(min, max) {
   const slider = $('speed-slider');
+  slider.disabled = false;
+  $('speed-send').disabled = false;
+  $('speed-min').textContent = fmt(min);
+  $('speed-max').textContent = fmt(max);
   if (slider.min === String(min) && slider.max === String(max)) return;
   slider.min = min;
   slider.max = max;
-  $('speed-min').textContent = fmt(min);
-  $('speed-max').textContent = fmt(max);
   slider.value = Math.min(max, Math.max(min, Number(slider.value)));
   $('speed-value').textContent = fmt(Number(slider.value));
 }

@@ -1,9 +1,9 @@
-# Ground-station benchmarks (built, never run by ctest). bench_ground_link needs the integration
-# harness and programs; bench_map_frames is Google Benchmark.
-if(TARGET tunnelfly_test_harness)
+# Ground-station benchmarks (built, never run by ctest). bench_ground_link flies the real vehicle
+# with the integration harness; bench_map_frames is Google Benchmark.
+if(TARGET tunnelfly_test_harness AND TARGET tunnelfly-vehicle)
   add_executable(bench_ground_link bench_ground_link.cpp)
   target_link_libraries(bench_ground_link PRIVATE tunnelfly_test_harness)
-  add_dependencies(bench_ground_link fake_vehicle_fixture tunnelfly-ground)
+  add_dependencies(bench_ground_link tunnelfly-vehicle tunnelfly-ground)
 endif()
 if(TARGET benchmark::benchmark)
   find_package(octomap REQUIRED CONFIG)

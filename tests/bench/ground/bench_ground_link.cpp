@@ -1,9 +1,13 @@
-// Ground-station figures with real processes over loopback DDS (never run by ctest):
-//   state latency vehicle -> browser (p50/p99), map bytes/s (DDS payload and browser frames),
-//   ground CPU while a 40 m tunnel map streams in.
-// Usage (from the build tree, one line):
+// Ground-station figures during a REAL vehicle flight (never run by ctest): tunnelfly-vehicle on
+// the `straight` world (paced to the wall clock), tunnelfly-ground, and the WebSocket test client
+// playing the browser, which confirms the entrance and follows the flight to HOVER. Reports
+//   state latency vehicle dds_write -> browser receipt (p50/p99/max; DDS source timestamp, which
+//     the ground forwards as "sent_wall_s"; same host, same clock),
+//   map bytes/s (compressed DDS payload the ground received, and browser map frames),
+//   ground CPU (utime+stime from /proc) as % of one core over the flight.
+// Usage (from the build tree):
 //   CYCLONEDDS_URI=file://$SRC/deploy/cyclonedds/loopback.xml TUNNELFLY_BINARY_DIR=$PWD
-//   tests/bench/ground/bench_ground_link [seconds] [state_rate_hz]
+//   TUNNELFLY_SOURCE_DIR=$SRC tests/bench/ground/bench_ground_link [speed_mps]
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,14 +15,15 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
-#include <thread>
+#include <string>
+#include <vector>
 
-#include "tests/integration/process_harness.h"
-#include "tests/integration/ws_test_client.h"
+#include "tests/integration/ground_test_support.h"
 
 namespace {
 
 using namespace tunnelfly::testing;
+using nlohmann::json;
 
 double cpu_seconds(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
@@ -36,66 +41,74 @@ double cpu_seconds(pid_t pid) {
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return -1;
   std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * (v.size() - 1))];
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
+}
+
+double wall_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+int fail(const char* what) {
+  std::fprintf(stderr, "bench_ground_link: %s\n", what);
+  return 1;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double seconds = argc > 1 ? std::stod(argv[1]) : 10.0;
-  const std::string rate = argc > 2 ? argv[2] : "20";
-  const std::string token = "0123456789abcdef0123456789abcdef";
-  const std::string domain = std::to_string(1 + getpid() % 200);
-  const std::string token_file = "/tmp/bench_ground_token_" + std::to_string(getpid());
-  std::ofstream(token_file) << token << "\n";
-  const int port = free_local_port();
-
-  ChildProcess vehicle({built_program("tests/integration/fake_vehicle_fixture"), "--vehicle-id",
-                        "bench", "--domain", domain, "--state-rate", rate, "--tunnel-length", "40",
-                        "--map-period", "0.1", "--full-every", "10"},
-                       {});
-  ChildProcess ground(
-      {built_program("ground/tunnelfly-ground"), "--http", "127.0.0.1:" + std::to_string(port),
-       "--vehicle-id", "bench", "--domain", domain, "--token-file", token_file},
-      {});
-  if (!vehicle.wait_for_line("ready", 10) || !ground.wait_for_line("dashboard", 10)) {
-    std::fprintf(stderr, "bench: processes did not start\n");
-    return 1;
+  const double speed_mps = argc > 1 ? std::stod(argv[1]) : 1.2;
+  const Isolation iso;
+  auto vehicle = start_real_vehicle(iso);
+  GroundProcess ground(iso);
+  if (!ground.started()) return fail("ground did not start");
+  Operator op(ground.port());
+  if (!op.connected()) return fail(op.ws().connect_error().c_str());
+  if (!op.wait_state("AWAIT_OPERATOR", 180)) return fail("vehicle never awaited the operator");
+  op.command("set_speed", speed_mps);
+  const std::size_t first = op.ws().messages().size();
+  const double cpu0 = cpu_seconds(ground.process().pid());
+  const std::size_t frame_bytes0 = op.ws().map_bytes();
+  json link0 = find_last(op.ws().messages(), "link");
+  const double t0 = wall_now();
+  if (op.command("confirm_entrance", 0).value("result", "") != "accepted") {
+    return fail("confirm not accepted");
   }
-  WsTestClient client(port, token, "http://127.0.0.1:" + std::to_string(port));
-  if (!client.connected()) {
-    std::fprintf(stderr, "bench: %s\n", client.connect_error().c_str());
-    return 1;
-  }
-  const double cpu0 = cpu_seconds(ground.pid());
-  const auto t0 = std::chrono::steady_clock::now();
-  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double cpu = cpu_seconds(ground.pid()) - cpu0;
-  const std::size_t browser_map_bytes = client.map_bytes();
+  if (!op.wait_state("HOVER", 300)) return fail("flight did not end in HOVER");
+  const double wall = wall_now() - t0;
+  const double cpu = cpu_seconds(ground.process().pid()) - cpu0;
+  const std::size_t frame_bytes = op.ws().map_bytes() - frame_bytes0;
+  const std::vector<json> ms = op.ws().messages();
+  const json link1 = find_last(ms, "link");
+  const double dds_map_bytes =
+      link1.value("map_rx_bytes", 0.0) - (link0.is_null() ? 0.0 : link0.value("map_rx_bytes", 0.0));
 
   std::vector<double> latency_ms;
-  for (const auto& m : client.messages()) {
-    if (m.is_object() && m.value("type", "") == "state") {
-      latency_ms.push_back(1e3 * (m["_rx_wall_s"].get<double>() - m["t_s"].get<double>()));
-    }
+  for (std::size_t i = first; i < ms.size(); ++i) {
+    const json& m = ms[i];
+    if (!m.is_object() || m.value("type", "") != "state") continue;
+    const double sent = m.value("sent_wall_s", 0.0);
+    if (sent > 0) latency_ms.push_back(1e3 * (m["_rx_wall_s"].get<double>() - sent));
   }
-  vehicle.terminate();
-  const auto summary = vehicle.wait_for_line("summary", 5);
-  std::size_t dds_map_bytes = 0;
-  if (summary)
-    std::sscanf(summary->c_str() + summary->find("map_bytes=") + 10, "%zu", &dds_map_bytes);
-  std::printf("bench_ground_link: %.1f s, vehicle state %s Hz, 40 m tunnel map in 80 updates\n",
-              wall, rate.c_str());
-  std::printf("  state vehicle->browser latency: n=%zu p50=%.2f ms p99=%.2f ms max=%.2f ms\n",
-              latency_ms.size(), percentile(latency_ms, 0.5), percentile(latency_ms, 0.99),
-              percentile(latency_ms, 1.0));
+  const json summary = wait_vehicle_summary(*vehicle, 30);
   std::printf(
-      "  map: DDS zstd payload %.1f kB/s, browser frames %.1f kB/s, %zu voxels at seq %llu\n",
-      dds_map_bytes / wall / 1e3, browser_map_bytes / wall / 1e3, client.map_voxels().size(),
-      static_cast<unsigned long long>(client.map_sequence()));
+      "bench_ground_link: real flight, straight world, %.2f m/s, confirm -> HOVER %.1f s wall\n",
+      speed_mps, wall);
+  if (summary.is_object()) {
+    std::printf("  vehicle: outcome %s, %.1f s simulated, realtime factor %.2f\n",
+                summary.value("outcome", "?").c_str(), summary.value("duration_s", 0.0),
+                summary.value("realtime_factor", 0.0));
+  }
+  std::printf(
+      "  state vehicle->browser latency: n=%zu (%.1f Hz) p50=%.2f ms p99=%.2f ms max=%.2f ms\n",
+      latency_ms.size(), static_cast<double>(latency_ms.size()) / wall, percentile(latency_ms, 0.5),
+      percentile(latency_ms, 0.99), percentile(latency_ms, 1.0));
+  std::printf(
+      "  map: DDS zstd payload %.2f kB/s (%.0f B), browser frames %.2f kB/s (%zu B), %zu voxels at "
+      "seq %llu\n",
+      dds_map_bytes / wall / 1e3, dds_map_bytes, static_cast<double>(frame_bytes) / wall / 1e3,
+      frame_bytes, op.ws().map_voxels().size(),
+      static_cast<unsigned long long>(op.ws().map_sequence()));
   std::printf("  ground CPU: %.1f %% of one core (%.2f s over %.1f s)\n", 100 * cpu / wall, cpu,
               wall);
-  unlink(token_file.c_str());
   return 0;
 }

@@ -234,6 +234,19 @@ TEST(LocalEdf, ThinnedFreeRaysClearARemovedWallWhileHovering) {
   EXPECT_GT(mapper.distance_field().distance(probe), 0.25);
 }
 
+TEST(Mapper, FrameDueKeepsTheConfiguredRateOnAFixedGrid) {
+  MapperConfig config;
+  config.rate_hz = 15.0;
+  Mapper mapper{config};
+  int due = 0;
+  for (int i = 0; i < 300; ++i) due += mapper.frame_due(i / 30.0);  // 10 s of 30 Hz frames
+  EXPECT_EQ(due, 150);
+  Mapper every{MapperConfig{}};  // 30 Hz: every frame
+  for (int i = 0; i < 30; ++i) EXPECT_TRUE(every.frame_due(i / 30.0)) << i;
+  config.rate_hz = 0.0;
+  EXPECT_THROW(Mapper{config}, std::invalid_argument);
+}
+
 TEST(LocalEdf, RejectsMaxDistanceBeyondTheOffsetRange) {
   LocalEdfConfig config;
   config.max_distance_m = 6.0;  // 120 voxels at 0.05 m

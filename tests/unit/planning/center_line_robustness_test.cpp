@@ -156,6 +156,32 @@ TEST(CenterLineRobustness, CollinearContactsAreResolvedAndReported) {
   EXPECT_NEAR(line.direction_world[1].x(), 1.0, 1e-4);
 }
 
+// Open space whose distance grows along +x (walls receding out of reach, as past a real exit where
+// the rim is not mapped): no sample on the sphere reaches a wall.
+class RecedingWalls : public mapping::DistanceField {
+ public:
+  double distance(const Vec3& p) const override { return std::max(0.0, 0.25 + 0.1 * p.x()); }
+  Vec3 gradient(const Vec3&) const override { return Vec3(0.1, 0, 0); }
+  bool is_known(const Vec3&) const override { return true; }
+  double max_distance() const override { return 2.0; }
+};
+
+TEST(CenterLineRobustness, WallsFallingAwayAreAnExit) {
+  const RecedingWalls open;
+  CenterLineExtractor extractor({});
+  const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), open);
+  EXPECT_EQ(line.stop, CenterLineStop::kExitReached) << line.detail;
+  EXPECT_NE(line.detail.find("walls fell away"), std::string::npos) << line.detail;
+  // The EDF rule alone (> 0.325 m) would need 0.75 m; the walls are gone after the fallbacks.
+  EXPECT_EQ(line.waypoints_world.size(),
+            static_cast<size_t>(extractor.config().max_consecutive_fallbacks + 2));
+  EXPECT_LT(line.distance_m.back(), 0.325);
+  // A flat field without walls is no exit: its EDF does not grow.
+  const testing::ConstantField flat(0.2);
+  EXPECT_EQ(extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), flat).stop,
+            CenterLineStop::kDegenerate);
+}
+
 TEST(CenterLineRobustness, CleanFitsCarryNoNotes) {
   const AnalyticTube pipe = AnalyticTube::straight_pipe(-0.5, 6.0, 0.35);
   CenterLineExtractor extractor({});
