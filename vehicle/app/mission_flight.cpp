@@ -20,6 +20,12 @@ estimation::EntranceLocalizerConfig with_world_markers(estimation::EntranceLocal
   return c;
 }
 
+// --speed is the desired speed the mission starts with (the operator may change it later).
+mission::MissionConfig with_speed(mission::MissionConfig c, double speed_mps) {
+  c.speed_default_mps = speed_mps;
+  return c;
+}
+
 TunnelFrame frame_at(const sim::World& world, const Vec3& p_cmd) {
   const sim::SectionQuery q = world.section(p_cmd);
   TunnelFrame f;
@@ -46,7 +52,7 @@ MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& confi
       controller_(config.se3),
       server_(config.trajectory),
       planner_(config.planner),
-      mission_(config.mission, planner_, server_) {
+      mission_(with_speed(config.mission, options.flight.speed_mps), planner_, server_) {
   if (world.spec().cross_section == sim::CrossSection::kNone) {
     throw std::invalid_argument("world '" + world.spec().name +
                                 "' has no tunnel: the autonomous mission needs one (use --reference "

@@ -1,7 +1,7 @@
 #include "vehicle/planning/center_line.h"
 
-#include <algorithm>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -40,8 +40,10 @@ const std::vector<ParamField<C>>& table() {
        "nearest wall, whose plane fit lags ~0.5 rad in a 1.5 m-radius circular bend."},
       {&C::sphere_margin_m, nullptr, "sphere_margin", 0.0, 0.25, "m",
        "The samples descend on a sphere of radius EDF(p) + this. A voxel map's EDF measures to "
-       "occupied voxel centres and its trilinear interpolant is flat near a square tunnel's centre, "
-       "so EDF(p) reads up to a voxel short of the walls and a sphere of exactly EDF(p) reaches only "
+       "occupied voxel centres and its trilinear interpolant is flat near a square tunnel's "
+       "centre, "
+       "so EDF(p) reads up to a voxel short of the walls and a sphere of exactly EDF(p) reaches "
+       "only "
        "the nearest wall; half a voxel brings the others within descent_tolerance (exact fields "
        "only see the contact ring split into two rings about the cross-section)."},
       {&C::descent_tolerance_m, nullptr, "descent_tolerance", 1e-4, 0.25, "m",
@@ -75,7 +77,8 @@ const std::vector<ParamField<C>>& table() {
        "lie at least this far apart (one voxel); closer points are a cluster that fixes nothing."},
       {nullptr, &C::max_consecutive_fallbacks, "max_consecutive_fallbacks", 0, 40, "1",
        "Steps in a row whose direction needed a fallback (collinear fit resolved by the previous "
-       "direction; previous direction kept for a clustered, ambiguous or sharply turning fit or too "
+       "direction; previous direction kept for a clustered, ambiguous or sharply turning fit or "
+       "too "
        "few wall samples) before the search stops degenerate: 4 steps = 0.2 m, two voxels of rough "
        "map bridged, never a whole slot or open space."},
       {&C::exit_margin_m, nullptr, "exit_margin", 0.0, 0.5, "m",
@@ -102,6 +105,22 @@ void complete_frame(const Vec3& dir, Vec3* e1, Vec3* e2) {
   const Vec3 helper = std::abs(dir.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
   *e1 = helper.cross(dir).normalized();
   *e2 = dir.cross(*e1);
+}
+
+// Points of the cross-section ring of `radius` about p_world (normal to dir) in unknown space. The
+// EDF measures distance to observed walls only, so a large EDF next to unobserved space (the inner
+// side of a bend not yet seen) is a map frontier, not a tunnel end.
+int unknown_on_ring(const Vec3& p_world, const Vec3& dir, double radius,
+                    const mapping::DistanceField& field) {
+  constexpr int kRingPoints = 8;
+  Vec3 e1, e2;
+  complete_frame(dir, &e1, &e2);
+  int unknown = 0;
+  for (int i = 0; i < kRingPoints; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / kRingPoints;
+    if (!field.is_known(p_world + radius * (std::cos(a) * e1 + std::sin(a) * e2))) ++unknown;
+  }
+  return unknown;
 }
 
 void check_input(const CenterLineInput& input) {
@@ -335,8 +354,9 @@ void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall, con
   if (turn > config_.max_turn_per_step_rad) {
     r->dir = dir;
     r->fallback = "sharp turn rejected, previous direction kept";
-    r->detail = describe("fitted direction turns", turn,
-                         "rad > max_turn_per_step " + std::to_string(config_.max_turn_per_step_rad));
+    r->detail =
+        describe("fitted direction turns", turn,
+                 "rad > max_turn_per_step " + std::to_string(config_.max_turn_per_step_rad));
     return;
   }
   const double blend = config_.direction_blend_new;
@@ -363,9 +383,9 @@ void CenterLineExtractor::collinear_direction(const std::vector<Vec3>& on_wall, 
   if (spread < config_.min_collinear_spread_m) {
     r->dir = dir;
     r->fallback = "descended points clustered, previous direction kept";
-    r->detail = describe(why + "; spread", spread,
-                         "m < min_collinear_spread " +
-                             std::to_string(config_.min_collinear_spread_m));
+    r->detail =
+        describe(why + "; spread", spread,
+                 "m < min_collinear_spread " + std::to_string(config_.min_collinear_spread_m));
     return;
   }
   const Vec3 projected = dir - dir.dot(line) * line;
@@ -448,6 +468,13 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
   for (int step = 0; step < max_steps; ++step) {
     if (!next.known) return finish(CenterLineStop::kMapFrontier, "next step lies in unknown space");
     if (next.distance_m > exit_distance) {
+      const int unknown = unknown_on_ring(next.p_world, dir, next.distance_m, field);
+      if (unknown > 0) {
+        return finish(CenterLineStop::kMapFrontier,
+                      describe("EDF", next.distance_m,
+                               "m > D/2 + margin, but " + std::to_string(unknown) +
+                                   " of 8 points of its cross-section ring are in unknown space"));
+      }
       return finish(
           CenterLineStop::kExitReached,
           describe("EDF", next.distance_m, "m > D/2 + margin " + std::to_string(exit_distance)));
@@ -492,8 +519,8 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
         return finish(CenterLineStop::kDegenerate,
                       turn.detail + " (" + std::to_string(consecutive_fallbacks) +
                           " fallback steps in a row > max_consecutive_fallbacks " +
-                          std::to_string(config_.max_consecutive_fallbacks) + ": " +
-                          turn.fallback + "; their waypoints dropped)");
+                          std::to_string(config_.max_consecutive_fallbacks) + ": " + turn.fallback +
+                          "; their waypoints dropped)");
       }
     }
     dir = turn.dir;

@@ -22,11 +22,11 @@ struct CenterLineConfig {
   double voxel_size_m = 0.05;       // first ascent step
   double ascent_min_step_m = 4e-4;  // ascent stops when its step halves below this
   int ascent_max_iterations = 100;
-  int min_samples = 32;                // sphere samples drawn, 8 (one per octant) per round
-  int descent_on_sphere = 1;           // 1: descend along the sphere; 0: free descent
-  double sphere_margin_m = 0.025;      // sphere radius = EDF(p) + this
-  double descent_tolerance_m = 0.05;   // a descended sample counts as on the wall below this EDF
-  double descent_min_step_m = 4e-4;    // on-sphere descent stops when its step halves below this
+  int min_samples = 32;               // sphere samples drawn, 8 (one per octant) per round
+  int descent_on_sphere = 1;          // 1: descend along the sphere; 0: free descent
+  double sphere_margin_m = 0.025;     // sphere radius = EDF(p) + this
+  double descent_tolerance_m = 0.05;  // a descended sample counts as on the wall below this EDF
+  double descent_min_step_m = 4e-4;   // on-sphere descent stops when its step halves below this
   int descent_max_steps = 40;
   double min_plane_conditioning = 0.45;  // in-plane spread of the fit (0 = collinear points)
   double min_valid_sample_fraction = 0.5;
@@ -35,8 +35,8 @@ struct CenterLineConfig {
   double max_turn_per_step_rad = 0.35;
   double min_collinear_spread_m = 0.05;  // a collinear fit needs its points this far apart
   int max_consecutive_fallbacks = 4;     // steps in a row on the previous direction, then stop
-  double exit_margin_m = 0.025;       // exit when EDF(p) > D / 2 + margin
-  double min_start_speed_mps = 0.05;  // below this V gives no direction
+  double exit_margin_m = 0.025;          // exit when EDF(p) > D / 2 + margin
+  double min_start_speed_mps = 0.05;     // below this V gives no direction
   int spline_degree = 3;
   int seed = 1;  // of the sampler's std::mt19937_64
 };
@@ -68,12 +68,12 @@ struct CenterLine {
   std::vector<double> distance_m;     // EDF at each waypoint (radius of its inscribed sphere)
   std::vector<Vec3> direction_world;  // travel direction leaving each waypoint (unit; the arrows)
   CenterLineStop stop = CenterLineStop::kDegenerate;
-  std::string detail;                        // why the search stopped, with the numbers
+  std::string detail;  // why the search stopped, with the numbers
   // Steps that succeeded only by a fallback (e.g. a collinear fit resolved with the previous
   // direction), with counts; empty when every step was a clean fit.
   std::string notes;
   int fallback_steps = 0;  // steps whose direction came from a fallback (see notes)
-  double length_m = 0.0;                     // polyline length of W (the plan distance d_p)
+  double length_m = 0.0;   // polyline length of W (the plan distance d_p)
   Vec3 end_direction_world = Vec3::UnitX();  // direction_world.back(), V's direction if empty
   int samples_drawn = 0;                     // total sphere samples, for timing and diagnostics
   // Waypoint i at t = i * S / v_des (one waypoint per knot); empty for fewer than 2 waypoints.

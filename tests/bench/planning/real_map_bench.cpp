@@ -158,10 +158,11 @@ void run_world(const std::string& name, const std::vector<std::string>& override
   for (const auto& [k, n] : tally.status) std::printf(" %s %d", k.c_str(), n);
   std::printf(" | stops:");
   for (const auto& [k, n] : tally.stop) std::printf(" %s %d", k.c_str(), n);
-  std::printf(" | with notes %d | axis error p50/p99/max %.3f/%.3f/%.3f m | total p50/p99 %.2f/%.2f ms\n",
-              tally.notes, percentile(tally.axis_error_m, 0.5),
-              percentile(tally.axis_error_m, 0.99), percentile(tally.axis_error_m, 1.0),
-              percentile(tally.total_ms, 0.5), percentile(tally.total_ms, 0.99));
+  std::printf(
+      " | with notes %d | axis error p50/p99/max %.3f/%.3f/%.3f m | total p50/p99 %.2f/%.2f ms\n",
+      tally.notes, percentile(tally.axis_error_m, 0.5), percentile(tally.axis_error_m, 0.99),
+      percentile(tally.axis_error_m, 1.0), percentile(tally.total_ms, 0.5),
+      percentile(tally.total_ms, 0.99));
   std::fflush(stdout);
 }
 
@@ -182,7 +183,8 @@ int main(int argc, char** argv) {
     } else if (a == "--verbose") {
       verbose = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--world NAME]... [--param key=value]... [--max-s S] [--verbose]\n",
+      std::fprintf(stderr,
+                   "usage: %s [--world NAME]... [--param key=value]... [--max-s S] [--verbose]\n",
                    argv[0]);
       return 2;
     }

@@ -241,7 +241,9 @@ TEST(Mapper, FrameDueKeepsTheConfiguredRateOnAFixedGrid) {
   int due = 0;
   for (int i = 0; i < 300; ++i) due += mapper.frame_due(i / 30.0);  // 10 s of 30 Hz frames
   EXPECT_EQ(due, 150);
-  Mapper every{MapperConfig{}};  // 30 Hz: every frame
+  MapperConfig every_frame;
+  every_frame.rate_hz = 30.0;  // the camera's own rate: every frame
+  Mapper every{every_frame};
   for (int i = 0; i < 30; ++i) EXPECT_TRUE(every.frame_due(i / 30.0)) << i;
   config.rate_hz = 0.0;
   EXPECT_THROW(Mapper{config}, std::invalid_argument);

@@ -118,9 +118,9 @@ TEST(CenterLineRobustness, QuantisedBendsFollowTheAxis) {
   expect_quantised_bend(
       AnalyticTube::lateral_bend(AnalyticTube::Section::kSquare, 0.3, -0.5, 0.5, 1.5, kPi / 2, 2.0),
       3.0, "square duct bend");
-  expect_quantised_bend(
-      AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.35, -0.5, 0.5, 1.5, kPi / 2, 2.0),
-      3.0, "pipe bend");
+  expect_quantised_bend(AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.35, -0.5, 0.5,
+                                                   1.5, kPi / 2, 2.0),
+                        3.0, "pipe bend");
   expect_quantised_bend(AnalyticTube::vertical_bend(AnalyticTube::Section::kSquare, 0.3, -0.5, 0.5,
                                                     2.0, kPi / 6, 2.0),
                         2.5, "altitude change");

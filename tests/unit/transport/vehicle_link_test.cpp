@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "common/messages/wire.h"
+#include "common/params/param_set.h"
 #include "tunnelfly_msgs.h"
 
 namespace tunnelfly::transport {
@@ -169,12 +170,23 @@ TEST_F(VehicleLinkTest, GroundHeartbeatsDriveLinkLossAndMapReplay) {
 }
 
 TEST(VehicleLinkConfigTest, BadConfigurationIsRefused) {
+  VehicleLinkConfig no_id;
+  no_id.vehicle_id.clear();
+  EXPECT_THROW(VehicleLink{no_id}, std::invalid_argument);
+  VehicleLinkConfig short_timeout;
+  short_timeout.link_loss_timeout_s = 0.5;
+  EXPECT_THROW(VehicleLink{short_timeout}, std::invalid_argument);
+}
+
+// The advertised speed range is the mission's (the app copies mission.speed.min/max into the
+// config), so it is not a transport parameter of its own.
+TEST(VehicleLinkConfigTest, SpeedRangeIsNotAParameter) {
+  ParamSet params;
   VehicleLinkConfig c;
-  c.vehicle_id = "";
-  EXPECT_THROW(VehicleLink{c}, std::invalid_argument);
-  c.vehicle_id = "x";
-  c.link_loss_timeout_s = 0.5;
-  EXPECT_THROW(VehicleLink{c}, std::invalid_argument);
+  declare_params(params, c);
+  EXPECT_DOUBLE_EQ(params.get("transport.link.heartbeat_period_s"), 1.0);
+  EXPECT_THROW(params.get("transport.link.speed_max_mps"), std::invalid_argument);
+  EXPECT_THROW(params.get("transport.link.speed_min_mps"), std::invalid_argument);
 }
 
 }  // namespace
