@@ -108,10 +108,10 @@ void declare_params(ParamSet& params, LocalEdfConfig& config) {
 
 void declare_params(ParamSet& params, MapperConfig& config) {
   params.add(&config.rate_hz,
-             {"mapping.rate_hz", 15.0, 1.0, 120.0, "Hz",
-              "Depth frames inserted per second (Mapper::frame_due). 15, as the follow-up system "
-              "updated its EDF: at 1-2 m/s that is 7-13 cm of travel per update against a 3 m "
-              "box, and it halves the mapping cost of 30 (every L515 frame)."});
+             {"mapping.rate_hz", 30.0, 1.0, 120.0, "Hz",
+              "Depth frames inserted per second (Mapper::frame_due): every L515 frame. 15 (as the "
+              "follow-up system updated its EDF) halves the mapping cost, but measured here the "
+              "map then lags in bends: vent_2 seed 2 touched the wall at 15 Hz, not at 30."});
   declare_params(params, config.cloud);
   declare_params(params, config.filter);
   declare_params(params, config.map);

@@ -49,7 +49,7 @@ struct LocalEdfConfig {
 };
 
 struct MapperConfig {
-  double rate_hz = 15.0;  // frames inserted per second (Mapper::frame_due)
+  double rate_hz = 30.0;  // frames inserted per second (Mapper::frame_due)
   DepthToCloudConfig cloud;
   CloudFilterConfig filter;
   OccupancyMapConfig map;

@@ -129,8 +129,6 @@ class Mission {
   bool exit_reached(const MissionInputs& in, std::string* why) const;
   void begin_exit(double t_s, const std::string& why);
   void safe_stop(double t_s, const std::string& why);
-  // Replan failed and the executing plan ends: brake along the last line, keep replanning.
-  void brake_while_replanning(double t_s, double remaining_s);
 
   // Commands.
   CommandAck execute(const OperatorCommand& command, double t_s);
@@ -175,7 +173,6 @@ class Mission {
   double executing_t0_s_ = 0.0;
   double next_replan_s_ = 0.0;
   int consecutive_failures_ = 0;
-  bool bridging_ = false;  // executing a brake_while_replanning() trajectory
   std::optional<planning::PlanResult> last_plan_;
   double last_plan_start_s_ = 0.0;
   std::optional<planning::PlanResult> last_attempt_;

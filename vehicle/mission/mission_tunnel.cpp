@@ -38,8 +38,6 @@ void Mission::step_in_tunnel(const MissionInputs& in) {
   if (remaining_s >= config_.trajectory_reserve_s) return;
   if (exit_point_dir_) {
     begin_exit(t, "executing trajectory ends at the exit found by the centre line");
-  } else if (!bridging_ && consecutive_failures_ < config_.max_replan_failures) {
-    brake_while_replanning(t, remaining_s);
   } else {
     safe_stop(t, "executing trajectory ends in " + text::num(remaining_s) +
                      " s without a new plan (" + std::to_string(consecutive_failures_) +
@@ -72,7 +70,6 @@ void Mission::replan(const MissionInputs& in) {
     execute_trajectory(SplicedTrajectory::make(executing_, t - executing_t0_s_, commit_s, planned),
                        t);
     consecutive_failures_ = 0;
-    bridging_ = false;
     ++stats_.replans_ok;
     last_plan_ = std::move(result);
     last_plan_start_s_ = t + commit_s;
@@ -161,29 +158,6 @@ void Mission::begin_exit(double t_s, const std::string& why) {
              "exit: " + why + "; running out " + text::num(config_.exit_runout_m) + " m along " +
                  text::vec(dir) + ", braking at " + text::num(config_.deceleration_mps2) +
                  " m/s^2");
-}
-
-void Mission::brake_while_replanning(double t_s, double remaining_s) {
-  // The last plan ran short (its line ended at a map frontier) and the replan after it failed.
-  // Brake along the last centre line exactly as the safe stop would, but keep replanning while
-  // braking: the map grows as the vehicle flies on, and a plan that succeeds takes over from the
-  // braking trajectory. Only when the braking ends without a plan (or max_replan_failures is
-  // reached) does the mission abort.
-  bridging_ = true;
-  const FlatState s = server_.executing_state(t_s);
-  const std::vector<Vec3> path =
-      last_plan_ ? last_plan_->center_line.waypoints_world : std::vector<Vec3>{};
-  auto stop = stop_along_path(kinematic(s), path, 0.0, config_.deceleration_mps2);
-  if (!stop) {
-    safe_stop(t_s, "executing trajectory ends in " + text::num(remaining_s) +
-                       " s without a new plan, vehicle already at rest");
-    return;
-  }
-  execute_trajectory(std::move(stop), t_s);
-  event(MissionEvent::Kind::kWarning, t_s,
-        "executing trajectory ends in " + text::num(remaining_s) + " s without a new plan (" +
-            std::to_string(consecutive_failures_) +
-            " consecutive replan failures): braking along the last centre line while replanning");
 }
 
 void Mission::safe_stop(double t_s, const std::string& why) {

@@ -186,6 +186,8 @@ CenterLineExtractor::Ascent CenterLineExtractor::gradient_ascend(
     const Vec3 candidate = out.p_world + (step / norm) * g_plane;
     if (field.is_known(candidate)) {
       const double d = field.distance(candidate);
+      // Climbing toward unobserved space only chases a distance the unseen wall would cut short.
+      if (!field.is_known(candidate + (d / norm) * g_plane)) break;
       if (d > out.distance_m) {
         out.p_world = candidate;
         out.distance_m = d;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/log/log.h"
 #include "vehicle/app/mission_flight.h"
 #include "vehicle/app/reference_flight.h"
 #include "vehicle/app/vehicle_config.h"
@@ -75,6 +76,7 @@ void bench_mission(const std::string& world_name, double speed, int runs) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  tunnelfly::log::set_level(tunnelfly::log::Level::kWarn);
   const std::string what = argc > 1 ? argv[1] : "all";
   const int runs = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
   if (what == "reference" || what == "all") {
