@@ -1,8 +1,9 @@
 // End-to-end test of the dashboard in headless Chromium (Debian /usr/bin/chromium driven by
 // playwright-core; never a downloaded browser) with the REAL vehicle: starts tunnelfly-vehicle
 // (straight world, no --auto-confirm, paced to the wall clock) and tunnelfly-ground over loopback
-// DDS, opens the dashboard, waits for the entrance, sets 1.2 m/s with the slider (bounded by the
-// vehicle's advertised 2.5 m/s), confirms the entrance with the two-step button, checks the acks,
+// DDS, opens the dashboard, waits for the entrance, sets 1.0 m/s with the slider (the vehicle starts
+// at 0.8; the slider is bounded by the vehicle's advertised 2.5 m/s), confirms the entrance with
+// the two-step button, checks the acks,
 // follows the flight to HOVER, and saves a screenshot into the build tree
 // (tests/e2e/dashboard.png). The speed is set while the vehicle awaits the operator, the one state
 // where set_speed is always accepted, so the test does not race the flight.
@@ -75,7 +76,7 @@ async function main() {
   const port = await freePort();
   // The vehicle prints nothing on stdout until its summary: it is started, not waited for.
   const vehicle = spawn(path.join(bin, 'vehicle/app/tunnelfly-vehicle'),
-                        ['--world', 'straight', '--speed', '1.0', '--seed', '1', '--realtime',
+                        ['--world', 'straight', '--speed', '0.8', '--seed', '1', '--realtime',
                          '--vehicle-id', vehicleId, '--param', `transport.link.domain_id=${domain}`,
                          '--param', 'run.mission_time_limit_s=1200'],
                         { env: { ...process.env, ...env }, stdio: ['ignore', 'pipe', 'inherit'] });
@@ -116,11 +117,11 @@ async function main() {
   if (Number(max) !== 2.5) throw new Error(`slider max ${max}, expected the vehicle's 2.5 m/s`);
   const shown = await page.$eval('#speed-max', (e) => e.textContent);
   if (shown !== '2.50') throw new Error(`speed range label shows "${shown}", expected 2.50`);
-  await page.$eval('#speed-slider', (s) => { s.value = '1.2'; s.dispatchEvent(new Event('input')); });
+  await page.$eval('#speed-slider', (s) => { s.value = '1.0'; s.dispatchEvent(new Event('input')); });
   await page.click('#speed-send');
   await logHas('accepted', 'set_speed');
-  await wait(() => document.getElementById('speed-setpoint').textContent === '1.20', null, 20000);
-  step('speed set to 1.2 m/s and acked');
+  await wait(() => document.getElementById('speed-setpoint').textContent === '1.00', null, 20000);
+  step('speed set from the default 0.8 to 1.0 m/s and acked');
 
   const confirm = page.locator('#confirm-btn');
   await wait(() => !document.getElementById('confirm-btn').disabled, null, 20000);
@@ -132,8 +133,8 @@ async function main() {
   if (!(await confirm.getAttribute('class')).includes('armed')) throw new Error('confirm did not arm');
   await confirm.click({ force: true });  // confirm, within the 5 s window
   step(`armed and confirmed in ${Date.now() - armedAt} ms`);
-  await logHas('accepted', 'approaching the entrance at 1.2 m/s');
-  step('entrance confirmed and acked: approach at 1.2 m/s');
+  await logHas('accepted', 'approaching the entrance at 1 m/s');
+  step('entrance confirmed and acked: approach at 1.0 m/s');
 
   await wait(() => document.getElementById('mission-state').textContent === 'HOVER', null, 240000);
   step('flight ended in HOVER');

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <random>
@@ -113,13 +114,15 @@ std::string Operator::last_state() const {
 
 namespace tunnelfly::testing {
 
-std::unique_ptr<ChildProcess> start_real_vehicle(const Isolation& iso,
+std::unique_ptr<ChildProcess> start_real_vehicle(const Isolation& iso, double speed_mps,
                                                  const std::vector<std::string>& extra) {
+  char speed[32];
+  std::snprintf(speed, sizeof(speed), "%.3f", speed_mps);
   std::vector<std::string> argv = {built_program("vehicle/app/tunnelfly-vehicle"),
                                    "--world",
                                    "straight",
                                    "--speed",
-                                   "1.0",
+                                   speed,
                                    "--seed",
                                    "1",
                                    "--realtime",

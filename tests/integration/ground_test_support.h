@@ -76,10 +76,11 @@ class Operator {
 
 namespace tunnelfly::testing {
 
-// The real tunnelfly-vehicle on the `straight` world at 1 m/s, seed 1, waiting for the operator
-// (no --auto-confirm), paced to the wall clock (--realtime: link timeouts are wall-clock on the
-// ground side), with the mission time limit raised so a slow CI machine never times it out.
-std::unique_ptr<ChildProcess> start_real_vehicle(const Isolation& iso,
+// The real tunnelfly-vehicle on the `straight` world, seed 1, with `speed_mps` as its default
+// tunnel speed, waiting for the operator (no --auto-confirm), paced to the wall clock (--realtime:
+// link timeouts are wall-clock on the ground side), with the mission time limit raised so a slow
+// CI machine never times it out.
+std::unique_ptr<ChildProcess> start_real_vehicle(const Isolation& iso, double speed_mps = 1.0,
                                                  const std::vector<std::string>& extra = {});
 
 // The vehicle's one JSON summary line (stdout) within timeout_s, or null.

@@ -1,7 +1,9 @@
 // Multi-process tests of the whole operator path with the REAL vehicle: tunnelfly-vehicle (the
 // full onboard stack on the simulated `straight` world, no --auto-confirm) and tunnelfly-ground
 // over loopback DDS, with the WebSocket test client playing the browser. Each test flies one
-// mission to HOVER (~15 s simulated, paced to the wall clock; slower on a loaded machine).
+// mission to HOVER (~15 s simulated, paced to the wall clock; slower on a loaded machine). The
+// vehicle starts with 0.8 m/s as its default and the operator sets 1.0 m/s, so the setpoint
+// visibly changes while the flight stays at the speed the vehicle is tuned and tested for.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -31,7 +33,7 @@ bool contains(const json& m, const std::string& field, const std::string& text) 
 class VehicleGroundTest : public ::testing::Test {
  protected:
   void start(bool with_ground = true) {
-    vehicle_ = start_real_vehicle(iso_);
+    vehicle_ = start_real_vehicle(iso_, kDefaultSpeedMps);
     if (!with_ground) return;
     ground_ = std::make_unique<GroundProcess>(iso_);
     ASSERT_TRUE(ground_->started()) << ground_->process().output();
@@ -75,14 +77,16 @@ TEST_F(VehicleGroundTest, OperatorFliesToHoverAndEveryCommandIsAcked) {
   EXPECT_GT(find_last(op.ws().messages(), "entrance").value("confidence", 0.0), 0.5);
   EXPECT_GT(op.ws().map_voxels().size(), 0u);
 
-  json a = op.command("set_speed", 1.2);
+  EXPECT_DOUBLE_EQ(find_last(op.ws().messages(), "state").value("speed_setpoint_mps", 0.0),
+                   kDefaultSpeedMps);
+  json a = op.command("set_speed", kOperatorSpeedMps);
   EXPECT_EQ(a.value("result", ""), "accepted") << a.dump();
-  EXPECT_TRUE(contains(a, "reason", "1.2")) << a.dump();
+  EXPECT_TRUE(contains(a, "reason", "speed set to 1 m/s")) << a.dump();
   a = op.command("confirm_entrance", 0);
   EXPECT_EQ(a.value("result", ""), "accepted") << a.dump();
-  EXPECT_TRUE(contains(a, "reason", "approaching the entrance at 1.2 m/s")) << a.dump();
+  EXPECT_TRUE(contains(a, "reason", "approaching the entrance at 1 m/s")) << a.dump();
   ASSERT_TRUE(op.wait_state("IN_TUNNEL", kToTunnelS)) << "last state " << op.last_state();
-  a = op.command("set_speed", 1.0);  // applied at the next replan inside the tunnel
+  a = op.command("set_speed", kOperatorSpeedMps);  // applied at the next replan in the tunnel
   EXPECT_EQ(a.value("result", ""), "accepted") << a.dump();
   EXPECT_TRUE(contains(a, "reason", "next replan")) << a.dump();
   expect_flight_ends_in_hover(op);
@@ -115,7 +119,7 @@ TEST_F(VehicleGroundTest, OperatorFliesToHoverAndEveryCommandIsAcked) {
   }
   // The state the browser saw reflected the operator's speed.
   EXPECT_TRUE(!find_last(ms, "state", [](const json& m) {
-                 return std::abs(m.value("speed_setpoint_mps", 0.0) - 1.2) < 1e-9;
+                 return std::abs(m.value("speed_setpoint_mps", 0.0) - kOperatorSpeedMps) < 1e-9;
                }).is_null());
   EXPECT_TRUE(ground_->process().running());
 }
@@ -131,6 +135,7 @@ TEST_F(VehicleGroundTest, GroundKilledMidFlightGivesTheBrowserTheWholeMapAgain) 
   auto op = std::make_unique<Operator>(restarted->port());
   ASSERT_TRUE(op->connected());
   ASSERT_TRUE(op->wait_state("AWAIT_OPERATOR", kToAwaitS)) << "last state " << op->last_state();
+  EXPECT_EQ(op->command("set_speed", kOperatorSpeedMps).value("result", ""), "accepted");
   EXPECT_EQ(op->command("confirm_entrance", 0).value("result", ""), "accepted");
   ASSERT_TRUE(op->wait_state("IN_TUNNEL", kToTunnelS)) << "last state " << op->last_state();
   const std::size_t voxels_before = op->ws().map_voxels().size();
@@ -174,7 +179,7 @@ TEST_F(VehicleGroundTest, GroundKilledMidFlightGivesTheBrowserTheWholeMapAgain) 
       10.0));
   // Commands work through the new ground: set_speed is accepted in the tunnel and refused after
   // it, either way the vehicle acks it.
-  const json a = op->command("set_speed", 1.0);
+  const json a = op->command("set_speed", kOperatorSpeedMps);
   EXPECT_EQ(a.value("type", ""), "ack") << a.dump();
   EXPECT_NE(a.value("result", ""), "timeout") << a.dump();
   expect_flight_ends_in_hover(*op);
@@ -223,8 +228,10 @@ TEST_F(VehicleGroundTest, BadCommandsAreRefusedWhileTheFlightGoesOn) {
   a = op.command("set_speed", 0.05);
   EXPECT_EQ(a.value("result", ""), "rejected") << a.dump();
   // The same browser command id twice: the second is refused by the ground, not re-sent.
-  const json cmd = {
-      {"token", kTestToken}, {"kind", "set_speed"}, {"value", 1.1}, {"command_id", 4242}};
+  const json cmd = {{"token", kTestToken},
+                    {"kind", "set_speed"},
+                    {"value", kOperatorSpeedMps},
+                    {"command_id", 4242}};
   op.ws().send_text(cmd.dump());
   EXPECT_EQ(op.send_expecting_error(cmd.dump()).value("code", ""), "duplicate_command_id");
 
@@ -239,7 +246,7 @@ TEST_F(VehicleGroundTest, BadCommandsAreRefusedWhileTheFlightGoesOn) {
   EXPECT_EQ(a.value("result", ""), "rejected") << a.dump();
   EXPECT_TRUE(ground_->process().running());
   expect_flight_ends_in_hover(op);
-  // The first set_speed 1.1 (id 4242) was accepted, so the flight flew at 1.1 m/s.
+  // The first set_speed (id 4242) was accepted: the operator's speed, not the default, was flown.
   EXPECT_FALSE(find_last(op.ws().messages(), "ack", [](const json& m) {
                  return m.value("client_command_id", 0) == 4242 &&
                         m.value("result", "") == "accepted";

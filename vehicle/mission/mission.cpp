@@ -184,11 +184,21 @@ void Mission::step_approach(const MissionInputs& in) {
 }
 
 bool Mission::check_clearance(const MissionInputs& in) {
-  if (!std::isfinite(in.clearance_m) || in.clearance_m >= config_.min_clearance_m) return true;
+  if (!std::isfinite(in.clearance_m) || in.clearance_m >= config_.min_clearance_m) {
+    low_clearance_since_s_.reset();
+    return true;
+  }
   const std::string why = "clearance " + text::num(in.clearance_m) + " m below the bound " +
                           text::num(config_.min_clearance_m) + " m";
   if (state_ == MissionState::kInTunnel) {
-    safe_stop(in.t_s, why);
+    // Inside, stopping in the downwash is no refuge: keep flying the last valid trajectory while
+    // the 10 Hz replanning re-centres the vehicle, and stop only if that does not recover.
+    if (!low_clearance_since_s_) {
+      low_clearance_since_s_ = in.t_s;
+      event(MissionEvent::Kind::kWarning, in.t_s, why + "; continuing while replanning re-centres");
+    }
+    if (in.t_s - *low_clearance_since_s_ < config_.clearance_recovery_s) return true;
+    safe_stop(in.t_s, why + " for " + text::num(in.t_s - *low_clearance_since_s_) + " s");
   } else {
     stats_.abort_reason = why;
     held_ = false;

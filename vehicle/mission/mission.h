@@ -173,6 +173,7 @@ class Mission {
   double executing_t0_s_ = 0.0;
   double next_replan_s_ = 0.0;
   int consecutive_failures_ = 0;
+  std::optional<double> low_clearance_since_s_;  // inside: when the clearance first fell low
   std::optional<planning::PlanResult> last_plan_;
   double last_plan_start_s_ = 0.0;
   std::optional<planning::PlanResult> last_attempt_;

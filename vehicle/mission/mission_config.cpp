@@ -60,8 +60,13 @@ const std::vector<Field>& table() {
        "Consecutive failed replans (the last valid trajectory keeps flying) before the safe "
        "stop: 5 periods = 0.5 s, well inside a 1.9 m plan at up to 2.5 m/s."},
       {&C::min_clearance_m, nullptr, "min_clearance", 0.0, 1.0, "m",
-       "EDF at the vehicle centre below this triggers the safe stop: 0.20 m is the propeller "
-       "radius of the 0.40 m vehicle, i.e. the props are about to touch the wall."},
+       "EDF at the vehicle centre below this is a warning and, if it lasts, the safe stop: "
+       "0.20 m is the propeller radius of the 0.40 m vehicle, i.e. the props are about to touch "
+       "the wall."},
+      {&C::clearance_recovery_s, nullptr, "clearance_recovery", 0.0, 10.0, "s",
+       "Inside the tunnel, how long the clearance may stay below the bound while the replanning "
+       "re-centres the vehicle before the safe stop (the issue's 'continue on the last valid "
+       "trajectory while replanning'); 1 s is 10 replans. Outside, low clearance holds at once."},
       {&C::replan_overrun_budget_s, nullptr, "replan_overrun_budget", 0.001, 1.0, "s",
        "A replan taking longer than this (wall clock) is counted and warned: half the 0.1 s "
        "period, the time the commit horizon leaves for planning onboard."},

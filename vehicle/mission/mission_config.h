@@ -21,7 +21,8 @@ struct MissionConfig {
   // Intra-tunnel.
   double replan_period_s = 0.1;           // 10 Hz peri-replanning
   int max_replan_failures = 5;            // consecutive failures before the safe stop
-  double min_clearance_m = 0.2;           // EDF at the vehicle below this -> safe stop
+  double min_clearance_m = 0.2;           // EDF at the vehicle below this -> warning, then safe stop
+  double clearance_recovery_s = 1.0;      // inside: time allowed to recover before the safe stop
   double replan_overrun_budget_s = 0.05;  // a replan taking longer (wall clock) is warned
   double trajectory_reserve_s = 0.2;      // executing plan ending sooner than this -> stop/exit
   double exit_margin_m = 0.3;             // EXIT once this close (along track) to the exit point

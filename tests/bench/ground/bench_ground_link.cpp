@@ -56,9 +56,9 @@ int fail(const char* what) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double speed_mps = argc > 1 ? std::stod(argv[1]) : 1.2;
+  const double speed_mps = argc > 1 ? std::stod(argv[1]) : 1.0;
   const Isolation iso;
-  auto vehicle = start_real_vehicle(iso);
+  auto vehicle = start_real_vehicle(iso, 0.8);
   GroundProcess ground(iso);
   if (!ground.started()) return fail("ground did not start");
   Operator op(ground.port());

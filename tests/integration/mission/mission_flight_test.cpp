@@ -51,20 +51,11 @@ TEST_P(CatalogueMission, TraversesAtOneMetrePerSecond) {
 
 INSTANTIATE_TEST_SUITE_P(Tunnels, CatalogueMission,
                          ::testing::Values(Case{"straight", 1}, Case{"straight", 2},
-                                           Case{"curved_1", 2}, Case{"curved_2", 1},
-                                           Case{"curved_2", 2}, Case{"curved_3", 1},
-                                           Case{"curved_3", 2}, Case{"vent_2", 1},
-                                           Case{"vent_2", 2}));
-
-// KNOWN GAP (issue 4 stays open): these flights abort today. vent_1: at the end of the 60 deg bend
-// the centre line shortens (collinear sphere contacts next to unmapped wall) and the mission
-// safe-stops after one failed replan; curved_1 seed 1: the clearance stop fires just past the exit.
-// Run with --gtest_also_run_disabled_tests to see them.
-TEST(Mission, DISABLED_KnownGapVentOneAndCurvedOneSeedOne) {
-  expect_clean_traverse(fly("vent_1", 1.0, 1), "vent_1 seed 1");
-  expect_clean_traverse(fly("vent_1", 1.0, 2), "vent_1 seed 2");
-  expect_clean_traverse(fly("curved_1", 1.0, 1), "curved_1 seed 1");
-}
+                                           Case{"curved_1", 1}, Case{"curved_1", 2},
+                                           Case{"curved_2", 1}, Case{"curved_2", 2},
+                                           Case{"curved_3", 1}, Case{"curved_3", 2},
+                                           Case{"vent_1", 1}, Case{"vent_1", 2},
+                                           Case{"vent_2", 1}, Case{"vent_2", 2}));
 
 TEST(Mission, StraightTunnelAtOtherSpeeds) {
   for (double speed : {0.5, 1.5, 2.0}) {

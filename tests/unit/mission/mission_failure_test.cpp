@@ -137,13 +137,27 @@ TEST(MissionFailure, DegenerateGeometryIsACentreLineFailureCountedTowardsTheStop
       << rig.mission.stats().abort_reason;
 }
 
-TEST(MissionFailure, ClearanceBelowTheBoundInsideTheTunnelStopsSafely) {
+TEST(MissionFailure, BriefLowClearanceInsideTheTunnelIsAWarningNotAStop) {
   MissionRig rig(testing::default_mission_config(), 6.0);
   rig.mission.set_auto_confirm(true);
   ASSERT_TRUE(rig.run_until([&] { return rig.vehicle.p_world_body.x() > 1.0; }, 40.0));
   rig.clearance_override = 0.15;
-  rig.tick();
-  EXPECT_EQ(rig.mission.state(), MissionState::kAbort);
+  const double recovery = rig.mission.config().clearance_recovery_s;
+  EXPECT_FALSE(rig.run_until([&] { return rig.mission.state() != MissionState::kInTunnel; },
+                             rig.t + 0.5 * recovery));
+  EXPECT_NE(rig.events_text().find("continuing while replanning re-centres"), std::string::npos);
+  rig.clearance_override.reset();
+  ASSERT_TRUE(rig.run_until_state(MissionState::kHover, rig.t + 40.0)) << rig.events_text();
+}
+
+TEST(MissionFailure, ClearanceBelowTheBoundInsideTheTunnelStopsSafelyIfItLasts) {
+  MissionRig rig(testing::default_mission_config(), 6.0);
+  rig.mission.set_auto_confirm(true);
+  ASSERT_TRUE(rig.run_until([&] { return rig.vehicle.p_world_body.x() > 1.0; }, 40.0));
+  rig.clearance_override = 0.15;
+  const double t_low = rig.t;
+  ASSERT_TRUE(rig.run_until_state(MissionState::kAbort, rig.t + 5.0));
+  EXPECT_GE(rig.t - t_low, rig.mission.config().clearance_recovery_s - 0.02);
   const std::string reason = rig.mission.stats().abort_reason;
   EXPECT_NE(reason.find("clearance 0.15 m below the bound 0.2 m"), std::string::npos) << reason;
   rig.clearance_override.reset();

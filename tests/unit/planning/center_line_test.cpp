@@ -171,6 +171,38 @@ TEST(CenterLine, StandingStartHasNoDirection) {
   EXPECT_FALSE(line.spline.has_value());
 }
 
+// A square tube whose walls past x = 1 are mapped only on the right (y = -0.3): the left half of
+// the section (from x = 0.7) is unobserved, so the EDF (distance to observed walls) grows towards
+// it, as on the inner side of a bend not yet seen. That is a map frontier, not the tunnel's end.
+class OneWallSeen : public mapping::DistanceField {
+ public:
+  double distance(const Vec3& p) const override {
+    return p.x() <= 1.0 ? tube_.distance(p) : std::min(p.y() + 0.3, tube_.max_distance());
+  }
+  Vec3 gradient(const Vec3& p) const override {
+    return p.x() <= 1.0 ? tube_.gradient(p) : Vec3::UnitY();
+  }
+  bool is_known(const Vec3& p) const override {
+    // Observed less deep on the left than the right wall's contacts reach.
+    return tube_.is_known(p) && (p.x() <= 0.7 || p.y() < 0.05);
+  }
+  double max_distance() const override { return tube_.max_distance(); }
+
+ private:
+  AnalyticTube tube_ = AnalyticTube::straight_square(-0.5, 6.0, 0.3);
+};
+
+TEST(CenterLine, GrowingDistanceNextToUnknownSpaceIsAFrontierNotTheExit) {
+  const OneWallSeen field;
+  CenterLineExtractor extractor({});
+  const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), field);
+  EXPECT_EQ(line.stop, CenterLineStop::kMapFrontier)
+      << line.detail << " end dir " << line.end_direction_world.transpose() << " last "
+      << line.waypoints_world.back().transpose();
+  // The ascent does not climb into the unobserved half: the waypoints stay near the true axis.
+  for (const Vec3& w : line.waypoints_world) EXPECT_LT(std::abs(w.y()), kVoxel) << w.transpose();
+}
+
 TEST(CenterLine, StartInUnknownSpaceIsAFrontier) {
   AnalyticTube tube = AnalyticTube::straight_square(-0.5, 6.0, 0.3);
   tube.set_frontier(Vec3(-0.1, 0, 0), Vec3::UnitX());
