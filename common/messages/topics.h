@@ -26,6 +26,8 @@ struct TopicQos {
   bool reliable;          // false: best effort
   bool transient_local;   // false: volatile (late joiners get nothing old)
   int history_depth;      // KEEP_LAST depth per instance (writer history = late-joiner history)
+  bool reader_keep_all;   // readers KEEP_ALL: a burst larger than history_depth (the vehicle's
+                          // map replay) must not overwrite samples the reader has not taken yet
   double max_blocking_s;  // reliable writers: how long dds_write may block on a full history
   const char* reason;
 };
@@ -41,6 +43,10 @@ struct TopicQos {
 //              heartbeat with a new ground session id, so a (re)started ground always gets the
 //              whole map even after more than 64 updates. Large snapshots can fill the writer
 //              history (WhcHigh 500 KiB), hence the longer blocking time and a checked return code.
+//              Readers are KEEP_ALL: the replay writes more than 64 updates in a burst, and a
+//              keep-last-64 reader that has not taken them yet would drop the oldest and break
+//              the map chain (seen on a loaded machine: the new ground stuck after the full).
+//              Events are KEEP_ALL on the reader for the same reason.
 //  trajectory  reliable, transient-local, keep-last 1 per (vehicle, kind): newest centre line and
 //              executed path, each sent whole.
 //  markers     reliable, transient-local, keep-last 1: the accumulated detections, sent whole.

@@ -152,6 +152,8 @@ dds_entity_t Participant::create_writer(Topic topic) {
 dds_entity_t Participant::create_reader(Topic topic) {
   const TopicQos& row = topic_qos(topic);
   dds_qos_t* qos = make_qos(row);
+  // History is not a request/offer policy: a deeper reader still matches the writer.
+  if (row.reader_keep_all) dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
   const dds_entity_t r = dds_create_reader(participant_, topic_entity(topic), qos, nullptr);
   dds_delete_qos(qos);
   return check_entity(r, std::string("dds_create_reader(") + row.name + ")");

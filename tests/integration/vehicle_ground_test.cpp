@@ -25,6 +25,8 @@ constexpr double kToAwaitS = 120.0;  // settle 2 s + localise (simulated)
 constexpr double kToTunnelS = 60.0;  // approach ~3 s (simulated)
 constexpr double kToHoverS = 120.0;  // tunnel ~6 s + exit + stop (simulated)
 constexpr double kSummaryS = 30.0;   // linger 1.5 s, then the summary line
+constexpr double kDefaultSpeedMps = 0.8;   // --speed of the vehicle
+constexpr double kOperatorSpeedMps = 1.0;  // what the operator sets
 
 bool contains(const json& m, const std::string& field, const std::string& text) {
   return m.is_object() && m.value(field, "").find(text) != std::string::npos;

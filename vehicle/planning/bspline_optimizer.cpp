@@ -30,10 +30,12 @@ const std::vector<ParamField<CostWeights>>& weight_table() {
 
 const std::vector<ParamField<C>>& table() {
   static const std::vector<ParamField<C>> fields = {
-      {&C::max_solver_time_s, nullptr, "max_solver_time", 0.001, 0.1, "s",
+      {&C::max_solver_time_s, nullptr, "max_solver_time", 0.001, 5.0, "s",
        "Wall-clock cap of one solve (Ceres max_solver_time_in_seconds), a safety net only: the "
-       "iteration cap bounds the solve (~1-3 ms CPU), and a binding wall-clock cap would make "
-       "plans depend on machine load. The follow-up system caps at 3-15 ms on the vehicle."},
+       "iteration cap bounds the solve (~1-3 ms CPU). A binding wall-clock cap makes plans "
+       "depend on machine load (measured: a 50 ms cap broke same-seed-same-flight on a loaded "
+       "2-core machine), so the default is far above any real solve; the follow-up system "
+       "capped at 3-15 ms on its vehicle, where the replan deadline is real."},
       {nullptr, &C::max_iterations, "max_iterations", 1, 500, "1",
        "Levenberg-Marquardt iteration cap; the problem is nearly quadratic and converges in a "
        "few."},

@@ -14,7 +14,7 @@ namespace tunnelfly::planning {
 
 struct OptimizerConfig {
   CostWeights weights;
-  double max_solver_time_s = 0.05;  // wall-clock safety cap of one solve (see declare_params)
+  double max_solver_time_s = 1.0;  // wall-clock safety cap of one solve (see declare_params)
   int max_iterations = 30;
   double function_tolerance = 1e-8;  // relative cost change that ends the solve
 };
