@@ -13,8 +13,10 @@ constexpr double kStuckDistanceM = 0.05;
 
 estimation::EntranceLocalizerConfig with_world_markers(estimation::EntranceLocalizerConfig c,
                                                        const sim::World& world) {
-  // The operator installed the markers, so their ids are mission knowledge, not ground truth.
+  // The operator installed the markers, so their dictionary and ids are mission knowledge, not
+  // ground truth.
   if (world.spec().markers && world.spec().markers->ids.size() == 4) {
+    c.detector.dictionary = estimation::dictionary_from_name(world.spec().markers->dictionary);
     for (int i = 0; i < 4; ++i) c.expected_ids[i] = world.spec().markers->ids[i];
   }
   return c;
