@@ -149,7 +149,7 @@ TEST(PlannerParams, EveryParameterDeclaredOnceWithItsDefault) {
   }
   params.set("planning.center_line.min_samples", 8);
   EXPECT_EQ(config.center_line.min_samples, 8);
-  EXPECT_THROW(params.set("planning.optimizer.max_solver_time", 5.0), std::invalid_argument);
+  EXPECT_THROW(params.set("planning.optimizer.max_solver_time", 50.0), std::invalid_argument);
   validate(config);
   TunnelPlanner planner(config);  // a loaded config builds a planner
 }
