@@ -13,14 +13,30 @@ endfunction()
 
 # tunnelfly_gtest(<name> LABELS unit|integration SOURCES ... LIBS ... [TIMEOUT s] [ENV k=v ...])
 # One GoogleTest executable registered as one ctest entry (so labels and timeouts stay simple).
+# SHARDS suffix1 filter1 suffix2 filter2 ...: instead of one ctest entry, one per gtest filter
+# (named <name>_<suffix>), so `ctest -j` runs the slow parts of one binary side by side.
 function(tunnelfly_gtest name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "LABELS;SOURCES;LIBS;ENV" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "LABELS;SOURCES;LIBS;ENV;SHARDS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
-  add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
-  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+  set(tests "")
+  if(ARG_SHARDS)
+    list(LENGTH ARG_SHARDS n)
+    math(EXPR last "${n} - 1")
+    foreach(i RANGE 0 ${last} 2)
+      math(EXPR j "${i} + 1")
+      list(GET ARG_SHARDS ${i} suffix)
+      list(GET ARG_SHARDS ${j} filter)
+      add_test(NAME ${name}_${suffix} COMMAND ${name} --gtest_color=no --gtest_filter=${filter})
+      list(APPEND tests ${name}_${suffix})
+    endforeach()
+  else()
+    add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
+    set(tests ${name})
+  endif()
+  set_tests_properties(${tests} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
     ENVIRONMENT "TUNNELFLY_SOURCE_DIR=${PROJECT_SOURCE_DIR};TUNNELFLY_BINARY_DIR=${PROJECT_BINARY_DIR};${ARG_ENV}")
 endfunction()

@@ -65,7 +65,7 @@ void GroundBridge::publish_state(MissionFlight& flight, double t) {
   s.q_world_body = e.state.q_world_body;
   s.mission_state = flight.mission().state();
   s.speed_setpoint_mps = flight.mission().speed_setpoint();
-  const mapping::DistanceField& field = flight.mapper().distance_field();
+  const mapping::DistanceField& field = flight.mapping().distance_field();
   s.clearance_m = field.is_known(s.p_world_body) ? field.distance(s.p_world_body) : -1.0;
   s.tracked_features = e.tracked_features;
   s.estimator_health = e.healthy ? "ok" : e.health;
@@ -74,7 +74,7 @@ void GroundBridge::publish_state(MissionFlight& flight, double t) {
 
 void GroundBridge::publish_map(MissionFlight& flight, double t) {
   next_map_s_ = t + 1.0 / config_.map_rate_hz;
-  map_codec::MapUpdate update = flight.mapper().next_map_update(link_.full_snapshot_wanted());
+  map_codec::MapUpdate update = flight.mapping().next_map_update(link_.full_snapshot_wanted());
   if (!update.full && update.zstd_bytes.empty()) return;
   link_.publish_map(update, t);
 }

@@ -48,7 +48,7 @@ MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& confi
       vehicle_(world, config, options.flight.seed),
       estimator_(config.estimator, options.flight.seed * 7919 + 1),
       camera_(world, config.camera, options.flight.seed * 104729 + 2),
-      mapper_(config.mapping),
+      mapping_(config.mapping),
       localizer_(with_world_markers(config.entrance, world)),
       tracker_(config.features),
       controller_(config.se3),
@@ -78,7 +78,7 @@ void MissionFlight::account(const char* module, std::chrono::steady_clock::time_
 }
 
 double MissionFlight::edf_clearance() const {
-  const mapping::DistanceField& field = mapper_.distance_field();
+  const mapping::DistanceField& field = mapping_.distance_field();
   const Vec3& p = estimate_.state.p_world_body;
   return field.is_known(p) ? field.distance(p) : std::numeric_limits<double>::quiet_NaN();
 }
@@ -103,7 +103,7 @@ void MissionFlight::mission_tick() {
   in.t_s = now_s();
   in.estimate = estimate_;
   in.entrance = entrance_;
-  in.field = &mapper_.distance_field();
+  in.field = &mapping_.distance_field();
   in.tunnel_dimension_m = world_.spec().size_m;
   in.clearance_m = edf_clearance();
   mission_.update(in);
@@ -129,23 +129,38 @@ void MissionFlight::track_features(const GreyFrame& grey) {
   }
 }
 
+// The worker's thread-CPU per frame (on a shared machine wall time is mostly other processes),
+// and the main thread's wall time spent waiting for it at hand-over (and copying the snapshot).
+void MissionFlight::collect_mapping_costs() {
+  for (const mapping::MapperTimings& t : mapping_.take_timings()) {
+    result_.mapping_ms.add(t.total_time.cpu_ms);
+    result_.module_wall_s["mapping_cpu"] += t.total_time.cpu_ms * 1e-3;
+  }
+  result_.module_wall_s["mapping_wait"] = mapping_.stats().handover_wall_s;
+}
+
 void MissionFlight::camera_tick() {
   const RigidBodyState& truth = vehicle_.true_state();
   const int64_t now_ns = std::llround(truth.t_s * 1e9);
-  const bool map = mapper_.frame_due(truth.t_s);
+  const bool map =
+      mapping_.frame_due(truth.t_s, estimate_.state.p_world_body, estimate_.state.q_world_body);
   const bool localise = mission_.wants_entrance_localisation();
   const bool track = feature_period_ns_ > 0 && now_ns >= next_feature_ns_;
-  if (!map && !localise && !track) return;  // nobody needs this frame: do not render it
+  if (!map && !localise && !track) {  // nobody needs this frame: do not render it
+    mapping_.hand_over();  // the frame of the previous tick reaches planning now
+    collect_mapping_costs();
+    return;
+  }
   auto t0 = std::chrono::steady_clock::now();
-  const DepthFrame depth = camera_.render_depth(truth, truth.t_s);
+  DepthFrame depth = camera_.render_depth(truth, truth.t_s);
   account("render_depth", t0);
+  // Rendered while the worker finished the previous frame; handed over at this same tick.
+  mapping_.hand_over();
+  collect_mapping_costs();
   if (map) {
-    t0 = std::chrono::steady_clock::now();
-    const mapping::MapperTimings timing =
-        mapper_.insert(depth, estimate_.state.p_world_body, estimate_.state.q_world_body);
-    // CPU time of this thread: on a shared machine the wall time is mostly other processes.
-    result_.mapping_ms.add(timing.total_time.cpu_ms);
-    account("mapping", t0);
+    // The localiser below still reads this frame: the mapper gets a copy then.
+    mapping_.submit(localise ? depth : std::move(depth), estimate_.state.p_world_body,
+                    estimate_.state.q_world_body);
   }
   if (!localise && !track) return;
   t0 = std::chrono::steady_clock::now();

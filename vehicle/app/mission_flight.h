@@ -19,7 +19,7 @@
 #include "vehicle/control/se3_controller.h"
 #include "vehicle/control/trajectory_server.h"
 #include "vehicle/estimation/entrance_localizer.h"
-#include "vehicle/mapping/mapper.h"
+#include "vehicle/mapping/mapping_pipeline.h"
 #include "vehicle/mission/mission.h"
 #include "vehicle/planning/tunnel_planner.h"
 #include "vehicle/sim/sensors/rgbd_camera.h"
@@ -41,7 +41,9 @@ struct MissionResult {
   CostStats mapping_ms;
   double tunnel_time_s = 0.0;     // IN_TUNNEL entry to EXIT
   int min_tracked_features = -1;
-  std::map<std::string, double> module_wall_s;  // where the time went
+  // Where the time went [s]: main-thread wall time per module, except mapping_cpu (the mapping
+  // worker's thread CPU) and mapping_wait (main thread blocked on it at hand-over).
+  std::map<std::string, double> module_wall_s;
   std::string abort_reason;
 };
 
@@ -60,7 +62,7 @@ class MissionFlight {
   const mission::Mission& mission() const { return mission_; }
   const PoseEstimate& estimate() const { return estimate_; }
   const RigidBodyState& truth() const { return vehicle_.true_state(); }
-  mapping::Mapper& mapper() { return mapper_; }
+  mapping::MappingPipeline& mapping() { return mapping_; }
   const estimation::EntranceLocalizer& localizer() const { return localizer_; }
   const EntranceEstimate& entrance() const { return entrance_; }
   const ReferenceState& reference() const { return reference_; }
@@ -69,6 +71,7 @@ class MissionFlight {
  private:
   void control_tick();
   void camera_tick();
+  void collect_mapping_costs();
   void track_features(const GreyFrame& grey);
   void mission_tick();
   bool finished();
@@ -81,7 +84,7 @@ class MissionFlight {
   SimulatedVehicle vehicle_;
   TruthPoseEstimator estimator_;
   sim::RgbdCamera camera_;
-  mapping::Mapper mapper_;
+  mapping::MappingPipeline mapping_;
   estimation::EntranceLocalizer localizer_;
   estimation::FeatureTracker tracker_;
   control::Se3Controller controller_;

@@ -2,6 +2,7 @@
 # in the .cpp files; the public headers speak Eigen and the standard library.
 find_package(PCL 1.13 REQUIRED COMPONENTS common filters kdtree)
 find_package(octomap REQUIRED CONFIG)
+find_package(Threads REQUIRED)
 
 tunnelfly_module(mapping
   SOURCES
@@ -11,7 +12,8 @@ tunnelfly_module(mapping
     occupancy_map.cpp
     local_edf.cpp
     mapper.cpp
+    mapping_pipeline.cpp
   PUBLIC_LIBS tunnelfly::common tunnelfly::map_codec
-  PRIVATE_LIBS ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES} ${PCL_KDTREE_LIBRARIES}
+  PRIVATE_LIBS Threads::Threads ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES} ${PCL_KDTREE_LIBRARIES}
     ${OCTOMAP_LIBRARIES})
 target_include_directories(tunnelfly_mapping SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 
 namespace tunnelfly::mapping {
 namespace {
@@ -41,6 +42,15 @@ LocalEdf::LocalEdf(const LocalEdfConfig& config, double resolution_m)
   }
   lower_buckets_.resize(static_cast<std::size_t>(max_dsq_) + 1);
   lower_min_bucket_ = max_dsq_ + 1;
+}
+
+void LocalEdf::copy_field_from(const LocalEdf& other) {
+  if (other.dims_ != dims_ || other.resolution_m_ != resolution_m_) {
+    throw std::invalid_argument("LocalEdf::copy_field_from: windows differ in size or resolution");
+  }
+  origin_ = other.origin_;
+  initialised_ = other.initialised_;
+  cells_ = other.cells_;  // same size: no allocation
 }
 
 bool LocalEdf::obstacle_valid(const Vec3i& local, const Cell& c) const {

@@ -53,6 +53,11 @@ class LocalEdf final : public DistanceField {
   bool is_known(const Vec3& p_world) const override;
   double max_distance() const override { return max_voxels_ * resolution_m_; }
 
+  // Copies what the queries read (window placement and cells), not the update's scratch grid and
+  // queues: the snapshot planning reads while another thread keeps updating the original. Both
+  // must come from the same config.
+  void copy_field_from(const LocalEdf& other);
+
   bool initialised() const { return initialised_; }
   Vec3 box_min_world() const;
   Vec3 box_max_world() const;

@@ -39,6 +39,13 @@ const MapperConfig& validated(const MapperConfig& c) {
   if (!(c.rate_hz > 0.0)) {
     throw std::invalid_argument("mapping.rate_hz = " + std::to_string(c.rate_hz) + " must be > 0");
   }
+  const KeyframeGateConfig& g = c.keyframe;
+  if (!(g.min_travel_m >= 0.0 && g.min_rotation_rad >= 0.0 && g.max_interval_s >= 0.0)) {
+    throw std::invalid_argument("mapping.keyframe.* must be >= 0 (min_travel_m = " +
+                                std::to_string(g.min_travel_m) + ", min_rotation_rad = " +
+                                std::to_string(g.min_rotation_rad) + ", max_interval_s = " +
+                                std::to_string(g.max_interval_s) + ")");
+  }
   validate(c.cloud);
   validate(c.map);
   return c;
@@ -67,12 +74,14 @@ MapperTimings Mapper::insert(const DepthFrame& frame, const Vec3& p_world_body,
   std::vector<Vec3> ray_ends = filter_.voxelise(cloud.clear_endpoints_world);
   t.clear_rays = ray_ends.size();
   ray_ends.insert(ray_ends.end(), points.begin(), points.end());
+  // A coarse grid moves by half a leaf per axis from frame to frame (8 anchors in turn), so a
+  // hovering vehicle still sends rays through every voxel within a few frames.
+  const int k = static_cast<int>(frames_inserted_ % 8);
+  const Vec3 anchor(0.5 * (k & 1), 0.5 * ((k >> 1) & 1), 0.5 * ((k >> 2) & 1));
   if (config_.filter.free_ray_leaf_m > 0.0) {
-    // The coarse grid moves by half a leaf per axis from frame to frame (8 anchors in turn), so
-    // a hovering vehicle still sends rays through every voxel within a few frames.
-    const int k = static_cast<int>(frames_inserted_ % 8);
-    const Vec3 offset(0.5 * (k & 1), 0.5 * ((k >> 1) & 1), 0.5 * ((k >> 2) & 1));
-    ray_ends = filter_.voxelise(ray_ends, config_.filter.free_ray_leaf_m, offset);
+    ray_ends = filter_.voxelise(ray_ends, config_.filter.free_ray_leaf_m, anchor);
+  } else if (config_.filter.far_ray_leaf_m > 0.0) {
+    ray_ends = thin_far_rays(cloud.p_world_sensor, std::move(ray_ends), anchor);
   }
   ++frames_inserted_;
   t.filter_time = stage.elapsed();
@@ -99,11 +108,42 @@ MapperTimings Mapper::insert(const DepthFrame& frame, const Vec3& p_world_body,
   return t;
 }
 
-bool Mapper::frame_due(double t_s) {
+std::vector<Vec3> Mapper::thin_far_rays(const Vec3& p_world_sensor, std::vector<Vec3> ray_ends,
+                                        const Vec3& anchor) const {
+  // Every ray passes the space near the sensor, so far endpoints are dense in angle: per coarse
+  // cell one ray carves the far field as well, while the near ones (the tunnel walls beside the
+  // vehicle, whose misses keep the walls thin) all stay.
+  const double far_sq = config_.filter.far_ray_range_m * config_.filter.far_ray_range_m;
+  std::vector<Vec3> far;
+  std::size_t kept = 0;
+  for (const Vec3& p : ray_ends) {
+    if ((p - p_world_sensor).squaredNorm() > far_sq) {
+      far.push_back(p);
+    } else {
+      ray_ends[kept++] = p;
+    }
+  }
+  ray_ends.resize(kept);
+  const std::vector<Vec3> coarse = filter_.voxelise(far, config_.filter.far_ray_leaf_m, anchor);
+  ray_ends.insert(ray_ends.end(), coarse.begin(), coarse.end());
+  return ray_ends;
+}
+
+bool Mapper::frame_due(double t_s, const Vec3& p_world_body, const Quat& q_world_body) {
   if (t_s + 1e-9 < next_due_s_) return false;
   const double period_s = 1.0 / config_.rate_hz;
   // Next slot on the fixed grid after t_s: no drift, and a late frame does not shift the grid.
   next_due_s_ = (std::floor((t_s + 1e-9) / period_s) + 1.0) * period_s;
+  const KeyframeGateConfig& g = config_.keyframe;
+  const bool key = !any_keyframe_ ||
+                   (p_world_body - last_keyframe_p_).norm() >= g.min_travel_m ||
+                   last_keyframe_q_.angularDistance(q_world_body) >= g.min_rotation_rad ||
+                   t_s - last_keyframe_t_s_ + 1e-9 >= g.max_interval_s;
+  if (!key) return false;
+  any_keyframe_ = true;
+  last_keyframe_t_s_ = t_s;
+  last_keyframe_p_ = p_world_body;
+  last_keyframe_q_ = q_world_body;
   return true;
 }
 

@@ -45,10 +45,12 @@ class Mapper {
   // Validates the whole config (std::invalid_argument naming the key and limit).
   explicit Mapper(const MapperConfig& config);
 
-  // Rate limiting for the caller (mapping.rate_hz): true when a frame sampled at t_s [s] should
-  // be inserted, on a fixed grid of 1 / rate_hz from t = 0. With the 30 Hz camera and 15 Hz it
-  // picks every other frame. Simulated time only, so it is deterministic.
-  bool frame_due(double t_s);
+  // Frame selection for the caller: true when a frame sampled at t_s [s] at the estimated body
+  // pose should be inserted. Slots lie on a fixed grid of 1 / rate_hz from t = 0 (with the 30 Hz
+  // camera and 15 Hz it picks every other frame); of those, the keyframe gate keeps the ones where
+  // the body moved, turned or waited enough since the last inserted frame. Simulated time and the
+  // pose estimate only, so it is deterministic.
+  bool frame_due(double t_s, const Vec3& p_world_body, const Quat& q_world_body);
 
   // p_world_body, q_world_body: the estimated body pose at the frame's sample time.
   MapperTimings insert(const DepthFrame& frame, const Vec3& p_world_body, const Quat& q_world_body);
@@ -63,6 +65,10 @@ class Mapper {
   map_codec::MapUpdate next_map_update(bool force_full);
 
  private:
+  // Free-ray endpoints beyond mapping.filter.far_ray_range_m go through a far_ray_leaf_m grid.
+  std::vector<Vec3> thin_far_rays(const Vec3& p_world_sensor, std::vector<Vec3> ray_ends,
+                                  const Vec3& anchor) const;
+
   MapperConfig config_;
   CloudFilter filter_;
   OccupancyMap map_;
@@ -71,6 +77,10 @@ class Mapper {
   bool sent_full_ = false;
   std::uint64_t frames_inserted_ = 0;  // selects the free-ray grid anchor
   double next_due_s_ = 0.0;
+  bool any_keyframe_ = false;  // the gate's reference below is set
+  double last_keyframe_t_s_ = 0.0;
+  Vec3 last_keyframe_p_ = Vec3::Zero();
+  Quat last_keyframe_q_ = Quat::Identity();
 };
 
 }  // namespace tunnelfly::mapping

@@ -10,6 +10,20 @@ namespace {
 
 std::string num(double v) { return std::to_string(v); }
 
+void declare_far_rays(ParamSet& params, CloudFilterConfig& config) {
+  params.add(&config.far_ray_leaf_m,
+             {"mapping.filter.far_ray_leaf_m", 0.1, 0.0, 0.5, "m",
+              "> 0: free-space rays to endpoints farther than far_ray_range_m go to a VoxelGrid of "
+              "them at this leaf (moving anchor); nearer ones are all cast. Far endpoints are dense "
+              "in angle (rays out of a tunnel exit or down its axis cast ~500k voxel steps a "
+              "frame); 0.1 m casts ~40% fewer steps and keeps every near-wall miss."});
+  params.add(&config.far_ray_range_m,
+             {"mapping.filter.far_ray_range_m", 1.5, 0.1, 20.0, "m",
+              "Range from the sensor beyond which far_ray_leaf_m applies: 1.5 m is past the walls "
+              "of a 0.6-0.9 m tunnel in the camera's 70 deg field of view (0.45 m off-axis at the "
+              "image edge 0.6 m ahead)."});
+}
+
 }  // namespace
 
 void declare_params(ParamSet& params, DepthToCloudConfig& config) {
@@ -62,6 +76,7 @@ void declare_params(ParamSet& params, CloudFilterConfig& config) {
               "frame). 0.1 m cuts ray steps ~3x, but near-wall misses become rarer and the "
               "straight-tunnel closed loop flew with 2.7x the lateral RMSE (0.043 vs 0.016 m), "
               "so the default 0 casts one ray per filtered hit."});
+  declare_far_rays(params, config);
 }
 
 void declare_params(ParamSet& params, OccupancyMapConfig& config) {
@@ -84,6 +99,12 @@ void declare_params(ParamSet& params, OccupancyMapConfig& config) {
               "Rays are cast at most this far: the EDF box reaches 3 m ahead and the planner "
               "~2 m; ray cost grows with length (open air: ~15% fewer distinct voxels than 4 m); "
               "longer returns only clear space up to this range."});
+  params.add(&config.free_ray_radius_m,
+             {"mapping.map.free_ray_radius_m", 0.025, 0.0, 1.0, "m",
+              "> 0: a free-space ray clears only the voxels it traverses whose centre lies within "
+              "this distance of the ray (a thin ray); 0: every voxel it touches (OctoMap). See "
+              "docs/perception.md: rays grazing a convex wall (the inner wall of a bend, seen "
+              "past the corner) touch its surface voxels every frame and erode it."});
   params.add(&config.bound_half_extent_m,
              {"mapping.map.bound_half_extent_m", 200.0, 1.0, 1000.0, "m",
               "The map only grows within this half-extent around the world origin."});
@@ -106,12 +127,35 @@ void declare_params(ParamSet& params, LocalEdfConfig& config) {
               "The window shifts once its ideal origin moved this far, batching slab loads."});
 }
 
+void declare_params(ParamSet& params, KeyframeGateConfig& config) {
+  params.add(&config.min_travel_m,
+             {"mapping.keyframe.min_travel_m", 0.02, 0.0, 1.0, "m",
+              "A frame is inserted once the estimated body moved this far since the last one "
+              "(~0.4 voxel). At 30 Hz every frame passes from 0.6 m/s up; hovering frames that "
+              "only repeat the scene are skipped (they cost ~13 ms of CPU each). 0: no gate."});
+  params.add(&config.min_rotation_rad,
+             {"mapping.keyframe.min_rotation_rad", 0.035, 0.0, 1.0, "rad",
+              "... or turned this far (2 deg: a wall point 1 m away moves ~0.7 voxel in the "
+              "image)."});
+  params.add(&config.max_interval_s,
+             {"mapping.keyframe.max_interval_s", 0.2, 0.0, 5.0, "s",
+              "... or this long passed: a still vehicle keeps refining the occupancy odds at 5 Hz "
+              "(a wall voxel saturates after ~4 hits). 0: every rate slot."});
+}
+
 void declare_params(ParamSet& params, MapperConfig& config) {
   params.add(&config.rate_hz,
              {"mapping.rate_hz", 30.0, 1.0, 120.0, "Hz",
-              "Depth frames inserted per second (Mapper::frame_due): every L515 frame. 15 (as the "
+              "Depth frames inserted per second at most (Mapper::frame_due): every L515 frame. 15 (as the "
               "follow-up system updated its EDF) halves the mapping cost, but measured here the "
               "map then lags in bends: vent_2 seed 2 touched the wall at 15 Hz, not at 30."});
+  params.add_int(&config.worker_thread,
+                 {"mapping.worker_thread", 1, 0, 1, "1",
+                  "1: the mapping pipeline inserts frames on its own thread beside the control "
+                  "and planning loop (as onboard, where mapping is its own process); 0: inline. "
+                  "Planning sees each frame one camera period later in both, so both fly the "
+                  "same flight; 1 roughly halves the simulation's wall time on two cores."});
+  declare_params(params, config.keyframe);
   declare_params(params, config.cloud);
   declare_params(params, config.filter);
   declare_params(params, config.map);

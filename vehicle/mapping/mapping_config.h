@@ -26,6 +26,10 @@ struct CloudFilterConfig {
   // > 0: free-space rays go to a VoxelGrid of hits and no-return endpoints at this leaf; every
   // hit still counts as occupied. 0 (default): one free ray per filtered hit.
   double free_ray_leaf_m = 0.0;
+  // > 0 (and free_ray_leaf_m 0): only endpoints farther than far_ray_range_m from the sensor go
+  // through a grid of this leaf (the far field is carved by fewer rays).
+  double far_ray_leaf_m = 0.1;
+  double far_ray_range_m = 1.5;
 };
 
 struct OccupancyMapConfig {
@@ -36,6 +40,7 @@ struct OccupancyMapConfig {
   double clamp_max = 0.97;
   double occupancy_threshold = 0.5;
   double max_insert_range_m = 3.0;     // rays longer than this only clear space up to it
+  double free_ray_radius_m = 0.025;    // > 0: a ray clears only voxels whose centre is this near it
   double bound_half_extent_m = 200.0;  // map limited to |x|,|y|,|z| <= this around the world origin
 };
 
@@ -48,8 +53,19 @@ struct LocalEdfConfig {
   double recentre_threshold_m = 0.1;  // shift the window once its ideal origin moved this far
 };
 
+// Which depth frames are worth inserting: a hovering vehicle sees the same scene frame after frame,
+// so frames are taken when the estimated pose moved or turned enough, and at least every
+// max_interval_s (Mapper::frame_due). min_travel_m = 0 and min_rotation_rad = 0 take every slot.
+struct KeyframeGateConfig {
+  double min_travel_m = 0.02;       // ~0.4 voxel: at >= 0.6 m/s every 30 Hz frame passes
+  double min_rotation_rad = 0.035;  // 2 deg: a 1 m wall point moves ~0.7 voxel
+  double max_interval_s = 0.2;      // keeps refining (and un-sticking) the map while still
+};
+
 struct MapperConfig {
-  double rate_hz = 30.0;  // frames inserted per second (Mapper::frame_due)
+  double rate_hz = 30.0;  // frames inserted per second at most (Mapper::frame_due)
+  int worker_thread = 1;  // MappingPipeline: 1 inserts on its own thread, 0 inline (same result)
+  KeyframeGateConfig keyframe;
   DepthToCloudConfig cloud;
   CloudFilterConfig filter;
   OccupancyMapConfig map;
@@ -60,6 +76,7 @@ void declare_params(ParamSet& params, DepthToCloudConfig& config);
 void declare_params(ParamSet& params, CloudFilterConfig& config);
 void declare_params(ParamSet& params, OccupancyMapConfig& config);
 void declare_params(ParamSet& params, LocalEdfConfig& config);
+void declare_params(ParamSet& params, KeyframeGateConfig& config);
 void declare_params(ParamSet& params, MapperConfig& config);
 
 // Cross-field checks the ranges cannot express (clamp_min < clamp_max, ...): throws

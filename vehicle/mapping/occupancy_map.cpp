@@ -92,6 +92,8 @@ std::vector<VoxelChange> OccupancyMap::insert_scan(
   };
   const octomap::point3d origin = to_point(p_world_sensor);
   const double max_range = config_.max_insert_range_m;
+  const double thin_radius = config_.free_ray_radius_m;
+  const double thin_radius_sq = thin_radius * thin_radius;
 
   // Same update as OccupancyOcTreeBase::computeUpdate without a BBX, with the free-space rays
   // given separately from the hits.
@@ -115,7 +117,16 @@ std::vector<VoxelChange> OccupancyMap::insert_scan(
     if (!tree.computeRayKeys(origin, to_point(clipped), ray)) continue;
     ++stats_.rays;
     stats_.ray_voxels += ray.size();
-    for (const octomap::OcTreeKey& key : ray) free_cells.insert(pack(key));
+    if (thin_radius <= 0.0) {
+      for (const octomap::OcTreeKey& key : ray) free_cells.insert(pack(key));
+      continue;
+    }
+    const Vec3 u = (clipped - p_world_sensor).normalized();
+    for (const octomap::OcTreeKey& key : ray) {
+      const octomap::point3d c = tree.keyToCoord(key);
+      const Vec3 rel = Vec3(c.x(), c.y(), c.z()) - p_world_sensor;
+      if ((rel - rel.dot(u) * u).squaredNorm() <= thin_radius_sq) free_cells.insert(pack(key));
+    }
   }
   ClampedKeyCache& clamped = impl_->clamped_free;
   const float clamp_min_log_odds = tree.getClampingThresMinLog();

@@ -63,6 +63,7 @@ const char* to_string(MissionEvent::Kind kind);
 struct MissionStats {
   int replans = 0;  // intra-tunnel replans attempted
   int replans_ok = 0;
+  int shorter_plans_skipped = 0;  // ok plans not taken: the executing one reaches further, clear
   int replan_failures = 0;  // total failed attempts (exit-ahead 'too short' not counted)
   int max_consecutive_failures = 0;
   int replan_overruns = 0;         // replans over the wall-clock budget
@@ -124,6 +125,10 @@ class Mission {
 
   // Intra-tunnel.
   void replan(const MissionInputs& in);
+  // True when `planned` (from the commit time on) ends keep_horizon_margin sooner than the
+  // executing trajectory and the executing one stays clear on the current map.
+  bool executing_reaches_further(const planning::PlanResult& planned, const MissionInputs& in,
+                                 double t_s) const;
   void record_plan_time(const planning::PlanResult& result);
   void note_exit(const planning::CenterLine& line);
   bool exit_reached(const MissionInputs& in, std::string* why) const;

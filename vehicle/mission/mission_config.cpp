@@ -73,6 +73,12 @@ const std::vector<Field>& table() {
       {&C::trajectory_reserve_s, nullptr, "trajectory_reserve", 0.05, 2.0, "s",
        "When the executing trajectory ends within this time and no new plan arrived, stop (or "
        "exit, if the exit is known) rather than let it run out at speed: two replan periods."},
+      {&C::keep_horizon_margin_s, nullptr, "keep_horizon_margin", 0.0, 10.0, "s",
+       "A successful replan whose trajectory ends this much sooner than the executing one (a "
+       "centre line cut short by a poorly mapped stretch, e.g. just past a bend) is not taken "
+       "while the executing one, sampled every 0.05 s from the commit time on, keeps the "
+       "min_clearance bound in known space on the current map: taking it would leave the vehicle "
+       "one failed replan from the safe stop. Plans ending at the exit are always taken."},
       {&C::exit_margin_m, nullptr, "exit.margin", 0.0, 2.0, "m",
        "The exit counts as reached when the vehicle is this close along track to the point "
        "where the centre line stopped with 'exit reached' (half of a 0.6 m tunnel)."},

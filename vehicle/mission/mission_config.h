@@ -25,6 +25,8 @@ struct MissionConfig {
   double clearance_recovery_s = 1.0;      // inside: time allowed to recover before the safe stop
   double replan_overrun_budget_s = 0.05;  // a replan taking longer (wall clock) is warned
   double trajectory_reserve_s = 0.2;      // executing plan ending sooner than this -> stop/exit
+  double keep_horizon_margin_s = 0.5;     // a new plan this much shorter than the executing one
+                                          // is not taken while the executing one stays clear
   double exit_margin_m = 0.3;             // EXIT once this close (along track) to the exit point
   double exit_clearance_margin_m = 0.05;  // or when the EDF at the vehicle exceeds D/2 + this
   // Post-tunnel and stops.

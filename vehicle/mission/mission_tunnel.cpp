@@ -64,6 +64,11 @@ void Mission::replan(const MissionInputs& in) {
     note_exit(result.center_line);
   last_attempt_ = result;
 
+  if (result.ok() && executing_reaches_further(result, in, t)) {
+    ++stats_.shorter_plans_skipped;
+    consecutive_failures_ = 0;  // the planner works; the map ahead is just short for now
+    return;
+  }
   if (result.ok()) {
     const double commit_s = planner_.config().commit_time_s;
     auto planned = std::make_shared<const PiecewiseQuintic>(*result.trajectory);
@@ -91,6 +96,23 @@ void Mission::replan(const MissionInputs& in) {
     safe_stop(
         t, std::to_string(consecutive_failures_) + " consecutive replan failures, last: " + what);
   }
+}
+
+bool Mission::executing_reaches_further(const planning::PlanResult& planned,
+                                        const MissionInputs& in, double t_s) const {
+  if (!executing_ || !in.field) return false;
+  if (planned.center_line.stop == planning::CenterLineStop::kExitReached) return false;
+  const double from_s = t_s - executing_t0_s_ + planner_.config().commit_time_s;
+  const double executing_left_s = executing_->duration() - from_s;
+  if (planned.trajectory->duration() + config_.keep_horizon_margin_s > executing_left_s) {
+    return false;
+  }
+  constexpr double kCheckStepS = 0.05;
+  for (double tau = from_s; tau <= executing_->duration(); tau += kCheckStepS) {
+    const Vec3 p = executing_->sample(tau).p;
+    if (!in.field->is_known(p) || in.field->distance(p) < config_.min_clearance_m) return false;
+  }
+  return true;
 }
 
 void Mission::record_plan_time(const planning::PlanResult& result) {

@@ -55,10 +55,16 @@ const std::vector<ParamField<C>>& table() {
        "Cap on descent steps per sample: an octant sample travels at most ~55 deg of arc to the "
        "contact circle, ~6 voxel steps plus ~7 halvings."},
       {&C::min_plane_conditioning, nullptr, "min_plane_conditioning", 0.0, 1.0, "1",
-       "The descended points count as collinear (the plane normal is not trusted) when the "
-       "smallest/largest in-plane singular value is below this: a full cross-section gives ~1 (a "
-       "ring or four walls), a slot or a tunnel whose side walls are not yet mapped gives two "
-       "strips on opposite walls, 0.2-0.4 on the real map, whose normal is random."},
+       "The descended points count as collinear (the plane normal is not trusted) when, projected "
+       "on the plane normal to the travel direction, their smaller/larger spread is below this: "
+       "a ring or four walls give ~1, three walls (one side of a bend not yet seen) ~0.4, two "
+       "opposite walls (a slot, or floor and ceiling nearer than the quantised side walls) ~0."},
+      {&C::min_wall_normal_spread, nullptr, "min_wall_normal_spread", 0.0, 0.5, "1",
+       "Contacts that span no cross-section (conditioning below min_plane_conditioning) still "
+       "give the axis as the direction most perpendicular to the wall normals at them (the EDF "
+       "gradient 0.05 m inside the sphere), when the second eigenvalue of the normals' mean "
+       "outer product exceeds this: floor + ceiling + one side wall give ~0.3, floor + ceiling "
+       "alone ~0. Three walls are the rule just past a bend, where the inner wall is hidden."},
       {&C::min_valid_sample_fraction, nullptr, "min_valid_sample_fraction", 0.1, 1.0, "1",
        "Fraction of the samples that must reach a wall for the plane fit to be trusted; 0.5 keeps "
        "the rear half-sphere enough near a frontier."},
@@ -73,14 +79,15 @@ const std::vector<ParamField<C>>& table() {
        "step: 0.35 rad per 0.05 m is a bend radius of 0.14 m, sharper than any flyable tunnel."},
       {&C::min_collinear_spread_m, nullptr, "min_collinear_spread", 0.0, 1.0, "m",
        "Descended points that are collinear (only two opposite walls touched) still fix the "
-       "direction to the plane normal to their line, resolved by the previous direction, when they "
+       "direction to the plane normal to their line, resolved by the last step's direction, when "
+       "they "
        "lie at least this far apart (one voxel); closer points are a cluster that fixes nothing."},
       {nullptr, &C::max_consecutive_fallbacks, "max_consecutive_fallbacks", 0, 40, "1",
-       "Steps in a row whose direction needed a fallback (collinear fit resolved by the previous "
-       "direction; previous direction kept for a clustered, ambiguous or sharply turning fit or "
-       "too "
-       "few wall samples) before the search stops degenerate: 4 steps = 0.2 m, two voxels of rough "
-       "map bridged, never a whole slot or open space."},
+       "Steps in a row whose direction needed a fallback (collinear fit resolved by the last "
+       "step's direction; that direction kept for a clustered, ambiguous or sharply turning fit "
+       "or too few wall samples) before the search stops degenerate: 4 steps = 0.2 m, two voxels "
+       "of rough map bridged, never a whole slot or open space. The last step's direction is its "
+       "chord, re-centred by the ascent, so it follows a bend the fits cannot see."},
       {&C::exit_margin_m, nullptr, "exit_margin", 0.0, 0.5, "m",
        "Exit when EDF(p) > D/2 + this: half a voxel of map quantisation so the centre of a tunnel "
        "of exactly D does not read as its exit."},
@@ -284,11 +291,12 @@ struct CenterLineExtractor::StepResult {
   // Set when the direction did not come from a clean plane fit: the kind of fallback.
   std::string fallback;
   bool walls_lost = false;  // the fallback was for too few samples reaching any wall
+  std::string note;         // a clean step found by other means than the plane fit
 };
 
 CenterLineExtractor::StepResult CenterLineExtractor::next_direction(
-    const Vec3& p_world, const Vec3& dir, double edf, const Vec3& p_line_start,
-    const mapping::DistanceField& field) {
+    const Vec3& p_world, const Vec3& dir, const Vec3& fallback_dir, double edf,
+    const Vec3& p_line_start, const mapping::DistanceField& field) {
   StepResult r;
   const double radius = edf + config_.sphere_margin_m;
   std::vector<Vec3> points = sphere_random_sample(p_world, dir, radius);
@@ -326,27 +334,57 @@ CenterLineExtractor::StepResult CenterLineExtractor::next_direction(
     // A patch of rough or missing wall: carry on along the previous direction (bounded by
     // max_consecutive_fallbacks), so a gap of a voxel or two does not end the line.
     r.ok = true;
-    r.dir = dir;
-    r.fallback = "too few wall samples, previous direction kept";
+    r.dir = fallback_dir;
+    r.fallback = "too few wall samples, last step's direction kept";
     r.walls_lost = true;
     return r;
   }
-  fitted_direction(on_wall, dir, &r);
+  fitted_direction(on_wall, p_world, radius, dir, fallback_dir, field, &r);
   return r;
 }
 
-void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall, const Vec3& dir,
+namespace {
+
+// How well the contacts surround the line in the cross-section: sqrt of the smaller / larger
+// eigenvalue of their scatter projected on the plane normal to dir (1: a ring or four walls, 0:
+// two opposite walls). Strips along the tunnel on two opposite walls span a plane too, but one
+// containing dir, whose normal is meaningless; projected they collapse to two clusters. Three
+// walls (one side not mapped yet) give ~0.4 and a trustworthy plane.
+double cross_section_conditioning(const std::vector<Vec3>& points, const Vec3& dir) {
+  Vec3 e1, e2;
+  complete_frame(dir, &e1, &e2);
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Vec3& q : points) mean += Eigen::Vector2d(q.dot(e1), q.dot(e2));
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const Vec3& q : points) {
+    const Eigen::Vector2d d = Eigen::Vector2d(q.dot(e1), q.dot(e2)) - mean;
+    scatter += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
+  const double hi = eig.eigenvalues()(1), lo = std::max(eig.eigenvalues()(0), 0.0);
+  return hi > 0.0 ? std::sqrt(lo / hi) : 0.0;
+}
+
+}  // namespace
+
+void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall,
+                                           const Vec3& center_world, double radius,
+                                           const Vec3& dir, const Vec3& fallback_dir,
+                                           const mapping::DistanceField& field,
                                            StepResult* r) const {
   const PlaneFit fit = fit_plane(on_wall);
-  if (!fit.ok || fit.conditioning < config_.min_plane_conditioning) {
-    collinear_direction(on_wall, dir, fit.conditioning, r);
+  const double conditioning = fit.ok ? cross_section_conditioning(on_wall, dir) : 0.0;
+  if (conditioning < config_.min_plane_conditioning) {
+    if (wall_normal_direction(on_wall, center_world, radius, dir, field, r)) return;
+    collinear_direction(on_wall, dir, fallback_dir, conditioning, r);
     return;
   }
   r->ok = true;
   const double ambiguity = fit.singular_values[2] / fit.singular_values[1];
   if (ambiguity > config_.max_normal_ambiguity) {
-    r->dir = dir;
-    r->fallback = "ambiguous plane normal, previous direction kept";
+    r->dir = fallback_dir;
+    r->fallback = "ambiguous plane normal, last step's direction kept";
     r->detail = describe("plane fit normal ill-defined: singular value ratio", ambiguity,
                          "> max_normal_ambiguity " + std::to_string(config_.max_normal_ambiguity));
     return;
@@ -354,8 +392,8 @@ void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall, con
   const Vec3 normal = fit.normal.dot(dir) < 0.0 ? Vec3(-fit.normal) : fit.normal;
   const double turn = std::acos(std::clamp(normal.dot(dir), -1.0, 1.0));
   if (turn > config_.max_turn_per_step_rad) {
-    r->dir = dir;
-    r->fallback = "sharp turn rejected, previous direction kept";
+    r->dir = fallback_dir;
+    r->fallback = "sharp turn rejected, last step's direction kept";
     r->detail =
         describe("fitted direction turns", turn,
                  "rad > max_turn_per_step " + std::to_string(config_.max_turn_per_step_rad));
@@ -365,8 +403,55 @@ void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall, con
   r->dir = (blend * normal + (1.0 - blend) * dir).normalized();
 }
 
+std::optional<Vec3> CenterLineExtractor::axis_from_wall_normals(
+    const std::vector<Vec3>& on_wall, const Vec3& center_world, double radius,
+    const mapping::DistanceField& field, double* spread) const {
+  // Normals are read a little inside the sphere, off the voxel surface, where the EDF gradient
+  // is defined (on the surface it vanishes).
+  const double inset = std::min(config_.voxel_size_m, 0.5 * radius);
+  Mat3 scatter = Mat3::Zero();
+  int n = 0;
+  for (const Vec3& q : on_wall) {
+    const Vec3 p = q + inset * (center_world - q).normalized();
+    if (!field.is_known(p)) continue;
+    const Vec3 g = field.gradient(p);
+    if (g.norm() < 0.5) continue;  // on a ridge between walls: no single normal
+    const Vec3 normal = g.normalized();
+    scatter += normal * normal.transpose();
+    ++n;
+  }
+  if (n < 3) return std::nullopt;
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(scatter / static_cast<double>(n));  // ascending
+  if (spread != nullptr) *spread = eig.eigenvalues()(1);
+  if (eig.eigenvalues()(1) < config_.min_wall_normal_spread) return std::nullopt;
+  return Vec3(eig.eigenvectors().col(0));
+}
+
+bool CenterLineExtractor::wall_normal_direction(const std::vector<Vec3>& on_wall,
+                                                const Vec3& center_world, double radius,
+                                                const Vec3& dir,
+                                                const mapping::DistanceField& field,
+                                                StepResult* r) const {
+  double spread = 0.0;
+  const std::optional<Vec3> found = axis_from_wall_normals(on_wall, center_world, radius, field,
+                                                           &spread);
+  if (!found) return false;
+  const Vec3 axis = found->dot(dir) < 0.0 ? Vec3(-*found) : *found;
+  const double turn = std::acos(std::clamp(axis.dot(dir), -1.0, 1.0));
+  if (turn > config_.max_turn_per_step_rad) return false;
+  const double blend = config_.direction_blend_new;
+  r->ok = true;
+  r->dir = (blend * axis + (1.0 - blend) * dir).normalized();
+  r->note = "contacts span no cross-section, axis from the wall normals";
+  r->detail = describe("second eigenvalue of the wall normals", spread,
+                       ">= min_wall_normal_spread " +
+                           std::to_string(config_.min_wall_normal_spread));
+  return true;
+}
+
 void CenterLineExtractor::collinear_direction(const std::vector<Vec3>& on_wall, const Vec3& dir,
-                                              double conditioning, StepResult* r) const {
+                                              const Vec3& fallback_dir, double conditioning,
+                                              StepResult* r) const {
   // The sphere touched only two opposite walls (or one): the points lie on a line L across the
   // tunnel. The tunnel runs in the plane normal to L; take the direction in it closest to the
   // previous one, n = normalize(dir - (dir . L) L).
@@ -379,26 +464,40 @@ void CenterLineExtractor::collinear_direction(const std::vector<Vec3>& on_wall, 
   const Vec3 line = eig.eigenvectors().col(2);
   const double spread = 2.0 * std::sqrt(eig.eigenvalues()(2) / on_wall.size());  // ~2 sigma
   const std::string why =
-      describe("descended points nearly collinear, conditioning", conditioning,
+      describe("descended points nearly collinear, cross-section conditioning", conditioning,
                "< min_plane_conditioning " + std::to_string(config_.min_plane_conditioning));
   r->ok = true;
   if (spread < config_.min_collinear_spread_m) {
-    r->dir = dir;
-    r->fallback = "descended points clustered, previous direction kept";
+    r->dir = fallback_dir;
+    r->fallback = "descended points clustered, last step's direction kept";
     r->detail =
         describe(why + "; spread", spread,
                  "m < min_collinear_spread " + std::to_string(config_.min_collinear_spread_m));
     return;
   }
-  const Vec3 projected = dir - dir.dot(line) * line;
-  if (projected.norm() < std::sin(config_.max_turn_per_step_rad)) {
+  if ((dir - dir.dot(line) * line).norm() < std::sin(config_.max_turn_per_step_rad)) {
     r->ok = false;  // the line of contacts runs along the travel direction: nothing to resolve
     r->detail = "plane fit ill-defined: " + why + ", and their line is the travel direction";
     return;
   }
-  r->dir = projected.normalized();
-  r->fallback = "collinear fit resolved with the previous direction";
+  const Vec3 projected = fallback_dir - fallback_dir.dot(line) * line;
+  r->dir = projected.norm() > 1e-6 ? Vec3(projected.normalized()) : dir;
+  r->fallback = "collinear fit resolved with the last step's direction";
   r->detail = why;
+}
+
+Vec3 CenterLineExtractor::step_direction(const std::vector<Vec3>& waypoints,
+                                         const Vec3& dir) const {
+  // The ascent re-centred the end of the last step in the cross-section, so in a bend its chord
+  // has turned with the tunnel even when the previous direction had not. The first step starts
+  // at P, which need not be centred: its chord is mostly that offset, so it is not used.
+  if (waypoints.size() < 3) return dir;
+  const Vec3 chord = waypoints.back() - waypoints[waypoints.size() - 2];
+  if (chord.norm() < 0.5 * config_.step_length_m) return dir;
+  const Vec3 c = chord.normalized();
+  if (std::acos(std::clamp(c.dot(dir), -1.0, 1.0)) > config_.max_turn_per_step_rad) return dir;
+  const double blend = config_.direction_blend_new;
+  return (blend * c + (1.0 - blend) * dir).normalized();
 }
 
 namespace {
@@ -489,11 +588,13 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
     line.waypoints_world.push_back(next.p_world);
     line.distance_m.push_back(next.distance_m);
     line.direction_world.push_back(dir);  // replaced by the new one below when there is one
-    const StepResult turn = next_direction(next.p_world, dir, next.distance_m, p_start, field);
+    const StepResult turn = next_direction(next.p_world, dir, step_direction(line.waypoints_world, dir),
+                                           next.distance_m, p_start, field);
     line.samples_drawn += turn.samples;
     if (!turn.ok) return finish(turn.stop, turn.detail);
     if (turn.fallback.empty()) {
       consecutive_fallbacks = walls_lost_run = 0;
+      if (!turn.note.empty()) notes.add(turn.note, turn.detail, line.waypoints_world.size() - 1);
     } else {
       ++line.fallback_steps;
       notes.add(turn.fallback, turn.detail, line.waypoints_world.size() - 1);

@@ -29,6 +29,7 @@ struct CenterLineConfig {
   double descent_min_step_m = 4e-4;   // on-sphere descent stops when its step halves below this
   int descent_max_steps = 40;
   double min_plane_conditioning = 0.45;  // in-plane spread of the fit (0 = collinear points)
+  double min_wall_normal_spread = 0.15;  // second eigenvalue of the contacts' wall-normal scatter
   double min_valid_sample_fraction = 0.5;
   double direction_blend_new = 0.85;   // dir <- blend * fitted + (1 - blend) * previous
   double max_normal_ambiguity = 0.95;  // smallest / middle singular value of the fit
@@ -111,6 +112,16 @@ class CenterLineExtractor {
   Descent sphere_gradient_descend(Vec3* p_world, const Vec3& center_world, double radius,
                                   const mapping::DistanceField& field) const;
 
+  // The tunnel axis as the direction most perpendicular to the wall normals at the contacts
+  // on_wall of the sphere (center, radius): walls run along a tunnel. Used when the contacts span
+  // no cross-section (one side wall unseen, or floor and ceiling only). Unit, sign arbitrary;
+  // empty when the normals do not span two directions (min_wall_normal_spread), so the axis is
+  // not unique. *spread (optional) receives that second eigenvalue.
+  std::optional<Vec3> axis_from_wall_normals(const std::vector<Vec3>& on_wall,
+                                             const Vec3& center_world, double radius,
+                                             const mapping::DistanceField& field,
+                                             double* spread = nullptr) const;
+
   const CenterLineConfig& config() const { return config_; }
 
  private:
@@ -119,12 +130,24 @@ class CenterLineExtractor {
                             const mapping::DistanceField& field) const;
   Descent descend_freely(Vec3* p_world, const mapping::DistanceField& field) const;
   // Sample, descend and fit at waypoint p (the line started at p_line_start): the next travel
-  // direction, how it was found, or why there is none.
-  StepResult next_direction(const Vec3& p_world, const Vec3& dir, double edf,
-                            const Vec3& p_line_start, const mapping::DistanceField& field);
-  void fitted_direction(const std::vector<Vec3>& on_wall, const Vec3& dir, StepResult* r) const;
-  void collinear_direction(const std::vector<Vec3>& on_wall, const Vec3& dir, double conditioning,
-                           StepResult* r) const;
+  // direction, how it was found, or why there is none. fallback_dir (unit) is the direction a
+  // step takes when the contacts do not define the cross-section: the last re-centred step.
+  StepResult next_direction(const Vec3& p_world, const Vec3& dir, const Vec3& fallback_dir,
+                            double edf, const Vec3& p_line_start,
+                            const mapping::DistanceField& field);
+  void fitted_direction(const std::vector<Vec3>& on_wall, const Vec3& center_world, double radius,
+                        const Vec3& dir, const Vec3& fallback_dir,
+                        const mapping::DistanceField& field, StepResult* r) const;
+  // axis_from_wall_normals() as the step's direction (oriented, blended, turn-checked); true
+  // and r filled when it gives one.
+  bool wall_normal_direction(const std::vector<Vec3>& on_wall, const Vec3& center_world,
+                             double radius, const Vec3& dir, const mapping::DistanceField& field,
+                             StepResult* r) const;
+  void collinear_direction(const std::vector<Vec3>& on_wall, const Vec3& dir,
+                           const Vec3& fallback_dir, double conditioning, StepResult* r) const;
+  // The direction of the step that ended at waypoint i (its chord, re-centred by the ascent),
+  // blended with dir like a fit; dir itself when the chord is short or turns too sharply.
+  Vec3 step_direction(const std::vector<Vec3>& waypoints, const Vec3& dir) const;
 
   CenterLineConfig config_;
   std::mt19937_64 rng_;

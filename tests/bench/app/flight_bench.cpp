@@ -69,7 +69,8 @@ void bench_mission(const std::string& world_name, double speed, int runs) {
   std::printf("mission   %-9s %.1f m/s: realtime_factor median %.2fx (wall), %.2fx (cpu), outcomes: %s\n",
               world_name.c_str(), speed, median(rtf), median(cpu_rtf), outcome.c_str());
   for (const auto& [k, v] : modules) {
-    std::printf("    %-22s %7.3f s wall per simulated s\n", k.c_str(), v / sim_total);
+    const char* what = k == "mapping_cpu" ? "CPU (mapping thread)" : "wall (main thread)";
+    std::printf("    %-22s %7.3f s %s per simulated s\n", k.c_str(), v / sim_total, what);
   }
 }
 

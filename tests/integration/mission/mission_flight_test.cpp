@@ -1,10 +1,11 @@
 // GIVEN a tunnel world WHEN the vehicle flies the whole mission on its own (entrance from markers,
 // auto-confirm, centre line from its own map, 10 Hz replanning) THEN it traverses without touching a
-// wall and ends hovering after the exit. The full 5-seed matrix is in docs (tunnelfly-vehicle runs);
-// CI flies two seeds per world to stay within its time budget.
+// wall and ends hovering after the exit: every catalogue tunnel with seeds 1-5 at 1.0 m/s (the
+// issue's matrix), straight at other speeds, user-made world files. ctest runs it in shards.
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "vehicle/app/mission_flight.h"
 #include "vehicle/app/vehicle_config.h"
@@ -13,10 +14,12 @@
 namespace tunnelfly::app {
 namespace {
 
-MissionResult fly(const std::string& world_name_or_path, double speed, uint64_t seed) {
+MissionResult fly(const std::string& world_name_or_path, double speed, uint64_t seed,
+                  const std::vector<std::string>& overrides = {}) {
   VehicleConfig config;
   ParamSet params;
   declare_all_params(params, config);
+  for (const std::string& kv : overrides) params.apply_override(kv);
   const sim::World world(sim::resolve_world(world_name_or_path));
   MissionOptions options;
   options.flight.speed_mps = speed;
@@ -49,13 +52,20 @@ TEST_P(CatalogueMission, TraversesAtOneMetrePerSecond) {
                                std::to_string(GetParam().seed));
 }
 
-INSTANTIATE_TEST_SUITE_P(Tunnels, CatalogueMission,
-                         ::testing::Values(Case{"straight", 1}, Case{"straight", 2},
-                                           Case{"curved_1", 1}, Case{"curved_1", 2},
-                                           Case{"curved_2", 1}, Case{"curved_2", 2},
-                                           Case{"curved_3", 1}, Case{"curved_3", 2},
-                                           Case{"vent_1", 1}, Case{"vent_1", 2},
-                                           Case{"vent_2", 1}, Case{"vent_2", 2}));
+std::vector<Case> catalogue_cases() {
+  std::vector<Case> cases;
+  for (const char* world : {"straight", "curved_1", "curved_2", "curved_3", "vent_1", "vent_2"}) {
+    for (uint64_t seed = 1; seed <= 5; ++seed) cases.push_back({world, seed});
+  }
+  return cases;
+}
+
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
+  return std::string(info.param.world) + "_seed" + std::to_string(info.param.seed);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tunnels, CatalogueMission, ::testing::ValuesIn(catalogue_cases()),
+                         case_name);
 
 TEST(Mission, StraightTunnelAtOtherSpeeds) {
   for (double speed : {0.5, 1.5, 2.0}) {
@@ -78,6 +88,17 @@ TEST(Mission, SameSeedSameFlight) {
   EXPECT_EQ(a.flight.rmse.lateral, b.flight.rmse.lateral);
   EXPECT_EQ(a.replans, b.replans);
   EXPECT_EQ(a.entrance_error_m, b.entrance_error_m);
+}
+
+// The mapping worker thread changes when frames are inserted in wall time, never what planning
+// sees at a simulated instant: inline mapping flies the very same flight.
+TEST(Mission, MappingThreadOrInlineSameFlight) {
+  const MissionResult threaded = fly("curved_3", 1.0, 2);
+  const MissionResult inline_mapping = fly("curved_3", 1.0, 2, {"mapping.worker_thread=0"});
+  EXPECT_EQ(threaded.flight.duration_s, inline_mapping.flight.duration_s);
+  EXPECT_EQ(threaded.flight.rmse.lateral, inline_mapping.flight.rmse.lateral);
+  EXPECT_EQ(threaded.flight.min_clearance_m, inline_mapping.flight.min_clearance_m);
+  EXPECT_EQ(threaded.replans, inline_mapping.replans);
 }
 
 }  // namespace

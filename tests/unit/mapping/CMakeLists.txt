@@ -15,3 +15,6 @@ tunnelfly_gtest(mapping_codec_test LABELS unit
   SOURCES map_codec_test.cpp
   LIBS tunnelfly::mapping tunnelfly::map_export ${OCTOMAP_LIBRARIES} PkgConfig::ZSTD)
 target_include_directories(mapping_codec_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+tunnelfly_gtest(mapping_pipeline_test LABELS unit
+  SOURCES mapping_pipeline_test.cpp
+  LIBS tunnelfly::mapping)

@@ -187,6 +187,11 @@ TEST(LocalEdf, ShiftedWindowEqualsAFreshlyBuiltOne) {
 TEST(LocalEdf, RemovedObstacleRaisesTheDistance) {
   MapperConfig config;
   config.filter.free_ray_leaf_m = 0.0;  // one ray per hit: the wall clears in a few frames
+  config.filter.far_ray_leaf_m = 0.0;   // (the far ones too: the new wall is 3 m away)
+  // Every voxel a ray touches is cleared: from one fixed pose the thin rays (the default) miss
+  // the centres of a few voxels at the old wall's rim for ever, which is the ray model's business
+  // (occupancy_map_test), not the EDF's.
+  config.map.free_ray_radius_m = 0.0;
   Mapper mapper{config};
   const auto wall_at = [](double x) {
     return std::vector<testing::PlanePatch>{
@@ -234,19 +239,77 @@ TEST(LocalEdf, ThinnedFreeRaysClearARemovedWallWhileHovering) {
   EXPECT_GT(mapper.distance_field().distance(probe), 0.25);
 }
 
+// GIVEN a wall facing the camera WHEN it is 1 m away THEN every free ray is cast with or without the
+// far-ray grid; WHEN it is 3 m away THEN the 0.1 m grid casts far fewer (but still many) rays.
+TEST(Mapper, FarRayGridThinsOnlyTheRaysBeyondItsRange) {
+  const auto rays_to_wall = [](double x_wall, double far_leaf_m) {
+    MapperConfig config;
+    config.filter.far_ray_leaf_m = far_leaf_m;
+    Mapper mapper{config};
+    const std::vector<testing::PlanePatch> wall{
+        {Vec3::UnitX(), x_wall, Vec3(-10, -3.0, -3.0), Vec3(10, 3.0, 3.0)}};
+    const DepthFrame frame = render_depth(wall, depth_intrinsics_320x240(), forward_camera(),
+                                          Vec3::Zero(), Quat::Identity());
+    return mapper.insert(frame, Vec3::Zero(), Quat::Identity()).rays;
+  };
+  EXPECT_EQ(rays_to_wall(1.0, 0.1), rays_to_wall(1.0, 0.0));
+  const std::size_t all = rays_to_wall(2.9, 0.0), thinned = rays_to_wall(2.9, 0.1);
+  EXPECT_LT(thinned, all / 2);
+  EXPECT_GT(thinned, all / 8);
+}
+
+// A body moving at 1 m/s along x: the keyframe gate passes every slot.
+bool due_moving(Mapper& mapper, double t_s) {
+  return mapper.frame_due(t_s, Vec3(t_s, 0.0, 0.0), Quat::Identity());
+}
+
 TEST(Mapper, FrameDueKeepsTheConfiguredRateOnAFixedGrid) {
   MapperConfig config;
   config.rate_hz = 15.0;
   Mapper mapper{config};
   int due = 0;
-  for (int i = 0; i < 300; ++i) due += mapper.frame_due(i / 30.0);  // 10 s of 30 Hz frames
+  for (int i = 0; i < 300; ++i) due += due_moving(mapper, i / 30.0);  // 10 s of 30 Hz frames
   EXPECT_EQ(due, 150);
   MapperConfig every_frame;
   every_frame.rate_hz = 30.0;  // the camera's own rate: every frame
   Mapper every{every_frame};
-  for (int i = 0; i < 30; ++i) EXPECT_TRUE(every.frame_due(i / 30.0)) << i;
+  for (int i = 0; i < 30; ++i) EXPECT_TRUE(due_moving(every, i / 30.0)) << i;
   config.rate_hz = 0.0;
   EXPECT_THROW(Mapper{config}, std::invalid_argument);
+  MapperConfig negative;
+  negative.keyframe.min_travel_m = -0.1;
+  EXPECT_THROW(Mapper{negative}, std::invalid_argument);
+}
+
+// GIVEN the default gate (2 cm, 2 deg, 0.2 s) WHEN the body hovers, creeps, turns or moves THEN only
+// the frames that see something new pass, and a still body still gets a frame every 0.2 s.
+TEST(Mapper, KeyframeGateSkipsFramesThatRepeatTheScene) {
+  Mapper hover{MapperConfig{}};
+  int due = 0;
+  for (int i = 0; i < 30; ++i) due += hover.frame_due(i / 30.0, Vec3::Zero(), Quat::Identity());
+  EXPECT_EQ(due, 5) << "1 s of hover at 30 Hz: the first frame, then one per 0.2 s";
+
+  Mapper creep{MapperConfig{}};
+  due = 0;  // 0.32 m/s: 1.05 cm per frame, so every other frame reaches the 2 cm travel
+  for (int i = 0; i < 30; ++i) {
+    due += creep.frame_due(i / 30.0, Vec3(0.0105 * i, 0, 0), Quat::Identity());
+  }
+  EXPECT_EQ(due, 15);
+
+  Mapper turn{MapperConfig{}};
+  due = 0;  // 75 deg/s yaw in place: 2.5 deg per frame passes every frame
+  for (int i = 0; i < 30; ++i) {
+    const Quat q(Eigen::AngleAxisd(i * 2.5 * M_PI / 180.0, Vec3::UnitZ()));
+    due += turn.frame_due(i / 30.0, Vec3::Zero(), q);
+  }
+  EXPECT_EQ(due, 30);
+
+  MapperConfig off;
+  off.keyframe.min_travel_m = 0.0;  // gate off: every rate slot
+  Mapper ungated{off};
+  due = 0;
+  for (int i = 0; i < 30; ++i) due += ungated.frame_due(i / 30.0, Vec3::Zero(), Quat::Identity());
+  EXPECT_EQ(due, 30);
 }
 
 TEST(LocalEdf, RejectsMaxDistanceBeyondTheOffsetRange) {

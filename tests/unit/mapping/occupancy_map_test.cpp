@@ -113,7 +113,9 @@ TEST(OccupancyMap, ForEachKnownVisitsExactlyTheKnownVoxelsOfTheBox) {
 }
 
 TEST(OccupancyMap, InsertScanMarksHitsWithoutTheirOwnRays) {
-  OccupancyMap map(OccupancyMapConfig{});
+  OccupancyMapConfig supercover;
+  supercover.free_ray_radius_m = 0.0;  // every voxel the ray touches, to count them exactly
+  OccupancyMap map(supercover);
   // One free ray along the axis, hits on the whole wall patch.
   map.insert_scan(Vec3::Zero(), wall_points(2.02), {Vec3(2.02, 0.01, 0.01)});
   EXPECT_TRUE(map.is_occupied(Vec3(2.02, 0.3, 0.3)));
@@ -121,6 +123,32 @@ TEST(OccupancyMap, InsertScanMarksHitsWithoutTheirOwnRays) {
   EXPECT_EQ(map.state_at(Vec3(1.0, 0.15, 0.15)), VoxelState::kUnknown);  // no ray went there
   EXPECT_EQ(map.last_insert_stats().rays, 1u);
   EXPECT_EQ(map.last_insert_stats().free_voxels, 40u);  // 2.0 m of 0.05 m voxels
+}
+
+// GIVEN a wall whose surface voxels were hit (surface at y = 0.29 m in the voxel row y 0.25-0.30)
+// WHEN a ray grazes that row through its free corner, far from the voxel centres, frame after
+// frame (as rays past the inner corner of a bend graze the inner wall) THEN the thin ray (default)
+// leaves the wall alone, the supercover ray (free_ray_radius_m = 0) erodes it; a ray through the
+// voxel centres clears it with either.
+TEST(OccupancyMap, ThinRaysDoNotErodeAWallTheyGraze) {
+  const auto wall_after_grazing = [](double radius_m, const Vec3& ray_origin) {
+    OccupancyMapConfig config;
+    config.free_ray_radius_m = radius_m;
+    OccupancyMap map(config);
+    std::vector<Vec3> hits;
+    for (double x = 0.5; x <= 2.0; x += 0.02) hits.emplace_back(x, 0.29, 0.01);
+    for (int i = 0; i < 3; ++i) map.insert_scan(Vec3(0.0, 0.0, 0.01), hits, {});
+    const Vec3 end = ray_origin + Vec3(2.5, 0.0, 0.0);
+    for (int i = 0; i < 12; ++i) map.insert_scan(ray_origin, {}, {end});
+    int occupied = 0;
+    for (double x = 0.525; x < 2.0; x += 0.05) occupied += map.is_occupied(Vec3(x, 0.275, 0.025));
+    return occupied;
+  };
+  const Vec3 grazing(0.0, 0.251, 0.001);  // 3.4 cm from the voxel centres (y 0.275, z 0.025)
+  const Vec3 centred(0.0, 0.275, 0.025);
+  EXPECT_EQ(wall_after_grazing(0.025, grazing), 30);
+  EXPECT_EQ(wall_after_grazing(0.0, grazing), 0);
+  EXPECT_EQ(wall_after_grazing(0.025, centred), 0);
 }
 
 // Misses on voxels at the lower clamping bound are skipped through a cache; a hit must take the

@@ -137,6 +137,59 @@ TEST(MissionFailure, DegenerateGeometryIsACentreLineFailureCountedTowardsTheStop
       << rig.mission.stats().abort_reason;
 }
 
+// The tube until x_slot, then only its side walls (a slot: known, clear, but Algorithm 1 finds no
+// direction there), so centre lines from just before x_slot stop a few steps into it.
+class TubeThenSlot : public mapping::DistanceField {
+ public:
+  TubeThenSlot(const testing::SquareTube& tube, double x_slot)
+      : tube_(tube), slot_(tube.half_width()), x_slot_(x_slot) {}
+  double distance(const Vec3& p) const override {
+    return p.x() < x_slot_ ? tube_.distance(p) : slot_.distance(p);
+  }
+  Vec3 gradient(const Vec3& p) const override {
+    return p.x() < x_slot_ ? tube_.gradient(p) : slot_.gradient(p);
+  }
+  bool is_known(const Vec3&) const override { return true; }
+  double max_distance() const override { return tube_.max_distance(); }
+
+ private:
+  const testing::SquareTube& tube_;
+  testing::SlotField slot_;
+  double x_slot_;
+};
+
+// GIVEN a flight on full plans WHEN for a moment the map ahead turns into a stretch where the
+// centre line stops short (the executing trajectory through it stays clear), as just past a bend
+// before its inner wall is seen, THEN the short plans are not taken and the flight goes on to the
+// hover; taking every plan leaves the vehicle on a short trajectory that ends before the map
+// recovers: a safe stop.
+TEST(MissionFailure, AShortPlanDoesNotReplaceALongerClearTrajectory) {
+  const auto fly = [](double keep_horizon_margin_s, MissionStats* stats) {
+    MissionConfig config = testing::default_mission_config();
+    config.keep_horizon_margin_s = keep_horizon_margin_s;
+    MissionRig rig(config, 6.0);
+    rig.mission.set_auto_confirm(true);
+    EXPECT_TRUE(rig.run_until([&] { return rig.vehicle.p_world_body.x() > 1.0; }, 40.0));
+    const TubeThenSlot field(rig.tube, rig.vehicle.p_world_body.x() + 0.5);
+    rig.field.point_at(&field);
+    rig.run_for(0.6);
+    rig.field.point_at(&rig.tube);
+    rig.run_until([&] {
+      return rig.mission.state() == MissionState::kHover ||
+             rig.mission.state() == MissionState::kAbort;
+    }, 40.0);
+    *stats = rig.mission.stats();
+    return rig.mission.state();
+  };
+  MissionStats keep, take;
+  EXPECT_EQ(fly(testing::default_mission_config().keep_horizon_margin_s, &keep),
+            MissionState::kHover)
+      << keep.abort_reason;
+  EXPECT_GT(keep.shorter_plans_skipped, 0);
+  EXPECT_EQ(fly(10.0, &take), MissionState::kAbort);  // no plan is 10 s shorter: all are taken
+  EXPECT_EQ(take.shorter_plans_skipped, 0);
+}
+
 TEST(MissionFailure, BriefLowClearanceInsideTheTunnelIsAWarningNotAStop) {
   MissionRig rig(testing::default_mission_config(), 6.0);
   rig.mission.set_auto_confirm(true);

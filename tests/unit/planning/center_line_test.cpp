@@ -6,6 +6,7 @@
 
 #include <numbers>
 
+#include "common/math/plane_fit.h"
 #include "tests/unit/planning/analytic_tube.h"
 
 namespace tunnelfly::planning {
@@ -281,6 +282,33 @@ TEST(CenterLineSteps, OnSphereDescentGathersSamplesOnTheCrossSection) {
     EXPECT_LT(bend.distance(q), 1e-3);          // where it touches the wall
     EXPECT_LT(std::abs((q - c).dot(t)), 0.03);  // which is the cross-section through c
   }
+}
+
+// GIVEN contacts on the floor, the ceiling and one side wall of a straight square tube, the side
+// one 5 cm further along the tube (a voxel staircase's tooth; the other side wall unseen) WHEN the
+// axis is taken from them THEN the plane fit through the points tilts by ~9 deg, while the axis
+// from the wall normals (perpendicular to all three walls) is the tube's; floor and ceiling alone
+// leave it undetermined.
+TEST(CenterLineSteps, WallNormalsGiveTheAxisWhenTheContactsSpanNoCrossSection) {
+  const AnalyticTube tube = AnalyticTube::straight_square(-1.0, 3.0, 0.3);
+  CenterLineExtractor extractor({});
+  const Vec3 center(1.0, 0.0, 0.0);
+  const double radius = 0.3;
+  std::vector<Vec3> three_walls;
+  for (int i = 0; i < 4; ++i) {
+    three_walls.push_back(center + Vec3(0.0, 0.0, -0.3));
+    three_walls.push_back(center + Vec3(0.0, 0.0, 0.3));
+  }
+  for (int i = 0; i < 4; ++i) three_walls.push_back(center + Vec3(0.05, -0.3, 0.0));
+  const PlaneFit fit = fit_plane(three_walls);
+  EXPECT_LT(std::abs(fit.normal.dot(Vec3::UnitX())), std::cos(5.0 * kPi / 180.0));
+  const std::optional<Vec3> axis =
+      extractor.axis_from_wall_normals(three_walls, center, radius, tube);
+  ASSERT_TRUE(axis.has_value());
+  EXPECT_GT(std::abs(axis->dot(Vec3::UnitX())), std::cos(0.5 * kPi / 180.0)) << axis->transpose();
+
+  std::vector<Vec3> floor_and_ceiling(three_walls.begin(), three_walls.begin() + 8);
+  EXPECT_FALSE(extractor.axis_from_wall_normals(floor_and_ceiling, center, radius, tube));
 }
 
 TEST(CenterLineSteps, FreeDescentLandsOnTheNearestWall) {

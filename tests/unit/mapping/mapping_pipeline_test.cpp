@@ -1,0 +1,78 @@
+// GIVEN the mapping pipeline (mapper on its own thread, one frame in flight) WHEN frames of a square
+// tube are submitted THEN planning sees a frame only after the next hand-over, the threaded and
+// inline modes publish identical fields, and transport updates include the frame in flight.
+#include "vehicle/mapping/mapping_pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/unit/mapping/synthetic_depth.h"
+
+namespace tunnelfly::mapping {
+namespace {
+
+using testing::depth_intrinsics_320x240;
+using testing::forward_camera;
+using testing::render_depth;
+using testing::square_tube;
+using testing::yaw_pitch;
+
+constexpr double kHalfWidth = 0.37;
+
+void submit_at(MappingPipeline* pipeline, double x, double yaw) {
+  const Vec3 p(x, 0.0, 0.0);
+  const Quat q = yaw_pitch(yaw, 0.0);
+  pipeline->submit(render_depth(square_tube(kHalfWidth, -1.0, 7.0), depth_intrinsics_320x240(),
+                                forward_camera(), p, q),
+                   p, q);
+}
+
+MapperConfig with_worker(int worker_thread) {
+  MapperConfig c;
+  c.worker_thread = worker_thread;
+  return c;
+}
+
+TEST(MappingPipeline, PlanningSeesAFrameOnlyAfterTheNextHandOver) {
+  MappingPipeline pipeline(with_worker(1));
+  const Vec3 probe(1.0, 0.0, 0.0);  // on the tube axis, 0.37 m from every wall
+  submit_at(&pipeline, 0.0, 0.0);
+  EXPECT_FALSE(pipeline.distance_field().is_known(probe)) << "published before the hand-over";
+  pipeline.hand_over();
+  ASSERT_TRUE(pipeline.distance_field().is_known(probe));
+  EXPECT_NEAR(pipeline.distance_field().distance(probe), kHalfWidth, 0.05);
+  EXPECT_EQ(pipeline.take_timings().size(), 1u);
+  EXPECT_TRUE(pipeline.take_timings().empty()) << "timings are handed out once";
+  pipeline.hand_over();  // idle: no-op
+  EXPECT_EQ(pipeline.stats().frames, 1);
+}
+
+TEST(MappingPipeline, ThreadedAndInlineModesPublishTheSameField) {
+  MappingPipeline threaded(with_worker(1));
+  MappingPipeline inline_mode(with_worker(0));
+  for (int i = 0; i < 6; ++i) {
+    for (MappingPipeline* p : {&threaded, &inline_mode}) submit_at(p, 0.1 * i, 0.03 * (i % 3 - 1));
+  }
+  threaded.hand_over();
+  inline_mode.hand_over();
+  for (double x = 0.0; x < 3.0; x += 0.13) {
+    for (double y = -0.3; y <= 0.3; y += 0.07) {
+      const Vec3 p(x, y, 0.05);
+      ASSERT_EQ(threaded.distance_field().is_known(p), inline_mode.distance_field().is_known(p));
+      EXPECT_EQ(threaded.distance_field().distance(p), inline_mode.distance_field().distance(p))
+          << p.transpose();
+    }
+  }
+}
+
+TEST(MappingPipeline, TransportUpdatesIncludeTheFrameInFlight) {
+  MappingPipeline pipeline(with_worker(1));
+  submit_at(&pipeline, 0.0, 0.0);
+  const map_codec::MapUpdate update = pipeline.next_map_update(false);
+  EXPECT_TRUE(update.full);
+  EXPECT_FALSE(pipeline.settled_mapper().occupied_centers().empty());
+  EXPECT_FALSE(pipeline.distance_field().is_known(Vec3(1.0, 0.0, 0.0)))
+      << "a transport update must not publish the planning snapshot";
+}
+
+}  // namespace
+}  // namespace tunnelfly::mapping
