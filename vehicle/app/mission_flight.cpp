@@ -135,6 +135,7 @@ void MissionFlight::collect_mapping_costs() {
   for (const mapping::MapperTimings& t : mapping_.take_timings()) {
     result_.mapping_ms.add(t.total_time.cpu_ms);
     result_.module_wall_s["mapping_cpu"] += t.total_time.cpu_ms * 1e-3;
+    result_.module_wall_s["mapping_worker_wall"] += t.total_time.wall_ms * 1e-3;
   }
   result_.module_wall_s["mapping_wait"] = mapping_.stats().handover_wall_s;
 }
@@ -146,22 +147,21 @@ void MissionFlight::camera_tick() {
       mapping_.frame_due(truth.t_s, estimate_.state.p_world_body, estimate_.state.q_world_body);
   const bool localise = mission_.wants_entrance_localisation();
   const bool track = feature_period_ns_ > 0 && now_ns >= next_feature_ns_;
+  if (!map) mapping_.idle_tick();
   if (!map && !localise && !track) {  // nobody needs this frame: do not render it
-    mapping_.hand_over();  // the frame of the previous tick reaches planning now
     collect_mapping_costs();
     return;
   }
   auto t0 = std::chrono::steady_clock::now();
   DepthFrame depth = camera_.render_depth(truth, truth.t_s);
   account("render_depth", t0);
-  // Rendered while the worker finished the previous frame; handed over at this same tick.
-  mapping_.hand_over();
-  collect_mapping_costs();
   if (map) {
+    // Rendered while the worker inserted the previous frame, which submit() hands over first.
     // The localiser below still reads this frame: the mapper gets a copy then.
     mapping_.submit(localise ? depth : std::move(depth), estimate_.state.p_world_body,
                     estimate_.state.q_world_body);
   }
+  collect_mapping_costs();
   if (!localise && !track) return;
   t0 = std::chrono::steady_clock::now();
   // Blur follows the real motion: the camera extrapolates the state across the exposure.

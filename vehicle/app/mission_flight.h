@@ -41,8 +41,9 @@ struct MissionResult {
   CostStats mapping_ms;
   double tunnel_time_s = 0.0;     // IN_TUNNEL entry to EXIT
   int min_tracked_features = -1;
-  // Where the time went [s]: main-thread wall time per module, except mapping_cpu (the mapping
-  // worker's thread CPU) and mapping_wait (main thread blocked on it at hand-over).
+  // Where the time went [s]: main-thread wall time per module, except mapping_cpu and
+  // mapping_worker_wall (the mapping worker's thread CPU and wall time per insert) and
+  // mapping_wait (main thread blocked on it at hand-over).
   std::map<std::string, double> module_wall_s;
   std::string abort_reason;
 };

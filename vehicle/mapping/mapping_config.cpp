@@ -145,10 +145,11 @@ void declare_params(ParamSet& params, KeyframeGateConfig& config) {
 
 void declare_params(ParamSet& params, MapperConfig& config) {
   params.add(&config.rate_hz,
-             {"mapping.rate_hz", 30.0, 1.0, 120.0, "Hz",
-              "Depth frames inserted per second at most (Mapper::frame_due): every L515 frame. 15 (as the "
-              "follow-up system updated its EDF) halves the mapping cost, but measured here the "
-              "map then lags in bends: vent_2 seed 2 touched the wall at 15 Hz, not at 30."});
+             {"mapping.rate_hz", 20.0, 1.0, 120.0, "Hz",
+              "Depth frames inserted per second at most (Mapper::frame_due), on a grid over the "
+              "30 Hz camera: 20 Hz is one 5 cm voxel of travel per frame at 1 m/s and two thirds "
+              "of the mapping cost of 30 Hz. The 6 x 5-seed campaign at 1 m/s passed at both (see "
+              "docs/planning.md); an earlier planner touched a wall in vent_2 at 15 Hz."});
   params.add_int(&config.worker_thread,
                  {"mapping.worker_thread", 1, 0, 1, "1",
                   "1: the mapping pipeline inserts frames on its own thread beside the control "

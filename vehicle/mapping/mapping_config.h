@@ -63,7 +63,7 @@ struct KeyframeGateConfig {
 };
 
 struct MapperConfig {
-  double rate_hz = 30.0;  // frames inserted per second at most (Mapper::frame_due)
+  double rate_hz = 20.0;  // frames inserted per second at most (Mapper::frame_due)
   int worker_thread = 1;  // MappingPipeline: 1 inserts on its own thread, 0 inline (same result)
   KeyframeGateConfig keyframe;
   DepthToCloudConfig cloud;

@@ -53,6 +53,7 @@ void MappingPipeline::submit(DepthFrame frame, const Vec3& p_world_body,
                              const Quat& q_world_body) {
   hand_over();
   in_flight_ = true;
+  ticks_in_flight_ = 0;
   if (!threaded_) {
     done_timings_.push_back(mapper_.insert(frame, p_world_body, q_world_body));
     return;
@@ -62,6 +63,10 @@ void MappingPipeline::submit(DepthFrame frame, const Vec3& p_world_body,
     job_ = Job{std::move(frame), p_world_body, q_world_body};
   }
   wake_.notify_all();
+}
+
+void MappingPipeline::idle_tick() {
+  if (in_flight_ && ++ticks_in_flight_ >= kMaxTicksInFlight) hand_over();
 }
 
 void MappingPipeline::hand_over() {

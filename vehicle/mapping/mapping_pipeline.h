@@ -2,11 +2,13 @@
 // The onboard mapping thread: Mapper::insert runs beside the control/planning loop with exactly one
 // frame in flight, and planning reads a snapshot of the EDF that changes only at hand-over.
 //
-// Timeline (deterministic): a frame submitted at camera tick k is inserted while the main loop
-// flies on; at tick k + 1 hand_over() waits for it (if it is not done yet) and publishes its EDF.
-// So planning always sees the map of the frame before last, one camera period (33 ms at 30 Hz)
-// old, whether or not the worker thread is used: the inline mode (worker_thread = 0) inserts
-// during submit() but publishes at the same hand-over, and flies the same flight.
+// Timeline (deterministic, simulated time only): a frame submitted at camera tick k is inserted
+// while the main loop flies on. It is handed over (waited for if need be, its EDF published) when
+// the next frame is submitted, or at the second camera tick without one (idle_tick()), whichever
+// comes first: planning sees each frame 1-2 camera periods (33-67 ms) after its capture, and the
+// main loop keeps simulating (physics, control, the next render) while the worker inserts. The
+// inline mode (worker_thread = 0) inserts during submit() but publishes at the same hand-over, so
+// it flies the same flight.
 #include <condition_variable>
 #include <cstdint>
 #include <memory>
@@ -39,8 +41,12 @@ class MappingPipeline {
 
   // Hands the frame to the mapper; a frame still in flight is handed over first.
   void submit(DepthFrame frame, const Vec3& p_world_body, const Quat& q_world_body);
-  // At every camera tick: waits for the frame in flight and publishes its EDF. No-op when idle.
+  // A camera tick without a frame for the mapper: hands the frame in flight over once it has
+  // been in flight for kMaxTicksInFlight ticks.
+  void idle_tick();
+  // Waits for the frame in flight and publishes its EDF. No-op when idle.
   void hand_over();
+  static constexpr int kMaxTicksInFlight = 2;
 
   // The published snapshot (changes only in hand_over()).
   const DistanceField& distance_field() const { return published_; }
@@ -68,6 +74,7 @@ class MappingPipeline {
   Mapper mapper_;
   LocalEdf published_;
   bool in_flight_ = false;  // a frame was submitted and not yet handed over
+  int ticks_in_flight_ = 0;  // camera ticks since that submit
   std::vector<MapperTimings> done_timings_;
   std::vector<MapperTimings> handed_timings_;
   MappingPipelineStats stats_;

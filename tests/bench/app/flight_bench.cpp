@@ -69,7 +69,9 @@ void bench_mission(const std::string& world_name, double speed, int runs) {
   std::printf("mission   %-9s %.1f m/s: realtime_factor median %.2fx (wall), %.2fx (cpu), outcomes: %s\n",
               world_name.c_str(), speed, median(rtf), median(cpu_rtf), outcome.c_str());
   for (const auto& [k, v] : modules) {
-    const char* what = k == "mapping_cpu" ? "CPU (mapping thread)" : "wall (main thread)";
+    const char* what = k == "mapping_cpu"           ? "CPU (mapping thread)"
+                       : k == "mapping_worker_wall" ? "wall (mapping thread)"
+                                                    : "wall (main thread)";
     std::printf("    %-22s %7.3f s %s per simulated s\n", k.c_str(), v / sim_total, what);
   }
 }
@@ -85,6 +87,8 @@ int main(int argc, char** argv) {
     bench_reference("vent_1", 1.0, runs);
     bench_reference("open", 1.0, runs);
   }
-  if (what == "mission" || what == "all") bench_mission("straight", 1.0, runs);
+  if (what == "mission" || what == "all") {
+    for (const char* world : {"straight", "curved_2", "vent_1"}) bench_mission(world, 1.0, runs);
+  }
   return 0;
 }

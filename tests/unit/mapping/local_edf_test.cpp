@@ -284,19 +284,21 @@ TEST(Mapper, FrameDueKeepsTheConfiguredRateOnAFixedGrid) {
 // GIVEN the default gate (2 cm, 2 deg, 0.2 s) WHEN the body hovers, creeps, turns or moves THEN only
 // the frames that see something new pass, and a still body still gets a frame every 0.2 s.
 TEST(Mapper, KeyframeGateSkipsFramesThatRepeatTheScene) {
-  Mapper hover{MapperConfig{}};
+  MapperConfig every_slot;
+  every_slot.rate_hz = 30.0;  // the camera's rate, so only the gate drops frames
+  Mapper hover{every_slot};
   int due = 0;
   for (int i = 0; i < 30; ++i) due += hover.frame_due(i / 30.0, Vec3::Zero(), Quat::Identity());
   EXPECT_EQ(due, 5) << "1 s of hover at 30 Hz: the first frame, then one per 0.2 s";
 
-  Mapper creep{MapperConfig{}};
+  Mapper creep{every_slot};
   due = 0;  // 0.32 m/s: 1.05 cm per frame, so every other frame reaches the 2 cm travel
   for (int i = 0; i < 30; ++i) {
     due += creep.frame_due(i / 30.0, Vec3(0.0105 * i, 0, 0), Quat::Identity());
   }
   EXPECT_EQ(due, 15);
 
-  Mapper turn{MapperConfig{}};
+  Mapper turn{every_slot};
   due = 0;  // 75 deg/s yaw in place: 2.5 deg per frame passes every frame
   for (int i = 0; i < 30; ++i) {
     const Quat q(Eigen::AngleAxisd(i * 2.5 * M_PI / 180.0, Vec3::UnitZ()));
@@ -304,7 +306,7 @@ TEST(Mapper, KeyframeGateSkipsFramesThatRepeatTheScene) {
   }
   EXPECT_EQ(due, 30);
 
-  MapperConfig off;
+  MapperConfig off = every_slot;
   off.keyframe.min_travel_m = 0.0;  // gate off: every rate slot
   Mapper ungated{off};
   due = 0;

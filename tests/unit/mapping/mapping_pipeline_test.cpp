@@ -46,6 +46,20 @@ TEST(MappingPipeline, PlanningSeesAFrameOnlyAfterTheNextHandOver) {
   EXPECT_EQ(pipeline.stats().frames, 1);
 }
 
+TEST(MappingPipeline, AFrameIsHandedOverAtTheNextSubmitOrTheSecondIdleTick) {
+  MappingPipeline pipeline(with_worker(1));
+  const Vec3 probe(1.0, 0.0, 0.0);
+  submit_at(&pipeline, 0.0, 0.0);
+  pipeline.idle_tick();
+  EXPECT_FALSE(pipeline.distance_field().is_known(probe)) << "handed over after one idle tick";
+  pipeline.idle_tick();
+  EXPECT_TRUE(pipeline.distance_field().is_known(probe));
+  EXPECT_EQ(pipeline.stats().frames, 1);
+  submit_at(&pipeline, 0.1, 0.0);
+  submit_at(&pipeline, 0.2, 0.0);  // hands the second frame over before taking the third
+  EXPECT_EQ(pipeline.stats().frames, 2);
+}
+
 TEST(MappingPipeline, ThreadedAndInlineModesPublishTheSameField) {
   MappingPipeline threaded(with_worker(1));
   MappingPipeline inline_mode(with_worker(0));

@@ -1,5 +1,6 @@
 # tunnelfly-sweep: the speed-selection experiment of the paper (Sec. III-C.2). Flies the reference
-# line at every speed x seed in a tunnel world and in the open world, writes one CSV row per flight
+# line (or, --mode mission, the whole autonomous mission) at every speed x seed in a tunnel world
+# and in the open world, writes one CSV row per flight
 # and prints fail rate and median RMSE per axis per speed.
 find_package(CLI11 REQUIRED)
 

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/log/log.h"
 #include "vehicle/app/sweep/speed_list.h"
 #include "vehicle/app/sweep/sweep_report.h"
 #include "vehicle/app/sweep/sweep_runner.h"
@@ -71,7 +72,9 @@ int main(int argc, char** argv) {
   app.add_option("--open-seeds", cli.open_seeds, "open-air flights per speed (default: --seeds)");
   app.add_option("--jobs", cli.jobs,
                  "flights run in parallel threads (results do not depend on it)");
-  app.add_option("--mode", cli.mode, "reference (true state on the true centre line)");
+  app.add_option("--mode", cli.mode,
+                 "reference (true state on the true centre line) or mission (the whole "
+                 "autonomous mission with --auto-confirm; needs --open-world none)");
   app.add_option("--out", cli.out_dir, "write flights.csv, summary.csv and summary.md here");
   app.add_option("--params", cli.params_file, "YAML file of parameter overrides");
   app.add_option("--param", cli.overrides, "override one parameter: key=value (repeatable)");
@@ -84,10 +87,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (cli.mode != "reference") {
-      throw std::invalid_argument("--mode '" + cli.mode +
-                                  "': only 'reference' is available (the autonomous mission "
-                                  "mode is not implemented in the sweep yet)");
+    if (cli.mode != "reference" && cli.mode != "mission") {
+      throw std::invalid_argument("--mode '" + cli.mode + "': must be reference or mission");
     }
     app::VehicleConfig config;
     ParamSet params;
@@ -102,6 +103,9 @@ int main(int argc, char** argv) {
     plan.seeds = cli.seeds;
     plan.open_seeds = cli.open_seeds < 0 ? cli.seeds : cli.open_seeds;
     plan.jobs = cli.jobs;
+    plan.mission = cli.mode == "mission";
+    // Dozens of missions' state logs would bury the progress lines; warnings still show.
+    log::set_level(log::Level::kWarn);
     if (!cli.out_dir.empty()) std::filesystem::create_directories(cli.out_dir);
 
     app::SweepProgress progress;

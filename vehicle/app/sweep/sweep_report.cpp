@@ -34,7 +34,11 @@ std::string fmt(const char* format, double v) {
 
 }  // namespace
 
-bool is_failure(const FlightResult& r) { return r.outcome == "contact" || r.outcome == "crash"; }
+// A mission that ended aborted or stuck did not traverse: a failure like a wall contact.
+bool is_failure(const FlightResult& r) {
+  return r.outcome == "contact" || r.outcome == "crash" || r.outcome == "aborted" ||
+         r.outcome == "stuck";
+}
 
 double median(std::vector<double> values) {
   if (values.empty()) return 0.0;

@@ -27,7 +27,7 @@ struct SpeedSummary {
   double fail_rate() const { return flights > 0 ? static_cast<double>(failures) / flights : 0.0; }
 };
 
-bool is_failure(const FlightResult& r);  // wall contact or crash
+bool is_failure(const FlightResult& r);  // wall contact, crash, or a mission aborted / stuck
 
 // One summary per speed of the tunnel world, in ascending speed.
 std::vector<SpeedSummary> summarise(const std::vector<SweepFlight>& flights,

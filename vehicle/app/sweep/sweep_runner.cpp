@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "vehicle/app/mission_flight.h"
 #include "vehicle/sim/world/world.h"
 
 namespace tunnelfly::app {
@@ -22,6 +23,9 @@ void validate(const SweepPlan& plan) {
   if (plan.open_seeds < 0) {
     throw std::invalid_argument("sweep: --open-seeds = " + std::to_string(plan.open_seeds) +
                                 " must be >= 0");
+  }
+  if (plan.mission && !plan.open_world.empty()) {
+    throw std::invalid_argument("sweep: --mode mission flies tunnels only: give --open-world none");
   }
   if (plan.jobs < 1) {
     throw std::invalid_argument("sweep: --jobs = " + std::to_string(plan.jobs) + " must be >= 1");
@@ -84,7 +88,14 @@ std::vector<SweepFlight> run_sweep(const SweepPlan& plan, const VehicleConfig& c
       options.speed_mps = f.speed_mps;
       options.seed = f.seed;
       try {
-        f.result = fly_reference(worlds.get(f.world), config, options);
+        if (plan.mission) {
+          MissionOptions mission;
+          mission.flight = options;
+          mission.auto_confirm = true;
+          f.result = fly_mission(worlds.get(f.world), config, mission).flight;
+        } else {
+          f.result = fly_reference(worlds.get(f.world), config, options);
+        }
       } catch (...) {
         // Stop handing out flights and rethrow on the calling thread after the join.
         const std::lock_guard<std::mutex> lock(report_mutex);

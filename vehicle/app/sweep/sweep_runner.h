@@ -20,6 +20,9 @@ struct SweepPlan {
   int seeds = 10;       // seeds 1..seeds in the tunnel
   int open_seeds = 10;  // seeds 1..open_seeds in the open world (0: none)
   int jobs = 1;         // worker threads
+  // false: the reference line (true state, true centre line); true: the whole autonomous mission
+  // (onboard perception, mapping and planning, --auto-confirm), tunnel worlds only.
+  bool mission = false;
 };
 
 struct SweepFlight {
