@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "common/log/log.h"
+#include "common/map_codec/map_export.h"
 
 namespace tunnelfly::app {
 namespace {
@@ -56,13 +57,14 @@ MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& confi
       planner_(config.planner),
       mission_(with_speed(config.mission, options.flight.speed_mps), planner_, server_) {
   if (world.spec().cross_section == sim::CrossSection::kNone) {
-    throw std::invalid_argument("world '" + world.spec().name +
-                                "' has no tunnel: the autonomous mission needs one (use --reference "
-                                "for open-area flights)");
+    throw std::invalid_argument(
+        "world '" + world.spec().name +
+        "' has no tunnel: the autonomous mission needs one (use --reference "
+        "for open-area flights)");
   }
   mission_.set_auto_confirm(options.auto_confirm);
-  steps_per_control_ = std::max<int64_t>(
-      1, std::llround(config.run.physics_rate_hz / config.run.control_rate_hz));
+  steps_per_control_ =
+      std::max<int64_t>(1, std::llround(config.run.physics_rate_hz / config.run.control_rate_hz));
   frame_period_ns_ = std::llround(1e9 / config.camera.depth.image.rate_hz);
   if (config.run.feature_rate_hz > 0.0) {
     feature_period_ns_ = std::llround(1e9 / config.run.feature_rate_hz);
@@ -219,7 +221,8 @@ bool MissionFlight::finished() {
     result_.flight.outcome = "crash";
     return true;
   }
-  const bool resting = (s == MissionState::kHover || s == MissionState::kAbort) && server_.finished(t);
+  const bool resting =
+      (s == MissionState::kHover || s == MissionState::kAbort) && server_.finished(t);
   if (resting) {
     if (t_done_candidate_ < 0.0) t_done_candidate_ = t;
     if (t - t_done_candidate_ >= config_.run.settle_time_s) {
@@ -262,7 +265,8 @@ MissionResult MissionFlight::result() const {
   r.state_reached = std::string(to_string(mission_.state()));
   if (const auto& e = mission_.entrance(); e && e->valid) {
     r.entrance_error_m = (e->center_world - world_.entrance_center()).norm();
-    const double c = std::clamp(e->normal_world.normalized().dot(world_.entrance_normal()), -1.0, 1.0);
+    const double c =
+        std::clamp(e->normal_world.normalized().dot(world_.entrance_normal()), -1.0, 1.0);
     r.entrance_normal_error_deg = std::acos(c) * kRadToDeg;
   }
   const mission::MissionStats st = mission_.stats();
@@ -278,11 +282,19 @@ MissionResult MissionFlight::result() const {
   return r;
 }
 
+void MissionFlight::write_map_file() {
+  if (options_.flight.log_dir.empty()) return;
+  const std::string path = options_.flight.log_dir + "/map.bt";
+  map_codec::write_bt(mapping_.settled_mapper().occupancy().octree(), path);
+  log::info("map written to " + path);
+}
+
 MissionResult fly_mission(const sim::World& world, const VehicleConfig& config,
                           const MissionOptions& options) {
   MissionFlight flight(world, config, options);
   while (flight.step()) {
   }
+  flight.write_map_file();
   return flight.result();
 }
 

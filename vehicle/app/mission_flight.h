@@ -33,14 +33,14 @@ struct MissionOptions {
 };
 
 struct MissionResult {
-  FlightResult flight;            // outcome gains stuck | aborted
-  std::string state_reached;      // mission state at the end
+  FlightResult flight;             // outcome gains stuck | aborted
+  std::string state_reached;       // mission state at the end
   double entrance_error_m = -1.0;  // -1: no entrance estimate was accepted
   double entrance_normal_error_deg = -1.0;
   int replans = 0;
   double replan_ms_p50 = 0.0, replan_ms_p99 = 0.0, replan_ms_max = 0.0;
   CostStats mapping_ms;
-  double tunnel_time_s = 0.0;     // IN_TUNNEL entry to EXIT
+  double tunnel_time_s = 0.0;  // IN_TUNNEL entry to EXIT
   int min_tracked_features = -1;
   // Where the time went [s]: main-thread wall time per module, except mapping_cpu and
   // mapping_worker_wall (the mapping worker's thread CPU and wall time per insert) and
@@ -51,11 +51,15 @@ struct MissionResult {
 
 class MissionFlight {
  public:
-  MissionFlight(const sim::World& world, const VehicleConfig& config, const MissionOptions& options);
+  MissionFlight(const sim::World& world, const VehicleConfig& config,
+                const MissionOptions& options);
 
   // Advances one physics step. False once the flight is over (then call result()).
   bool step();
   MissionResult result() const;
+  // With --log-dir: the onboard map as an OctoMap .bt (octovis, or any OctoMap tool) in
+  // options.flight.log_dir/map.bt. No-op without a log dir.
+  void write_map_file();
 
   // Operator inbox (from DDS or tests); acks come back with the result.
   CommandAck handle_command(const OperatorCommand& command);

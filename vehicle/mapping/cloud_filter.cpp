@@ -169,10 +169,10 @@ CloudFilter::CloudFilter(const CloudFilterConfig& config) : config_(config) {
                                 std::to_string(config.free_ray_leaf_m) + " must be >= 0");
   }
   if (!(config.far_ray_leaf_m >= 0.0 && config.far_ray_range_m > 0.0)) {
-    throw std::invalid_argument("mapping.filter.far_ray_leaf_m = " +
-                                std::to_string(config.far_ray_leaf_m) + " must be >= 0 and " +
-                                "far_ray_range_m = " + std::to_string(config.far_ray_range_m) +
-                                " > 0");
+    throw std::invalid_argument(
+        "mapping.filter.far_ray_leaf_m = " + std::to_string(config.far_ray_leaf_m) +
+        " must be >= 0 and " + "far_ray_range_m = " + std::to_string(config.far_ray_range_m) +
+        " > 0");
   }
   if (config.outlier_filter < 0 || config.outlier_filter > 3) {
     throw std::invalid_argument("mapping.filter.outlier_filter = " +

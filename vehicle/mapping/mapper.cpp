@@ -41,10 +41,10 @@ const MapperConfig& validated(const MapperConfig& c) {
   }
   const KeyframeGateConfig& g = c.keyframe;
   if (!(g.min_travel_m >= 0.0 && g.min_rotation_rad >= 0.0 && g.max_interval_s >= 0.0)) {
-    throw std::invalid_argument("mapping.keyframe.* must be >= 0 (min_travel_m = " +
-                                std::to_string(g.min_travel_m) + ", min_rotation_rad = " +
-                                std::to_string(g.min_rotation_rad) + ", max_interval_s = " +
-                                std::to_string(g.max_interval_s) + ")");
+    throw std::invalid_argument(
+        "mapping.keyframe.* must be >= 0 (min_travel_m = " + std::to_string(g.min_travel_m) +
+        ", min_rotation_rad = " + std::to_string(g.min_rotation_rad) +
+        ", max_interval_s = " + std::to_string(g.max_interval_s) + ")");
   }
   validate(c.cloud);
   validate(c.map);
@@ -135,8 +135,7 @@ bool Mapper::frame_due(double t_s, const Vec3& p_world_body, const Quat& q_world
   // Next slot on the fixed grid after t_s: no drift, and a late frame does not shift the grid.
   next_due_s_ = (std::floor((t_s + 1e-9) / period_s) + 1.0) * period_s;
   const KeyframeGateConfig& g = config_.keyframe;
-  const bool key = !any_keyframe_ ||
-                   (p_world_body - last_keyframe_p_).norm() >= g.min_travel_m ||
+  const bool key = !any_keyframe_ || (p_world_body - last_keyframe_p_).norm() >= g.min_travel_m ||
                    last_keyframe_q_.angularDistance(q_world_body) >= g.min_rotation_rad ||
                    t_s - last_keyframe_t_s_ + 1e-9 >= g.max_interval_s;
   if (!key) return false;

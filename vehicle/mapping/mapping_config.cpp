@@ -11,12 +11,13 @@ namespace {
 std::string num(double v) { return std::to_string(v); }
 
 void declare_far_rays(ParamSet& params, CloudFilterConfig& config) {
-  params.add(&config.far_ray_leaf_m,
-             {"mapping.filter.far_ray_leaf_m", 0.1, 0.0, 0.5, "m",
-              "> 0: free-space rays to endpoints farther than far_ray_range_m go to a VoxelGrid of "
-              "them at this leaf (moving anchor); nearer ones are all cast. Far endpoints are dense "
-              "in angle (rays out of a tunnel exit or down its axis cast ~500k voxel steps a "
-              "frame); 0.1 m casts ~40% fewer steps and keeps every near-wall miss."});
+  params.add(
+      &config.far_ray_leaf_m,
+      {"mapping.filter.far_ray_leaf_m", 0.1, 0.0, 0.5, "m",
+       "> 0: free-space rays to endpoints farther than far_ray_range_m go to a VoxelGrid of "
+       "them at this leaf (moving anchor); nearer ones are all cast. Far endpoints are dense "
+       "in angle (rays out of a tunnel exit or down its axis cast ~500k voxel steps a "
+       "frame); 0.1 m casts ~40% fewer steps and keeps every near-wall miss."});
   params.add(&config.far_ray_range_m,
              {"mapping.filter.far_ray_range_m", 1.5, 0.1, 20.0, "m",
               "Range from the sensor beyond which far_ray_leaf_m applies: 1.5 m is past the walls "

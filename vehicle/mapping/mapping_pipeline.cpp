@@ -35,9 +35,19 @@ void MappingPipeline::run_worker() {
     job_.reset();
     busy_ = true;
     lock.unlock();
-    const MapperTimings t = mapper_.insert(job.frame, job.p_world_body, job.q_world_body);
+    std::exception_ptr error;
+    MapperTimings t;
+    try {
+      t = mapper_.insert(job.frame, job.p_world_body, job.q_world_body);
+    } catch (...) {
+      error = std::current_exception();
+    }
     lock.lock();
-    done_timings_.push_back(t);
+    if (error) {
+      error_ = error;
+    } else {
+      done_timings_.push_back(t);
+    }
     busy_ = false;
     wake_.notify_all();
   }
@@ -49,8 +59,7 @@ void MappingPipeline::wait_idle() {
   wake_.wait(lock, [this] { return !busy_ && !job_.has_value(); });
 }
 
-void MappingPipeline::submit(DepthFrame frame, const Vec3& p_world_body,
-                             const Quat& q_world_body) {
+void MappingPipeline::submit(DepthFrame frame, const Vec3& p_world_body, const Quat& q_world_body) {
   hand_over();
   in_flight_ = true;
   ticks_in_flight_ = 0;
@@ -74,11 +83,12 @@ void MappingPipeline::hand_over() {
   const auto t0 = std::chrono::steady_clock::now();
   wait_idle();
   // The worker is idle: its state and done_timings_ are this thread's until the next submit.
+  in_flight_ = false;
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
   published_.copy_field_from(mapper_.local_edf());
   for (const MapperTimings& t : done_timings_) handed_timings_.push_back(t);
   stats_.frames += static_cast<int>(done_timings_.size());
   done_timings_.clear();
-  in_flight_ = false;
   stats_.handover_wall_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

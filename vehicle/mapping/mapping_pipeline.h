@@ -11,6 +11,7 @@
 // it flies the same flight.
 #include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -36,7 +37,8 @@ class MappingPipeline {
   MappingPipeline(const MappingPipeline&) = delete;
   MappingPipeline& operator=(const MappingPipeline&) = delete;
 
-  // Mapper::frame_due: the rate grid and keyframe gate (main thread state only).
+  // Mapper::frame_due: the rate grid and keyframe gate. It touches only the gate's members, never
+  // what insert() changes, so it may run while the worker inserts.
   bool frame_due(double t_s, const Vec3& p_world_body, const Quat& q_world_body);
 
   // Hands the frame to the mapper; a frame still in flight is handed over first.
@@ -44,7 +46,8 @@ class MappingPipeline {
   // A camera tick without a frame for the mapper: hands the frame in flight over once it has
   // been in flight for kMaxTicksInFlight ticks.
   void idle_tick();
-  // Waits for the frame in flight and publishes its EDF. No-op when idle.
+  // Waits for the frame in flight and publishes its EDF. No-op when idle. An exception the insert
+  // threw on the worker (a malformed frame) is rethrown here, on the caller's thread.
   void hand_over();
   static constexpr int kMaxTicksInFlight = 2;
 
@@ -73,7 +76,7 @@ class MappingPipeline {
 
   Mapper mapper_;
   LocalEdf published_;
-  bool in_flight_ = false;  // a frame was submitted and not yet handed over
+  bool in_flight_ = false;   // a frame was submitted and not yet handed over
   int ticks_in_flight_ = 0;  // camera ticks since that submit
   std::vector<MapperTimings> done_timings_;
   std::vector<MapperTimings> handed_timings_;
@@ -82,9 +85,10 @@ class MappingPipeline {
   bool threaded_ = false;
   std::mutex mutex_;
   std::condition_variable wake_;
-  std::optional<Job> job_;  // guarded by mutex_
-  bool busy_ = false;       // guarded by mutex_: job_ taken and being inserted
-  bool stop_ = false;       // guarded by mutex_
+  std::optional<Job> job_;    // guarded by mutex_
+  bool busy_ = false;         // guarded by mutex_: job_ taken and being inserted
+  bool stop_ = false;         // guarded by mutex_
+  std::exception_ptr error_;  // guarded by mutex_: what the last insert threw
   std::thread worker_;
 };
 

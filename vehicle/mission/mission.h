@@ -64,7 +64,7 @@ struct MissionStats {
   int replans = 0;  // intra-tunnel replans attempted
   int replans_ok = 0;
   int shorter_plans_skipped = 0;  // ok plans not taken: the executing one reaches further, clear
-  int replan_failures = 0;  // total failed attempts (exit-ahead 'too short' not counted)
+  int replan_failures = 0;        // total failed attempts (exit-ahead 'too short' not counted)
   int max_consecutive_failures = 0;
   int replan_overruns = 0;         // replans over the wall-clock budget
   double replan_time_p50_s = 0.0;  // wall-clock planner time per replan

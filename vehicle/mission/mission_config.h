@@ -19,10 +19,10 @@ struct MissionConfig {
   double approach_run_in_s = 0.5;        // constant-velocity run past the entrance plane
   double entrance_tolerance_m = 0.02;    // IN_TUNNEL once this close to (or past) the plane
   // Intra-tunnel.
-  double replan_period_s = 0.1;           // 10 Hz peri-replanning
-  int max_replan_failures = 5;            // consecutive failures before the safe stop
-  double min_clearance_m = 0.2;           // EDF at the vehicle below this -> warning, then safe stop
-  double clearance_recovery_s = 1.0;      // inside: time allowed to recover before the safe stop
+  double replan_period_s = 0.1;       // 10 Hz peri-replanning
+  int max_replan_failures = 5;        // consecutive failures before the safe stop
+  double min_clearance_m = 0.2;       // EDF at the vehicle below this -> warning, then safe stop
+  double clearance_recovery_s = 1.0;  // inside: time allowed to recover before the safe stop
   double replan_overrun_budget_s = 0.05;  // a replan taking longer (wall clock) is warned
   double trajectory_reserve_s = 0.2;      // executing plan ending sooner than this -> stop/exit
   double keep_horizon_margin_s = 0.5;     // a new plan this much shorter than the executing one

@@ -57,8 +57,9 @@ const std::vector<ParamField<C>>& table() {
       {&C::min_plane_conditioning, nullptr, "min_plane_conditioning", 0.0, 1.0, "1",
        "The descended points count as collinear (the plane normal is not trusted) when, projected "
        "on the plane normal to the travel direction, their smaller/larger spread is below this: "
-       "a ring or four walls give ~1, three walls (one side of a bend not yet seen) ~0.4, two "
-       "opposite walls (a slot, or floor and ceiling nearer than the quantised side walls) ~0."},
+       "a ring or four walls give ~1, three walls (one side of a bend not yet seen) 0.2-0.4, two "
+       "opposite walls (a slot, or floor and ceiling nearer than the quantised side walls) ~0. "
+       "0.45 sends three walls to the wall-normal axis: their plane tilts 5-15 deg on the map."},
       {&C::min_wall_normal_spread, nullptr, "min_wall_normal_spread", 0.0, 0.5, "1",
        "Contacts that span no cross-section (conditioning below min_plane_conditioning) still "
        "give the axis as the direction most perpendicular to the wall normals at them (the EDF "
@@ -80,8 +81,8 @@ const std::vector<ParamField<C>>& table() {
       {&C::min_collinear_spread_m, nullptr, "min_collinear_spread", 0.0, 1.0, "m",
        "Descended points that are collinear (only two opposite walls touched) still fix the "
        "direction to the plane normal to their line, resolved by the last step's direction, when "
-       "they "
-       "lie at least this far apart (one voxel); closer points are a cluster that fixes nothing."},
+       "they lie at least this far apart (one voxel); closer points are a cluster that fixes "
+       "nothing."},
       {nullptr, &C::max_consecutive_fallbacks, "max_consecutive_fallbacks", 0, 40, "1",
        "Steps in a row whose direction needed a fallback (collinear fit resolved by the last "
        "step's direction; that direction kept for a clustered, ambiguous or sharply turning fit "
@@ -349,7 +350,8 @@ namespace {
 // eigenvalue of their scatter projected on the plane normal to dir (1: a ring or four walls, 0:
 // two opposite walls). Strips along the tunnel on two opposite walls span a plane too, but one
 // containing dir, whose normal is meaningless; projected they collapse to two clusters. Three
-// walls (one side not mapped yet) give ~0.4 and a trustworthy plane.
+// walls (one side not seen yet) give 0.2-0.4, whose plane normal is off by 5-15 deg on the voxel
+// map: below the default threshold, so those go to axis_from_wall_normals().
 double cross_section_conditioning(const std::vector<Vec3>& points, const Vec3& dir) {
   Vec3 e1, e2;
   complete_frame(dir, &e1, &e2);
@@ -369,8 +371,8 @@ double cross_section_conditioning(const std::vector<Vec3>& points, const Vec3& d
 }  // namespace
 
 void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall,
-                                           const Vec3& center_world, double radius,
-                                           const Vec3& dir, const Vec3& fallback_dir,
+                                           const Vec3& center_world, double radius, const Vec3& dir,
+                                           const Vec3& fallback_dir,
                                            const mapping::DistanceField& field,
                                            StepResult* r) const {
   const PlaneFit fit = fit_plane(on_wall);
@@ -403,9 +405,11 @@ void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall,
   r->dir = (blend * normal + (1.0 - blend) * dir).normalized();
 }
 
-std::optional<Vec3> CenterLineExtractor::axis_from_wall_normals(
-    const std::vector<Vec3>& on_wall, const Vec3& center_world, double radius,
-    const mapping::DistanceField& field, double* spread) const {
+std::optional<Vec3> CenterLineExtractor::axis_from_wall_normals(const std::vector<Vec3>& on_wall,
+                                                                const Vec3& center_world,
+                                                                double radius,
+                                                                const mapping::DistanceField& field,
+                                                                double* spread) const {
   // Normals are read a little inside the sphere, off the voxel surface, where the EDF gradient
   // is defined (on the surface it vanishes).
   const double inset = std::min(config_.voxel_size_m, 0.5 * radius);
@@ -433,8 +437,8 @@ bool CenterLineExtractor::wall_normal_direction(const std::vector<Vec3>& on_wall
                                                 const mapping::DistanceField& field,
                                                 StepResult* r) const {
   double spread = 0.0;
-  const std::optional<Vec3> found = axis_from_wall_normals(on_wall, center_world, radius, field,
-                                                           &spread);
+  const std::optional<Vec3> found =
+      axis_from_wall_normals(on_wall, center_world, radius, field, &spread);
   if (!found) return false;
   const Vec3 axis = found->dot(dir) < 0.0 ? Vec3(-*found) : *found;
   const double turn = std::acos(std::clamp(axis.dot(dir), -1.0, 1.0));
@@ -443,9 +447,9 @@ bool CenterLineExtractor::wall_normal_direction(const std::vector<Vec3>& on_wall
   r->ok = true;
   r->dir = (blend * axis + (1.0 - blend) * dir).normalized();
   r->note = "contacts span no cross-section, axis from the wall normals";
-  r->detail = describe("second eigenvalue of the wall normals", spread,
-                       ">= min_wall_normal_spread " +
-                           std::to_string(config_.min_wall_normal_spread));
+  r->detail =
+      describe("second eigenvalue of the wall normals", spread,
+               ">= min_wall_normal_spread " + std::to_string(config_.min_wall_normal_spread));
   return true;
 }
 
@@ -569,7 +573,11 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
   for (int step = 0; step < max_steps; ++step) {
     if (!next.known) return finish(CenterLineStop::kMapFrontier, "next step lies in unknown space");
     if (next.distance_m > exit_distance) {
-      const int unknown = unknown_on_ring(next.p_world, dir, next.distance_m, field);
+      // The ring a voxel inside the inscribed sphere: at its full radius, just past the exit
+      // plane, it touches the tube's end rim and the space behind it, which no camera inside
+      // the tube sees.
+      const double ring_m = std::max(0.0, next.distance_m - config_.voxel_size_m);
+      const int unknown = unknown_on_ring(next.p_world, dir, ring_m, field);
       if (unknown > 0) {
         return finish(CenterLineStop::kMapFrontier,
                       describe("EDF", next.distance_m,
@@ -588,8 +596,9 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
     line.waypoints_world.push_back(next.p_world);
     line.distance_m.push_back(next.distance_m);
     line.direction_world.push_back(dir);  // replaced by the new one below when there is one
-    const StepResult turn = next_direction(next.p_world, dir, step_direction(line.waypoints_world, dir),
-                                           next.distance_m, p_start, field);
+    const StepResult turn =
+        next_direction(next.p_world, dir, step_direction(line.waypoints_world, dir),
+                       next.distance_m, p_start, field);
     line.samples_drawn += turn.samples;
     if (!turn.ok) return finish(turn.stop, turn.detail);
     if (turn.fallback.empty()) {

@@ -40,8 +40,9 @@ void bench_reference(const std::string& world_name, double speed, int runs) {
     rtf.push_back(r.realtime_factor);
     cpu_rtf.push_back(r.duration_s / std::max(1e-9, cpu_seconds() - c0));
   }
-  std::printf("reference %-9s %.1f m/s: realtime_factor median %.1fx (wall), %.1fx (cpu), %d runs\n",
-              world_name.c_str(), speed, median(rtf), median(cpu_rtf), runs);
+  std::printf(
+      "reference %-9s %.1f m/s: realtime_factor median %.1fx (wall), %.1fx (cpu), %d runs\n",
+      world_name.c_str(), speed, median(rtf), median(cpu_rtf), runs);
 }
 
 void bench_mission(const std::string& world_name, double speed, int runs) {
@@ -66,8 +67,9 @@ void bench_mission(const std::string& world_name, double speed, int runs) {
     sim_total += r.flight.duration_s;
     outcome += r.flight.outcome + " ";
   }
-  std::printf("mission   %-9s %.1f m/s: realtime_factor median %.2fx (wall), %.2fx (cpu), outcomes: %s\n",
-              world_name.c_str(), speed, median(rtf), median(cpu_rtf), outcome.c_str());
+  std::printf(
+      "mission   %-9s %.1f m/s: realtime_factor median %.2fx (wall), %.2fx (cpu), outcomes: %s\n",
+      world_name.c_str(), speed, median(rtf), median(cpu_rtf), outcome.c_str());
   for (const auto& [k, v] : modules) {
     const char* what = k == "mapping_cpu"           ? "CPU (mapping thread)"
                        : k == "mapping_worker_wall" ? "wall (mapping thread)"

@@ -38,13 +38,14 @@ std::filesystem::path scratch(const std::string& name) {
 
 TEST(VehicleCli, ReferenceFlightPrintsSummaryAndWritesLogs) {
   const auto dir = scratch("ok");
-  const ProcessResult r = run("--world straight --reference --speed 1.0 --seed 1 --log-level warn --log-dir " +
-                    dir.string());
+  const ProcessResult r =
+      run("--world straight --reference --speed 1.0 --seed 1 --log-level warn --log-dir " +
+          dir.string());
   ASSERT_EQ(r.status, 0) << r.out;
-  for (const char* key : {"\"world\":\"straight\"", "\"seed\":1", "\"speed_mps\":1.0",
-                          "\"outcome\":\"success\"", "\"wall_contacts\":0", "\"min_clearance_m\"",
-                          "\"duration_s\"", "\"longitudinal\"", "\"lateral\"", "\"vertical\"",
-                          "\"realtime_factor\""}) {
+  for (const char* key :
+       {"\"world\":\"straight\"", "\"seed\":1", "\"speed_mps\":1.0", "\"outcome\":\"success\"",
+        "\"wall_contacts\":0", "\"min_clearance_m\"", "\"duration_s\"", "\"longitudinal\"",
+        "\"lateral\"", "\"vertical\"", "\"realtime_factor\""}) {
     EXPECT_NE(r.out.find(key), std::string::npos) << key << " missing in: " << r.out;
   }
   EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
@@ -55,6 +56,22 @@ TEST(VehicleCli, ReferenceFlightPrintsSummaryAndWritesLogs) {
   int rows = 0;
   while (std::getline(csv, row)) ++rows;
   EXPECT_GT(rows, 200);
+}
+
+TEST(VehicleCli, MissionWithLogDirWritesTheOnboardMap) {
+  const auto dir = scratch("mission");
+  const ProcessResult r =
+      run("--world straight --speed 1.0 --seed 1 --auto-confirm --no-dds "
+          "--log-level warn --log-dir " +
+          dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("\"state\":\"HOVER\""), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
+  std::ifstream bt(dir / "map.bt", std::ios::binary);
+  std::string first_line;
+  std::getline(bt, first_line);
+  EXPECT_EQ(first_line.rfind("# Octomap OcTree binary file", 0), 0u) << first_line;
+  EXPECT_GT(std::filesystem::file_size(dir / "map.bt"), 10000u);  // the whole tube, not a header
 }
 
 TEST(VehicleCli, UnknownWorldIsBadInput) {

@@ -1,6 +1,6 @@
 // GIVEN a tunnel world WHEN the vehicle flies the whole mission on its own (entrance from markers,
-// auto-confirm, centre line from its own map, 10 Hz replanning) THEN it traverses without touching a
-// wall and ends hovering after the exit: every catalogue tunnel with seeds 1-5 at 1.0 m/s (the
+// auto-confirm, centre line from its own map, 10 Hz replanning) THEN it traverses without touching
+// a wall and ends hovering after the exit: every catalogue tunnel with seeds 1-5 at 1.0 m/s (the
 // issue's matrix), straight at other speeds, user-made world files. ctest runs it in shards.
 #include <gtest/gtest.h>
 
@@ -48,8 +48,8 @@ class CatalogueMission : public ::testing::TestWithParam<Case> {};
 
 TEST_P(CatalogueMission, TraversesAtOneMetrePerSecond) {
   const MissionResult r = fly(GetParam().world, 1.0, GetParam().seed);
-  expect_clean_traverse(r, std::string(GetParam().world) + " seed " +
-                               std::to_string(GetParam().seed));
+  expect_clean_traverse(r,
+                        std::string(GetParam().world) + " seed " + std::to_string(GetParam().seed));
 }
 
 std::vector<Case> catalogue_cases() {

@@ -239,8 +239,8 @@ TEST(LocalEdf, ThinnedFreeRaysClearARemovedWallWhileHovering) {
   EXPECT_GT(mapper.distance_field().distance(probe), 0.25);
 }
 
-// GIVEN a wall facing the camera WHEN it is 1 m away THEN every free ray is cast with or without the
-// far-ray grid; WHEN it is 3 m away THEN the 0.1 m grid casts far fewer (but still many) rays.
+// GIVEN a wall facing the camera WHEN it is 1 m away THEN every free ray is cast with or without
+// the far-ray grid; WHEN it is 3 m away THEN the 0.1 m grid casts far fewer (but still many) rays.
 TEST(Mapper, FarRayGridThinsOnlyTheRaysBeyondItsRange) {
   const auto rays_to_wall = [](double x_wall, double far_leaf_m) {
     MapperConfig config;
@@ -281,8 +281,8 @@ TEST(Mapper, FrameDueKeepsTheConfiguredRateOnAFixedGrid) {
   EXPECT_THROW(Mapper{negative}, std::invalid_argument);
 }
 
-// GIVEN the default gate (2 cm, 2 deg, 0.2 s) WHEN the body hovers, creeps, turns or moves THEN only
-// the frames that see something new pass, and a still body still gets a frame every 0.2 s.
+// GIVEN the default gate (2 cm, 2 deg, 0.2 s) WHEN the body hovers, creeps, turns or moves THEN
+// only the frames that see something new pass, and a still body still gets a frame every 0.2 s.
 TEST(Mapper, KeyframeGateSkipsFramesThatRepeatTheScene) {
   MapperConfig every_slot;
   every_slot.rate_hz = 30.0;  // the camera's rate, so only the gate drops frames

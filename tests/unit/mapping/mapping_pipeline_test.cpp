@@ -1,9 +1,12 @@
-// GIVEN the mapping pipeline (mapper on its own thread, one frame in flight) WHEN frames of a square
-// tube are submitted THEN planning sees a frame only after the next hand-over, the threaded and
-// inline modes publish identical fields, and transport updates include the frame in flight.
+// GIVEN the mapping pipeline (mapper on its own thread, one frame in flight) WHEN frames of a
+// square tube are submitted THEN planning sees a frame only after the next hand-over, the threaded
+// and inline modes publish identical fields, and transport updates include the frame in flight.
 #include "vehicle/mapping/mapping_pipeline.h"
 
 #include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
 
 #include "tests/unit/mapping/synthetic_depth.h"
 
@@ -76,6 +79,25 @@ TEST(MappingPipeline, ThreadedAndInlineModesPublishTheSameField) {
           << p.transpose();
     }
   }
+}
+
+// GIVEN a malformed frame (fewer depth values than pixels) WHEN the worker inserts it THEN the
+// error naming the input reaches the caller at the hand-over, and the pipeline still works.
+TEST(MappingPipeline, AnInsertErrorOnTheWorkerIsRethrownAtTheHandOver) {
+  MappingPipeline pipeline(with_worker(1));
+  DepthFrame bad = render_depth(square_tube(kHalfWidth, -1.0, 7.0), depth_intrinsics_320x240(),
+                                forward_camera(), Vec3::Zero(), Quat::Identity());
+  bad.depth_m.resize(10);
+  pipeline.submit(std::move(bad), Vec3::Zero(), Quat::Identity());
+  try {
+    pipeline.hand_over();
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("depth_m"), std::string::npos) << e.what();
+  }
+  submit_at(&pipeline, 0.0, 0.0);
+  pipeline.hand_over();
+  EXPECT_TRUE(pipeline.distance_field().is_known(Vec3(1.0, 0.0, 0.0)));
 }
 
 TEST(MappingPipeline, TransportUpdatesIncludeTheFrameInFlight) {

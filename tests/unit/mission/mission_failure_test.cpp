@@ -174,10 +174,12 @@ TEST(MissionFailure, AShortPlanDoesNotReplaceALongerClearTrajectory) {
     rig.field.point_at(&field);
     rig.run_for(0.6);
     rig.field.point_at(&rig.tube);
-    rig.run_until([&] {
-      return rig.mission.state() == MissionState::kHover ||
-             rig.mission.state() == MissionState::kAbort;
-    }, 40.0);
+    rig.run_until(
+        [&] {
+          return rig.mission.state() == MissionState::kHover ||
+                 rig.mission.state() == MissionState::kAbort;
+        },
+        40.0);
     *stats = rig.mission.stats();
     return rig.mission.state();
   };

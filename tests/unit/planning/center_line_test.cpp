@@ -128,6 +128,27 @@ TEST(CenterLine, ExitOfABendIsDetected) {
   EXPECT_LT(beyond, 0.13);
 }
 
+// Past the open end of a tube, the space beside its end rim (outside the opening's projection) is
+// never seen by a camera inside the tube: unknown there, known everywhere else.
+class RimUnseen : public mapping::DistanceField {
+ public:
+  double distance(const Vec3& p) const override { return tube_.distance(p); }
+  Vec3 gradient(const Vec3& p) const override { return tube_.gradient(p); }
+  bool is_known(const Vec3& p) const override {
+    return !(p.x() > 1.5 && std::max(std::abs(p.y()), std::abs(p.z())) > 0.31);
+  }
+  double max_distance() const override { return tube_.max_distance(); }
+
+ private:
+  AnalyticTube tube_ = AnalyticTube::straight_square(-0.5, 1.5, 0.3);
+};
+
+TEST(CenterLine, ExitIsDetectedThoughTheSpaceBesideTheEndRimIsUnseen) {
+  CenterLineExtractor extractor({});
+  const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), RimUnseen());
+  EXPECT_EQ(line.stop, CenterLineStop::kExitReached) << line.detail;
+}
+
 TEST(CenterLine, MapFrontierStopsTheSearch) {
   AnalyticTube tube = AnalyticTube::straight_square(-0.5, 6.0, 0.3);
   tube.set_frontier(Vec3(1.0, 0, 0), Vec3::UnitX());
