@@ -1,8 +1,9 @@
 #pragma once
 // The autonomous mission in simulation (issue 4): simulated sensors -> mapping -> planning ->
 // control -> physics, with the mission state machine deciding. One physics step per step() call,
-// so the app can interleave transport work (DDS) between steps; the only other thread is the
-// mapping worker (vehicle/mapping/mapping_pipeline.h), which changes nothing on simulated time.
+// so the app can interleave transport work (DDS) between steps. The other threads (the mapping
+// worker, vehicle/mapping/mapping_pipeline.h, and the camera's row workers) change nothing on
+// simulated time.
 #include <chrono>
 #include <cstdint>
 #include <functional>

@@ -55,7 +55,7 @@ struct LocalEdfConfig {
 
 // Which depth frames are worth inserting: a hovering vehicle sees the same scene frame after frame,
 // so frames are taken when the estimated pose moved or turned enough, and at least every
-// max_interval_s (Mapper::frame_due). min_travel_m = 0 and min_rotation_rad = 0 take every slot.
+// max_interval_s (Mapper::frame_due). Any of the three at 0 takes every rate slot.
 struct KeyframeGateConfig {
   double min_travel_m = 0.02;       // ~0.4 voxel: at >= 0.6 m/s every 30 Hz frame passes
   double min_rotation_rad = 0.035;  // 2 deg: a 1 m wall point moves ~0.7 voxel

@@ -53,18 +53,25 @@ void MappingPipeline::run_worker() {
   }
 }
 
-void MappingPipeline::wait_idle() {
-  if (!threaded_) return;
-  std::unique_lock<std::mutex> lock(mutex_);
-  wake_.wait(lock, [this] { return !busy_ && !job_.has_value(); });
+void MappingPipeline::settle() {
+  if (threaded_) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_.wait(lock, [this] { return !busy_ && !job_.has_value(); });
+  }
+  // The worker is idle: error_ and done_timings_ are this thread's until the next submit.
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
 void MappingPipeline::submit(DepthFrame frame, const Vec3& p_world_body, const Quat& q_world_body) {
   hand_over();
   in_flight_ = true;
   ticks_in_flight_ = 0;
-  if (!threaded_) {
-    done_timings_.push_back(mapper_.insert(frame, p_world_body, q_world_body));
+  if (!threaded_) {  // the same bookkeeping as the worker's, so errors surface at hand-over too
+    try {
+      done_timings_.push_back(mapper_.insert(frame, p_world_body, q_world_body));
+    } catch (...) {
+      error_ = std::current_exception();
+    }
     return;
   }
   {
@@ -81,10 +88,8 @@ void MappingPipeline::idle_tick() {
 void MappingPipeline::hand_over() {
   if (!in_flight_) return;
   const auto t0 = std::chrono::steady_clock::now();
-  wait_idle();
-  // The worker is idle: its state and done_timings_ are this thread's until the next submit.
   in_flight_ = false;
-  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  settle();
   published_.copy_field_from(mapper_.local_edf());
   for (const MapperTimings& t : done_timings_) handed_timings_.push_back(t);
   stats_.frames += static_cast<int>(done_timings_.size());
@@ -100,12 +105,12 @@ std::vector<MapperTimings> MappingPipeline::take_timings() {
 }
 
 map_codec::MapUpdate MappingPipeline::next_map_update(bool force_full) {
-  wait_idle();
+  settle();
   return mapper_.next_map_update(force_full);
 }
 
 const Mapper& MappingPipeline::settled_mapper() {
-  wait_idle();
+  settle();
   return mapper_;
 }
 

@@ -47,22 +47,21 @@ class MappingPipeline {
   // been in flight for kMaxTicksInFlight ticks.
   void idle_tick();
   // Waits for the frame in flight and publishes its EDF. No-op when idle. An exception the insert
-  // threw on the worker (a malformed frame) is rethrown here, on the caller's thread.
+  // threw (a malformed frame) is rethrown here, on the caller's thread, in both modes.
   void hand_over();
   static constexpr int kMaxTicksInFlight = 2;
 
   // The published snapshot (changes only in hand_over()).
   const DistanceField& distance_field() const { return published_; }
-  const LocalEdf& local_edf() const { return published_; }
 
   // Per-frame costs of the frames handed over since the last call.
   std::vector<MapperTimings> take_timings();
   const MappingPipelineStats& stats() const { return stats_; }
 
   // Transport update of everything submitted so far (waits for the frame in flight; the snapshot
-  // planning reads is not touched).
+  // planning reads is not touched). Rethrows an insert error like hand_over().
   map_codec::MapUpdate next_map_update(bool force_full);
-  // The mapper with every submitted frame inserted (waits), for export and tests.
+  // The mapper with every submitted frame inserted (waits; rethrows), for export and tests.
   const Mapper& settled_mapper();
 
  private:
@@ -72,7 +71,8 @@ class MappingPipeline {
     Quat q_world_body;
   };
   void run_worker();
-  void wait_idle();  // main thread: until no job is pending or running
+  // Main thread: waits until no job is pending or running, then rethrows what an insert threw.
+  void settle();
 
   Mapper mapper_;
   LocalEdf published_;
@@ -85,10 +85,12 @@ class MappingPipeline {
   bool threaded_ = false;
   std::mutex mutex_;
   std::condition_variable wake_;
-  std::optional<Job> job_;    // guarded by mutex_
-  bool busy_ = false;         // guarded by mutex_: job_ taken and being inserted
-  bool stop_ = false;         // guarded by mutex_
-  std::exception_ptr error_;  // guarded by mutex_: what the last insert threw
+  std::optional<Job> job_;  // guarded by mutex_
+  bool busy_ = false;       // guarded by mutex_: job_ taken and being inserted
+  bool stop_ = false;       // guarded by mutex_
+  // What the last insert threw: written by the worker under mutex_, read by the main thread in
+  // settle() once the worker is idle (nothing in flight, so no lock needed then).
+  std::exception_ptr error_;
   std::thread worker_;
 };
 

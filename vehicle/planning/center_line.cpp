@@ -346,26 +346,17 @@ CenterLineExtractor::StepResult CenterLineExtractor::next_direction(
 
 namespace {
 
-// How well the contacts surround the line in the cross-section: sqrt of the smaller / larger
-// eigenvalue of their scatter projected on the plane normal to dir (1: a ring or four walls, 0:
-// two opposite walls). Strips along the tunnel on two opposite walls span a plane too, but one
-// containing dir, whose normal is meaningless; projected they collapse to two clusters. Three
-// walls (one side not seen yet) give 0.2-0.4, whose plane normal is off by 5-15 deg on the voxel
-// map: below the default threshold, so those go to axis_from_wall_normals().
+// How well the contacts surround the line in the cross-section: the in-plane conditioning of their
+// projection on the plane normal to dir (1: a ring or four walls, 0: two opposite walls). Strips
+// along the tunnel on two opposite walls span a plane too, but one containing dir, whose normal is
+// meaningless; projected they collapse to two clusters. Three walls (one side not seen yet) give
+// 0.2-0.4, whose plane normal is off by 5-15 deg on the voxel map: below the default threshold, so
+// those go to axis_from_wall_normals().
 double cross_section_conditioning(const std::vector<Vec3>& points, const Vec3& dir) {
-  Vec3 e1, e2;
-  complete_frame(dir, &e1, &e2);
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const Vec3& q : points) mean += Eigen::Vector2d(q.dot(e1), q.dot(e2));
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-  for (const Vec3& q : points) {
-    const Eigen::Vector2d d = Eigen::Vector2d(q.dot(e1), q.dot(e2)) - mean;
-    scatter += d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
-  const double hi = eig.eigenvalues()(1), lo = std::max(eig.eigenvalues()(0), 0.0);
-  return hi > 0.0 ? std::sqrt(lo / hi) : 0.0;
+  std::vector<Vec3> projected;
+  projected.reserve(points.size());
+  for (const Vec3& q : points) projected.push_back(q - q.dot(dir) * dir);
+  return fit_plane(projected).conditioning;
 }
 
 }  // namespace
@@ -506,7 +497,7 @@ Vec3 CenterLineExtractor::step_direction(const std::vector<Vec3>& waypoints,
 
 namespace {
 
-// Fallback steps of one line, by kind, with the first occurrence's numbers.
+// Fallback (and wall-normal) steps of one line, by kind, with the first occurrence's numbers.
 class FallbackNotes {
  public:
   void add(const std::string& kind, const std::string& detail, size_t waypoint) {

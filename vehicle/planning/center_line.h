@@ -70,8 +70,9 @@ struct CenterLine {
   std::vector<Vec3> direction_world;  // travel direction leaving each waypoint (unit; the arrows)
   CenterLineStop stop = CenterLineStop::kDegenerate;
   std::string detail;  // why the search stopped, with the numbers
-  // Steps that succeeded only by a fallback (e.g. a collinear fit resolved with the previous
-  // direction), with counts; empty when every step was a clean fit.
+  // Steps that succeeded by a fallback (e.g. a collinear fit resolved with the last step's
+  // direction) or by the wall-normal axis instead of the plane fit, by kind with counts; empty
+  // when every step was a plane fit.
   std::string notes;
   int fallback_steps = 0;  // steps whose direction came from a fallback (see notes)
   double length_m = 0.0;   // polyline length of W (the plan distance d_p)
@@ -145,8 +146,9 @@ class CenterLineExtractor {
                              StepResult* r) const;
   void collinear_direction(const std::vector<Vec3>& on_wall, const Vec3& dir,
                            const Vec3& fallback_dir, double conditioning, StepResult* r) const;
-  // The direction of the step that ended at waypoint i (its chord, re-centred by the ascent),
-  // blended with dir like a fit; dir itself when the chord is short or turns too sharply.
+  // The direction of the step that ended at the last of `waypoints` (its chord, re-centred by the
+  // ascent), blended with dir like a fit; dir itself for the first step, a short chord or one that
+  // turns too sharply.
   Vec3 step_direction(const std::vector<Vec3>& waypoints, const Vec3& dir) const;
 
   CenterLineConfig config_;

@@ -10,6 +10,8 @@ tunnelfly_gtest(mission_flight_test LABELS integration TIMEOUT 1800
     curved2_curved3 "Tunnels/CatalogueMission.*/curved_2_*:Tunnels/CatalogueMission.*/curved_3_*"
     vents "Tunnels/CatalogueMission.*/vent_*"
     speeds_user "Mission.StraightTunnelAtOtherSpeeds:Mission.UserMadeWorldFiles"
-    determinism "Mission.SameSeedSameFlight:Mission.MappingThreadOrInlineSameFlight")
+    determinism "Mission.SameSeedSameFlight:Mission.MappingThreadOrInlineSameFlight"
+    # Anything the filters above miss (a new or renamed test) still runs here.
+    rest "-Tunnels/CatalogueMission.*:Mission.StraightTunnelAtOtherSpeeds:Mission.UserMadeWorldFiles:Mission.SameSeedSameFlight:Mission.MappingThreadOrInlineSameFlight")
 target_compile_definitions(mission_flight_test PRIVATE
   TUNNELFLY_MISSION_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/worlds")

@@ -63,41 +63,55 @@ TEST(MappingPipeline, AFrameIsHandedOverAtTheNextSubmitOrTheSecondIdleTick) {
   EXPECT_EQ(pipeline.stats().frames, 2);
 }
 
-TEST(MappingPipeline, ThreadedAndInlineModesPublishTheSameField) {
-  MappingPipeline threaded(with_worker(1));
-  MappingPipeline inline_mode(with_worker(0));
-  for (int i = 0; i < 6; ++i) {
-    for (MappingPipeline* p : {&threaded, &inline_mode}) submit_at(p, 0.1 * i, 0.03 * (i % 3 - 1));
-  }
-  threaded.hand_over();
-  inline_mode.hand_over();
+// Compares the two published fields on a grid across the tube.
+void expect_same_field(const MappingPipeline& a, const MappingPipeline& b, int frame) {
   for (double x = 0.0; x < 3.0; x += 0.13) {
     for (double y = -0.3; y <= 0.3; y += 0.07) {
       const Vec3 p(x, y, 0.05);
-      ASSERT_EQ(threaded.distance_field().is_known(p), inline_mode.distance_field().is_known(p));
-      EXPECT_EQ(threaded.distance_field().distance(p), inline_mode.distance_field().distance(p))
-          << p.transpose();
+      ASSERT_EQ(a.distance_field().is_known(p), b.distance_field().is_known(p)) << frame;
+      ASSERT_EQ(a.distance_field().distance(p), b.distance_field().distance(p))
+          << "frame " << frame << " at " << p.transpose();
     }
   }
 }
 
-// GIVEN a malformed frame (fewer depth values than pixels) WHEN the worker inserts it THEN the
-// error naming the input reaches the caller at the hand-over, and the pipeline still works.
-TEST(MappingPipeline, AnInsertErrorOnTheWorkerIsRethrownAtTheHandOver) {
-  MappingPipeline pipeline(with_worker(1));
-  DepthFrame bad = render_depth(square_tube(kHalfWidth, -1.0, 7.0), depth_intrinsics_320x240(),
-                                forward_camera(), Vec3::Zero(), Quat::Identity());
-  bad.depth_m.resize(10);
-  pipeline.submit(std::move(bad), Vec3::Zero(), Quat::Identity());
-  try {
-    pipeline.hand_over();
-    FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("depth_m"), std::string::npos) << e.what();
+TEST(MappingPipeline, ThreadedAndInlineModesPublishTheSameFieldAtEveryStep) {
+  MappingPipeline threaded(with_worker(1));
+  MappingPipeline inline_mode(with_worker(0));
+  for (int i = 0; i < 6; ++i) {
+    for (MappingPipeline* p : {&threaded, &inline_mode}) submit_at(p, 0.1 * i, 0.03 * (i % 3 - 1));
+    expect_same_field(threaded, inline_mode, i);  // inline must not publish at submit either
+    if (i % 2 == 1) {
+      for (MappingPipeline* p : {&threaded, &inline_mode}) p->idle_tick();
+      expect_same_field(threaded, inline_mode, i);
+    }
   }
-  submit_at(&pipeline, 0.0, 0.0);
-  pipeline.hand_over();
-  EXPECT_TRUE(pipeline.distance_field().is_known(Vec3(1.0, 0.0, 0.0)));
+  threaded.hand_over();
+  inline_mode.hand_over();
+  expect_same_field(threaded, inline_mode, 6);
+  EXPECT_TRUE(threaded.distance_field().is_known(Vec3(1.0, 0.0, 0.0)));
+}
+
+// GIVEN a malformed frame (fewer depth values than pixels) WHEN it is inserted, on the worker or
+// inline, THEN the error naming the input reaches the caller at the hand-over (not at submit, in
+// either mode), and the pipeline still works.
+TEST(MappingPipeline, AnInsertErrorIsRethrownAtTheHandOverInBothModes) {
+  for (int worker : {1, 0}) {
+    MappingPipeline pipeline(with_worker(worker));
+    DepthFrame bad = render_depth(square_tube(kHalfWidth, -1.0, 7.0), depth_intrinsics_320x240(),
+                                  forward_camera(), Vec3::Zero(), Quat::Identity());
+    bad.depth_m.resize(10);
+    EXPECT_NO_THROW(pipeline.submit(std::move(bad), Vec3::Zero(), Quat::Identity())) << worker;
+    try {
+      pipeline.hand_over();
+      ADD_FAILURE() << "no error, worker_thread " << worker;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("depth_m"), std::string::npos) << e.what();
+    }
+    submit_at(&pipeline, 0.0, 0.0);
+    pipeline.hand_over();
+    EXPECT_TRUE(pipeline.distance_field().is_known(Vec3(1.0, 0.0, 0.0))) << worker;
+  }
 }
 
 TEST(MappingPipeline, TransportUpdatesIncludeTheFrameInFlight) {
