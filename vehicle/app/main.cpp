@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.05, 3.0));
   app.add_option("--seed", cli.flight.seed, "simulation seed (same seed, same flight)");
   app.add_option("--log-dir", cli.flight.log_dir,
-                 "write summary.json here, and flight.csv (--reference) or map.bt (mission)");
+                 "write summary.json and flight.csv here, and map.bt for a mission");
   app.add_flag("--realtime", cli.flight.realtime, "pace simulated time to the wall clock");
   app.add_option("--params", cli.params_file, "YAML file of parameter overrides");
   app.add_option("--param", cli.overrides, "override one parameter: key=value (repeatable)");

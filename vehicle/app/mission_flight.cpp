@@ -69,6 +69,9 @@ MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& confi
   if (config.run.feature_rate_hz > 0.0) {
     feature_period_ns_ = std::llround(1e9 / config.run.feature_rate_hz);
   }
+  steps_per_log_ =
+      std::max<int64_t>(1, std::llround(config.run.physics_rate_hz / config.run.log_rate_hz));
+  if (!options.flight.log_dir.empty()) csv_.emplace(options.flight.log_dir + "/flight.csv");
   server_.hold(world.spec().start_position, world.spec().start_yaw_rad);
   progress_anchor_ = world.spec().start_position;
   wall_start_ = std::chrono::steady_clock::now();
@@ -203,6 +206,11 @@ bool MissionFlight::step() {
   auto t0 = std::chrono::steady_clock::now();
   vehicle_.step();
   account("physics", t0);
+  if (csv_ && step_ % steps_per_log_ == 0) {
+    const sim::SectionQuery q = world_.section(reference_.p_world);
+    csv_->write(vehicle_.true_state(), reference_, vehicle_.clearance_m(),
+                frame_at(world_, reference_.p_world), q.s);
+  }
   ++step_;
   result_.flight.min_clearance_m =
       step_ == 1 ? vehicle_.clearance_m()

@@ -9,10 +9,12 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "common/types/entrance.h"
 #include "common/types/mission.h"
+#include "vehicle/app/flight_log.h"
 #include "vehicle/app/flight_metrics.h"
 #include "vehicle/app/reference_flight.h"
 #include "vehicle/app/simulated_vehicle.h"
@@ -59,7 +61,7 @@ class MissionFlight {
   bool step();
   MissionResult result() const;
   // With --log-dir: the onboard map as an OctoMap .bt (octovis, or any OctoMap tool) in
-  // options.flight.log_dir/map.bt. No-op without a log dir.
+  // options.flight.log_dir/map.bt (flight.csv is written during the flight). No-op without one.
   void write_map_file();
 
   // Operator inbox (from DDS or tests); acks come back with the result.
@@ -101,6 +103,8 @@ class MissionFlight {
 
   int64_t step_ = 0;
   int64_t steps_per_control_ = 1;
+  int64_t steps_per_log_ = 1;
+  std::optional<FlightCsvLog> csv_;  // --log-dir: the per-step CSV, as for reference flights
   int64_t next_frame_ns_ = 0;
   int64_t frame_period_ns_ = 0;
   int64_t next_feature_ns_ = 0;

@@ -58,7 +58,7 @@ TEST(VehicleCli, ReferenceFlightPrintsSummaryAndWritesLogs) {
   EXPECT_GT(rows, 200);
 }
 
-TEST(VehicleCli, MissionWithLogDirWritesTheOnboardMap) {
+TEST(VehicleCli, MissionWithLogDirWritesTheOnboardMapAndTheFlightCsv) {
   const auto dir = scratch("mission");
   const ProcessResult r =
       run("--world straight --speed 1.0 --seed 1 --auto-confirm --no-dds "
@@ -72,6 +72,13 @@ TEST(VehicleCli, MissionWithLogDirWritesTheOnboardMap) {
   std::getline(bt, first_line);
   EXPECT_EQ(first_line.rfind("# Octomap OcTree binary file", 0), 0u) << first_line;
   EXPECT_GT(std::filesystem::file_size(dir / "map.bt"), 10000u);  // the whole tube, not a header
+  std::ifstream csv(dir / "flight.csv");
+  std::string header, row;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("t_s,p_x,p_y,p_z", 0), 0u) << header;
+  int rows = 0;
+  while (std::getline(csv, row)) ++rows;
+  EXPECT_GT(rows, 500) << "50 rows a second over a ~15 s mission";
 }
 
 TEST(VehicleCli, UnknownWorldIsBadInput) {
