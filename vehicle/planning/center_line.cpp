@@ -118,6 +118,13 @@ void complete_frame(const Vec3& dir, Vec3* e1, Vec3* e2) {
 // Points of the cross-section ring of `radius` about p_world (normal to dir) in unknown space. The
 // EDF measures distance to observed walls only, so a large EDF next to unobserved space (the inner
 // side of a bend not yet seen) is a map frontier, not a tunnel end.
+// A fitted normal or axis has no sign: the one pointing along the travel direction.
+Vec3 oriented_like(const Vec3& v, const Vec3& dir) { return v.dot(dir) < 0.0 ? Vec3(-v) : v; }
+
+double angle_between(const Vec3& a, const Vec3& b) {  // unit vectors [rad]
+  return std::acos(std::clamp(a.dot(b), -1.0, 1.0));
+}
+
 int unknown_on_ring(const Vec3& p_world, const Vec3& dir, double radius,
                     const mapping::DistanceField& field) {
   constexpr int kRingPoints = 8;
@@ -382,8 +389,8 @@ void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall,
                          "> max_normal_ambiguity " + std::to_string(config_.max_normal_ambiguity));
     return;
   }
-  const Vec3 normal = fit.normal.dot(dir) < 0.0 ? Vec3(-fit.normal) : fit.normal;
-  const double turn = std::acos(std::clamp(normal.dot(dir), -1.0, 1.0));
+  const Vec3 normal = oriented_like(fit.normal, dir);
+  const double turn = angle_between(normal, dir);
   if (turn > config_.max_turn_per_step_rad) {
     r->dir = fallback_dir;
     r->fallback = "sharp turn rejected, last step's direction kept";
@@ -392,8 +399,7 @@ void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall,
                  "rad > max_turn_per_step " + std::to_string(config_.max_turn_per_step_rad));
     return;
   }
-  const double blend = config_.direction_blend_new;
-  r->dir = (blend * normal + (1.0 - blend) * dir).normalized();
+  r->dir = blended(normal, dir);
 }
 
 std::optional<Vec3> CenterLineExtractor::axis_from_wall_normals(const std::vector<Vec3>& on_wall,
@@ -431,12 +437,10 @@ bool CenterLineExtractor::wall_normal_direction(const std::vector<Vec3>& on_wall
   const std::optional<Vec3> found =
       axis_from_wall_normals(on_wall, center_world, radius, field, &spread);
   if (!found) return false;
-  const Vec3 axis = found->dot(dir) < 0.0 ? Vec3(-*found) : *found;
-  const double turn = std::acos(std::clamp(axis.dot(dir), -1.0, 1.0));
-  if (turn > config_.max_turn_per_step_rad) return false;
-  const double blend = config_.direction_blend_new;
+  const Vec3 axis = oriented_like(*found, dir);
+  if (angle_between(axis, dir) > config_.max_turn_per_step_rad) return false;
   r->ok = true;
-  r->dir = (blend * axis + (1.0 - blend) * dir).normalized();
+  r->dir = blended(axis, dir);
   r->note = "contacts span no cross-section, axis from the wall normals";
   r->detail =
       describe("second eigenvalue of the wall normals", spread,
@@ -490,9 +494,13 @@ Vec3 CenterLineExtractor::step_direction(const std::vector<Vec3>& waypoints,
   const Vec3 chord = waypoints.back() - waypoints[waypoints.size() - 2];
   if (chord.norm() < 0.5 * config_.step_length_m) return dir;
   const Vec3 c = chord.normalized();
-  if (std::acos(std::clamp(c.dot(dir), -1.0, 1.0)) > config_.max_turn_per_step_rad) return dir;
+  if (angle_between(c, dir) > config_.max_turn_per_step_rad) return dir;
+  return blended(c, dir);
+}
+
+Vec3 CenterLineExtractor::blended(const Vec3& found, const Vec3& dir) const {
   const double blend = config_.direction_blend_new;
-  return (blend * c + (1.0 - blend) * dir).normalized();
+  return (blend * found + (1.0 - blend) * dir).normalized();
 }
 
 namespace {

@@ -150,6 +150,9 @@ class CenterLineExtractor {
   // ascent), blended with dir like a fit; dir itself for the first step, a short chord or one that
   // turns too sharply.
   Vec3 step_direction(const std::vector<Vec3>& waypoints, const Vec3& dir) const;
+  // The new direction from a found one (fit normal, wall-normal axis, chord): direction_blend_new
+  // of it, the rest the previous direction, normalised.
+  Vec3 blended(const Vec3& found, const Vec3& dir) const;
 
   CenterLineConfig config_;
   std::mt19937_64 rng_;
