@@ -118,7 +118,7 @@ Seq borrow(std::vector<T>& v) {
 
 std::string retcode_text(dds_return_t rc) { return dds_strretcode(rc); }
 
-bool valid_mission_state(uint8_t raw) { return raw <= static_cast<uint8_t>(MissionState::kAbort); }
+bool valid_mission_state(uint8_t raw) { return raw <= static_cast<uint8_t>(MissionState::kStuck); }
 bool valid_command_kind(uint8_t raw) { return raw <= static_cast<uint8_t>(CommandKind::kResume); }
 bool valid_command_result(uint8_t raw) {
   return raw <= static_cast<uint8_t>(CommandResult::kInProgress);

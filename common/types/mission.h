@@ -8,8 +8,9 @@
 namespace tunnelfly {
 
 // Pre-tunnel: INIT -> TAKEOFF_HOVER -> LOCALISE_ENTRANCE -> AWAIT_OPERATOR -> APPROACH;
-// intra-tunnel: IN_TUNNEL; post-tunnel: EXIT -> HOVER. ABORT from anywhere (hold outside, or decelerate
-// to a stop inside).
+// intra-tunnel: IN_TUNNEL <-> RECOVER (stopped in known free space, mapping and replanning until a
+// plan succeeds) -> STUCK after a bounded time; post-tunnel: EXIT -> HOVER. ABORT from anywhere
+// (hold outside, or decelerate to a stop inside), for safety or by the operator.
 enum class MissionState : uint8_t {
   kInit = 0,
   kTakeoffHover = 1,
@@ -20,6 +21,8 @@ enum class MissionState : uint8_t {
   kExit = 6,
   kHover = 7,
   kAbort = 8,
+  kRecover = 9,
+  kStuck = 10,
 };
 
 constexpr std::string_view to_string(MissionState s) {
@@ -33,6 +36,8 @@ constexpr std::string_view to_string(MissionState s) {
     case MissionState::kExit: return "EXIT";
     case MissionState::kHover: return "HOVER";
     case MissionState::kAbort: return "ABORT";
+    case MissionState::kRecover: return "RECOVER";
+    case MissionState::kStuck: return "STUCK";
   }
   return "UNKNOWN";
 }

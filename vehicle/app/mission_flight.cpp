@@ -1,6 +1,7 @@
 #include "vehicle/app/mission_flight.h"
 
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 #include "common/log/log.h"
@@ -11,6 +12,12 @@ namespace {
 
 constexpr double kRadToDeg = 57.29577951308232;
 constexpr double kStuckDistanceM = 0.05;
+
+std::string text_num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
 
 estimation::EntranceLocalizerConfig with_world_markers(estimation::EntranceLocalizerConfig c,
                                                        const sim::World& world) {
@@ -212,6 +219,10 @@ bool MissionFlight::step() {
                 frame_at(world_, reference_.p_world), q.s);
   }
   ++step_;
+  if (mission_.state() == MissionState::kInTunnel) {
+    const double v = vehicle_.true_state().v_world.norm();
+    if (!(result_.min_tunnel_speed_mps <= v)) result_.min_tunnel_speed_mps = v;
+  }
   result_.flight.min_clearance_m =
       step_ == 1 ? vehicle_.clearance_m()
                  : std::min(result_.flight.min_clearance_m, vehicle_.clearance_m());
@@ -227,6 +238,11 @@ bool MissionFlight::finished() {
   const MissionState s = mission_.state();
   if (vehicle_.crashed()) {
     result_.flight.outcome = "crash";
+    return true;
+  }
+  if (s == MissionState::kStuck) {  // the mission gave up recovering: it hovers for the operator
+    result_.flight.outcome = "stuck";
+    result_.failure_reason = mission_.stats().stuck_reason;
     return true;
   }
   const bool resting =
@@ -250,6 +266,8 @@ bool MissionFlight::finished() {
     progress_anchor_t_ = t;
   } else if (t - progress_anchor_t_ > config_.run.stuck_window_s) {
     result_.flight.outcome = "stuck";
+    result_.failure_reason = "no progress for " + text_num(config_.run.stuck_window_s) +
+                             " s in " + std::string(to_string(s));
     return true;
   }
   if (t >= config_.run.mission_time_limit_s) {
@@ -259,10 +277,32 @@ bool MissionFlight::finished() {
   return false;
 }
 
+std::string MissionFlight::failure_reason(const MissionResult& r) const {
+  if (r.flight.outcome == "aborted") return r.abort_reason;
+  if (r.flight.outcome == "contact" || r.flight.outcome == "crash") {
+    const auto& contacts = vehicle_.physics().contacts();
+    std::string why = std::to_string(contacts.size()) + " wall contact(s) in " + r.state_reached;
+    if (!contacts.empty()) {
+      const sim::ContactEvent& c = contacts.front();
+      why += ", first at t = " + text_num(c.t_s) + " s, s = " +
+             text_num(world_.section(c.p_world).s) + " m along the axis, " +
+             text_num(c.normal_speed_mps) + " m/s into the wall (part " + std::to_string(c.part) +
+             ")";
+    }
+    return why;
+  }
+  if (r.flight.outcome == "timeout") {
+    return "mission time limit " + text_num(config_.run.mission_time_limit_s) + " s in " +
+           r.state_reached;
+  }
+  return r.abort_reason;
+}
+
 MissionResult MissionFlight::result() const {
   MissionResult r = result_;
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  const mission::MissionStats st = mission_.stats();
   r.flight.wall_contacts = static_cast<int>(vehicle_.physics().contacts().size());
   r.flight.duration_s = now_s();
   r.flight.rmse = errors_.summary();
@@ -277,7 +317,6 @@ MissionResult MissionFlight::result() const {
         std::clamp(e->normal_world.normalized().dot(world_.entrance_normal()), -1.0, 1.0);
     r.entrance_normal_error_deg = std::acos(c) * kRadToDeg;
   }
-  const mission::MissionStats st = mission_.stats();
   r.replans = st.replans;
   r.replan_ms_p50 = st.replan_time_p50_s * 1e3;
   r.replan_ms_p99 = st.replan_time_p99_s * 1e3;
@@ -287,6 +326,11 @@ MissionResult MissionFlight::result() const {
     r.tunnel_time_s = t_end - st.t_tunnel_entered_s;
   }
   r.abort_reason = st.abort_reason;
+  r.governor_slowdowns = st.governor_slowdowns;
+  r.recoveries = st.recoveries;
+  if (r.failure_reason.empty() && r.flight.outcome != "success") {
+    r.failure_reason = failure_reason(r);
+  }
   return r;
 }
 

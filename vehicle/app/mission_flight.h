@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -49,7 +50,15 @@ struct MissionResult {
   // mapping_worker_wall (the mapping worker's thread CPU and wall time per insert) and
   // mapping_wait (main thread blocked on it at hand-over).
   std::map<std::string, double> module_wall_s;
-  std::string abort_reason;
+  // Why the flight did not succeed, one line with the numbers (empty on success): the safe-stop
+  // reason for aborted, what kept the vehicle from progressing for stuck, the contact for contact.
+  std::string failure_reason;
+  std::string abort_reason;  // the mission's own safe-stop reason (empty unless it stopped)
+  // Lowest speed flown inside the tunnel [m/s] (true speed between entering and the exit), NaN if
+  // the tunnel was never entered: the speed governor slows the vehicle when its horizon shrinks.
+  double min_tunnel_speed_mps = std::numeric_limits<double>::quiet_NaN();
+  int governor_slowdowns = 0;  // times the speed governor cut the speed below v_des
+  int recoveries = 0;          // times the mission stopped on a failed horizon and resumed
 };
 
 class MissionFlight {
@@ -86,6 +95,7 @@ class MissionFlight {
   bool finished();
   void account(const char* module, std::chrono::steady_clock::time_point since);
   double edf_clearance() const;
+  std::string failure_reason(const MissionResult& r) const;  // one line, for a failed flight
 
   const sim::World& world_;
   VehicleConfig config_;

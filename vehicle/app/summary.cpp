@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 namespace tunnelfly::app {
 
 namespace {
@@ -44,6 +46,12 @@ std::string mission_summary_json(const std::string& world, const MissionOptions&
   j["tunnel_time_s"] = r.tunnel_time_s;
   j["min_tracked_features"] = r.min_tracked_features;
   if (!r.abort_reason.empty()) j["abort_reason"] = r.abort_reason;
+  if (!r.failure_reason.empty()) j["failure_reason"] = r.failure_reason;
+  j["min_tunnel_speed_mps"] = std::isfinite(r.min_tunnel_speed_mps)
+                                  ? nlohmann::ordered_json(r.min_tunnel_speed_mps)
+                                  : nlohmann::ordered_json(nullptr);
+  j["governor_slowdowns"] = r.governor_slowdowns;
+  j["recoveries"] = r.recoveries;
   nlohmann::ordered_json modules;
   for (const auto& [name, seconds] : r.module_wall_s) modules[name] = seconds;
   j["module_wall_s"] = modules;

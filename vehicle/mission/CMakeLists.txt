@@ -7,5 +7,6 @@ tunnelfly_module(mission
     mission.cpp
     mission_commands.cpp
     mission_config.cpp
+    mission_recovery.cpp
     mission_tunnel.cpp
   PUBLIC_LIBS tunnelfly::common tunnelfly::planning tunnelfly::control)

@@ -76,12 +76,16 @@ void Mission::update(const MissionInputs& in) {
     case MissionState::kInTunnel:
       step_in_tunnel(in);
       break;
+    case MissionState::kRecover:
+      step_recover(in);
+      break;
     case MissionState::kExit:
     case MissionState::kAbort:
       step_stopping(in);
       break;
     case MissionState::kAwaitOperator:
     case MissionState::kHover:
+    case MissionState::kStuck:
       break;
   }
   if (state_ == MissionState::kAwaitOperator && auto_confirm_ && !held_) {
@@ -101,7 +105,8 @@ void Mission::check_estimate(const MissionInputs& in) {
     return;
   }
   const std::string why = "pose estimate unhealthy (" + in.estimate.health + ")";
-  if (state_ == MissionState::kInTunnel) {
+  if (state_ == MissionState::kInTunnel || state_ == MissionState::kRecover ||
+      state_ == MissionState::kStuck) {
     safe_stop(t, why);
   } else if (pre_tunnel() && state_ != MissionState::kInit) {
     if (!held_) brake_and_hold(t);
@@ -190,7 +195,7 @@ bool Mission::check_clearance(const MissionInputs& in) {
   }
   const std::string why = "clearance " + text::num(in.clearance_m) + " m below the bound " +
                           text::num(config_.min_clearance_m) + " m";
-  if (state_ == MissionState::kInTunnel) {
+  if (state_ == MissionState::kInTunnel || state_ == MissionState::kRecover) {
     // Inside, stopping in the downwash is no refuge: keep flying the last valid trajectory while
     // the 10 Hz replanning re-centres the vehicle, and stop only if that does not recover.
     if (!low_clearance_since_s_) {
@@ -258,8 +263,12 @@ void Mission::start_approach(double t_s) {
   request.standoff_m = config_.approach_standoff_m;
   request.max_accel_mps2 = config_.approach_max_accel_mps2;
   auto approach = std::make_shared<const PiecewiseQuintic>(approach_trajectory(request));
-  execute_trajectory(std::make_shared<const RunOnTrajectory>(approach, config_.approach_run_in_s),
-                     t_s);
+  // The run-in is the first trajectory inside: long enough that the vehicle can still stop on it
+  // if the first replans find no horizon (the governor's stopping length at v_des).
+  const double run_in_s =
+      std::max(config_.approach_run_in_s,
+               planning::stopping_length(v_des_mps_, planner_.config().governor) / v_des_mps_);
+  execute_trajectory(std::make_shared<const RunOnTrajectory>(approach, run_in_s), t_s);
 }
 
 bool Mission::pre_tunnel() const {
@@ -269,7 +278,8 @@ bool Mission::pre_tunnel() const {
 }
 
 bool Mission::inside_tunnel() const {
-  return state_ == MissionState::kInTunnel || state_ == MissionState::kExit;
+  return state_ == MissionState::kInTunnel || state_ == MissionState::kRecover ||
+         state_ == MissionState::kStuck || state_ == MissionState::kExit;
 }
 
 // ---- Events and stats ----

@@ -1,12 +1,19 @@
 #pragma once
 // The tunnel-flight mission (paper Sec. III-A), a deterministic state machine on simulated time:
 //   INIT -> TAKEOFF_HOVER -> LOCALISE_ENTRANCE -> AWAIT_OPERATOR -> APPROACH -> IN_TUNNEL -> EXIT
-//   -> HOVER, and ABORT from anywhere.
+//   -> HOVER; IN_TUNNEL <-> RECOVER -> STUCK; ABORT from anywhere.
 // Pre-tunnel it holds, waits for a confident entrance estimate and the operator's confirmation,
 // then flies a mini-jerk to the entrance centre that ends with v_des along the entrance normal.
 // Intra-tunnel it replans every replan period from the executing trajectory at now + commit time
-// on the current (growing) map; a failed replan keeps the last valid trajectory. Post-tunnel a
-// mini-jerk runs out along the exit direction and brakes to a hover.
+// on the current (growing) map, at the speed the planner's governor allows for the known centre
+// line (a short horizon in a bend slows the vehicle). A failed replan keeps the last valid
+// trajectory; when that one's remaining path shrinks to the braking distance, the vehicle brakes
+// along it to a stop in known free space (RECOVER), hovers facing the travel direction (then a
+// little left and right of it, to see past what hides the tunnel), keeps mapping and replanning,
+// and flies on (IN_TUNNEL) as soon as a plan succeeds. STUCK after recovery_timeout without one
+// (hovering; the operator may resume the recovery or abort). ABORT inside is for safety only
+// (clearance lost, pose estimate unhealthy) or the operator's. Post-tunnel a mini-jerk runs out
+// along the exit direction and brakes to a hover.
 //
 // Operator policy (one inbox, handle()):
 // - ConfirmEntrance only in AWAIT_OPERATOR (and not while held).
@@ -64,8 +71,13 @@ struct MissionStats {
   int replans = 0;  // intra-tunnel replans attempted
   int replans_ok = 0;
   int shorter_plans_skipped = 0;  // ok plans not taken: the executing one reaches further, clear
-  int replan_failures = 0;        // total failed attempts (exit-ahead 'too short' not counted)
+  int replan_failures = 0;        // total failed attempts (exit ahead not counted)
   int max_consecutive_failures = 0;
+  int governor_slowdowns = 0;     // plans taken below v_des (each run of them counted once)
+  double min_plan_speed_mps = std::numeric_limits<double>::quiet_NaN();  // lowest taken plan's
+  int recovery_stops = 0;         // stops on an exhausted horizon (IN_TUNNEL -> RECOVER)
+  int recoveries = 0;             // RECOVER -> IN_TUNNEL: a plan succeeded after the stop
+  std::string stuck_reason;       // set on STUCK
   int replan_overruns = 0;         // replans over the wall-clock budget
   double replan_time_p50_s = 0.0;  // wall-clock planner time per replan
   double replan_time_p99_s = 0.0;
@@ -119,12 +131,24 @@ class Mission {
   void step_localise(const MissionInputs& in);
   void step_approach(const MissionInputs& in);
   void step_in_tunnel(const MissionInputs& in);
+  void step_recover(const MissionInputs& in);
   void step_stopping(const MissionInputs& in);  // EXIT and ABORT: wait for the stop to end
   void check_estimate(const MissionInputs& in);
   bool check_clearance(const MissionInputs& in);
 
   // Intra-tunnel.
-  void replan(const MissionInputs& in);
+  // Replans when due (both IN_TUNNEL and RECOVER); true when a new plan was taken.
+  bool replan_if_due(const MissionInputs& in);
+  bool replan(const MissionInputs& in);
+  void take_plan(planning::PlanResult result, double t_s);
+  // Path length of the executing trajectory from t_s to its end [m], sampled every 0.05 s.
+  double remaining_path_m(double t_s) const;
+  // Stops (RECOVER) or exits when the executing path left is down to the braking distance.
+  void check_horizon(double t_s);
+  void begin_recovery(double t_s, const std::string& why);
+  void retry_recovery(double t_s);  // STUCK -> RECOVER on the operator's resume
+  void look_around(double t_s);
+  void note_travel_direction(double t_s);
   // True when `planned` (from the commit time on) ends keep_horizon_margin sooner than the
   // executing trajectory and the executing one stays clear on the current map.
   bool executing_reaches_further(const planning::PlanResult& planned, const MissionInputs& in,
@@ -183,6 +207,13 @@ class Mission {
   double last_plan_start_s_ = 0.0;
   std::optional<planning::PlanResult> last_attempt_;
   std::optional<std::pair<Vec3, Vec3>> exit_point_dir_;  // where a centre line found the exit
+  std::string last_failure_;  // the last failed replan's status and detail
+  bool governed_ = false;     // the last plan taken was slower than v_des
+  // Recovery: the direction of travel before the stop (the replan's hint and the hover yaw).
+  Vec3 travel_dir_world_ = Vec3::UnitX();
+  double recovery_since_s_ = 0.0;
+  double next_look_s_ = 0.0;
+  int look_index_ = 0;
 
   MissionStats stats_;
   std::vector<double> replan_times_s_;

@@ -98,7 +98,7 @@ CommandAck Mission::set_speed(const OperatorCommand& command, double t_s) {
   }
   const double previous = v_des_mps_;
   v_des_mps_ = v;
-  if (state_ == MissionState::kInTunnel) {
+  if (inside_tunnel()) {
     return accepted("speed " + text::num(v) + " m/s applied at the next replan (within " +
                     text::num(config_.replan_period_s) + " s)");
   }
@@ -140,6 +140,10 @@ CommandAck Mission::hold(const OperatorCommand&, double t_s) {
 }
 
 CommandAck Mission::resume(const OperatorCommand&, double t_s) {
+  if (state_ == MissionState::kStuck) {
+    retry_recovery(t_s);
+    return accepted("recovering again for up to " + text::num(config_.recovery_timeout_s) + " s");
+  }
   if (!held_) return rejected("resume rejected: not held" + in_state(state_));
   if (!estimate_healthy_) {
     return rejected("resume rejected: pose estimate unhealthy (" + estimate_health_ + ")");
@@ -165,6 +169,8 @@ CommandAck Mission::abort(const OperatorCommand& command, double t_s) {
     case MissionState::kAbort:
       return accepted("already aborted");
     case MissionState::kInTunnel:
+    case MissionState::kRecover:
+    case MissionState::kStuck:
       safe_stop(t_s, why);
       return accepted("decelerating along the centre line to a stop");
     case MissionState::kExit:

@@ -49,16 +49,14 @@ const std::vector<Field>& table() {
        "Acceleration used to allocate the approach mini-jerk's durations: gentle (~6 deg tilt) "
        "so the vehicle arrives settled at v_des."},
       {&C::approach_run_in_s, nullptr, "approach.run_in", 0.2, 3.0, "s",
-       "The approach continues at v_des along the normal for this long past the entrance plane, "
-       "so the first intra-tunnel replans start from a moving state; 5 replan periods."},
+       "The approach continues at v_des along the normal for at least this long past the "
+       "entrance plane, so the first intra-tunnel replans start from a moving state (5 replan "
+       "periods); longer when the governor's stopping length at v_des needs it."},
       {&C::entrance_tolerance_m, nullptr, "approach.entrance_tolerance", 0.0, 0.5, "m",
        "Intra-tunnel replanning starts once the vehicle is this close to the entrance plane "
        "(or past it)."},
       {&C::replan_period_s, nullptr, "replan_period", 0.02, 1.0, "s",
        "Peri-replanning period inside the tunnel: 10 Hz in the paper (Sec. III-A)."},
-      {nullptr, &C::max_replan_failures, "max_replan_failures", 1.0, 100.0, "1",
-       "Consecutive failed replans (the last valid trajectory keeps flying) before the safe "
-       "stop: 5 periods = 0.5 s, well inside a 1.9 m plan at up to 2.5 m/s."},
       {&C::min_clearance_m, nullptr, "min_clearance", 0.0, 1.0, "m",
        "EDF at the vehicle centre below this is a warning and, if it lasts, the safe stop: "
        "0.20 m is the propeller radius of the 0.40 m vehicle, i.e. the props are about to touch "
@@ -70,21 +68,29 @@ const std::vector<Field>& table() {
       {&C::replan_overrun_budget_s, nullptr, "replan_overrun_budget", 0.001, 1.0, "s",
        "A replan taking longer than this (wall clock) is counted and warned: half the 0.1 s "
        "period, the time the commit horizon leaves for planning onboard."},
-      {&C::trajectory_reserve_s, nullptr, "trajectory_reserve", 0.05, 2.0, "s",
-       "When the executing trajectory ends within this time and no new plan arrived, stop (or "
-       "exit, if the exit is known) rather than let it run out at speed: two replan periods."},
-      {&C::keep_horizon_margin_s, nullptr, "keep_horizon_margin", 0.0, 10.0, "s",
-       "A successful replan whose trajectory ends this much sooner than the executing one (a "
-       "centre line cut short by a poorly mapped stretch, e.g. just past a bend) is not taken "
-       "while the executing one, sampled every 0.05 s from the commit time on, keeps the "
-       "min_clearance bound in known space on the current map: taking it would leave the vehicle "
-       "one failed replan from the safe stop. Plans ending at the exit are always taken."},
+      {&C::keep_horizon_margin_m, nullptr, "keep_horizon_margin", 0.0, 10.0, "m",
+       "A successful replan whose centre line reaches this much less far than the executing "
+       "trajectory's path (a line cut short by a poorly mapped stretch, e.g. just past a bend) "
+       "is not taken while the executing one, sampled every 0.05 s from the commit time on, "
+       "keeps the min_clearance bound in known space on the current map: taking it would slow "
+       "the vehicle for nothing. 0.5 m is 5 replans of progress at 1 m/s. Plans ending at the "
+       "exit are always taken."},
       {&C::exit_margin_m, nullptr, "exit.margin", 0.0, 2.0, "m",
        "The exit counts as reached when the vehicle is this close along track to the point "
        "where the centre line stopped with 'exit reached' (half of a 0.6 m tunnel)."},
       {&C::exit_clearance_margin_m, nullptr, "exit.clearance_margin", 0.0, 1.0, "m",
        "The exit also counts as reached when the EDF at the vehicle exceeds D/2 plus this: the "
        "walls have fallen away (Algorithm 1's stop rule, with margin for map noise)."},
+      {&C::recovery_timeout_s, nullptr, "recovery.timeout", 1.0, 600.0, "s",
+       "After a stop on a horizon too short to fly (RECOVER), the mission keeps mapping and "
+       "replanning this long before it declares STUCK and hovers for the operator: 20 s is 200 "
+       "replans and several looks around, far longer than a map needs to fill in a bend."},
+      {&C::recovery_look_angle_rad, nullptr, "recovery.look_angle", 0.0, 1.0, "rad",
+       "While recovering the hover yaw faces the last travel direction, then this much left and "
+       "right of it in turn, so the camera sees past an occluding bend wall: 0.35 rad (20 deg) "
+       "turns the 0.40 m vehicle's rotor disc ~2 cm sideways, safe in a 0.6 m tunnel."},
+      {&C::recovery_look_period_s, nullptr, "recovery.look_period", 0.2, 30.0, "s",
+       "Hover this long at each look direction (settle ~1 s, then map ~20 frames)."},
       {&C::exit_runout_m, nullptr, "exit.runout", 0.0, 5.0, "m",
        "After the exit the post-planning mini-jerk keeps flying straight this far along the exit "
        "direction before braking, to clear the exit's recirculating downwash."},

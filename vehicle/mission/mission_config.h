@@ -20,15 +20,17 @@ struct MissionConfig {
   double entrance_tolerance_m = 0.02;    // IN_TUNNEL once this close to (or past) the plane
   // Intra-tunnel.
   double replan_period_s = 0.1;       // 10 Hz peri-replanning
-  int max_replan_failures = 5;        // consecutive failures before the safe stop
   double min_clearance_m = 0.2;       // EDF at the vehicle below this -> warning, then safe stop
   double clearance_recovery_s = 1.0;  // inside: time allowed to recover before the safe stop
   double replan_overrun_budget_s = 0.05;  // a replan taking longer (wall clock) is warned
-  double trajectory_reserve_s = 0.2;      // executing plan ending sooner than this -> stop/exit
-  double keep_horizon_margin_s = 0.5;     // a new plan this much shorter than the executing one
+  double keep_horizon_margin_m = 0.5;     // a new plan this much shorter than the executing one
                                           // is not taken while the executing one stays clear
   double exit_margin_m = 0.3;             // EXIT once this close (along track) to the exit point
   double exit_clearance_margin_m = 0.05;  // or when the EDF at the vehicle exceeds D/2 + this
+  // Recovery: stopped inside on a horizon too short to fly, mapping and replanning.
+  double recovery_timeout_s = 20.0;  // in RECOVER this long without a plan -> STUCK
+  double recovery_look_angle_rad = 0.35;  // yaw offsets tried to see past what blocks the view
+  double recovery_look_period_s = 2.0;    // hover this long at each look direction
   // Post-tunnel and stops.
   double exit_runout_m = 1.0;      // straight run along the exit direction before braking
   double deceleration_mps2 = 1.5;  // braking of the exit, the safe stop and holds

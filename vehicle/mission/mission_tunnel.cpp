@@ -1,5 +1,6 @@
 // Intra- and post-tunnel part of the mission: 10 Hz peri-replanning, exit detection, the safe stop
 // and the post-planning deceleration (paper Sec. III-A).
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -20,7 +21,7 @@ constexpr double kScheduleSlack = 1e-9;
 void Mission::step_in_tunnel(const MissionInputs& in) {
   const double t = in.t_s;
   if (!executing_) {
-    safe_stop(t, "no executing trajectory inside the tunnel");
+    begin_recovery(t, "no executing trajectory inside the tunnel");
     return;
   }
   if (!check_clearance(in)) return;
@@ -29,32 +30,32 @@ void Mission::step_in_tunnel(const MissionInputs& in) {
     begin_exit(t, why);
     return;
   }
-  if (t + kScheduleSlack >= next_replan_s_) {
-    replan(in);
-    if (state_ != MissionState::kInTunnel) return;
-    while (next_replan_s_ <= t + kScheduleSlack) next_replan_s_ += config_.replan_period_s;
-  }
-  const double remaining_s = executing_t0_s_ + executing_->duration() - t;
-  if (remaining_s >= config_.trajectory_reserve_s) return;
-  if (exit_point_dir_) {
-    begin_exit(t, "executing trajectory ends at the exit found by the centre line");
-  } else {
-    safe_stop(t, "executing trajectory ends in " + text::num(remaining_s) +
-                     " s without a new plan (" + std::to_string(consecutive_failures_) +
-                     " consecutive replan failures)");
-  }
+  note_travel_direction(t);
+  replan_if_due(in);
+  if (state_ == MissionState::kInTunnel) check_horizon(t);
 }
 
-void Mission::replan(const MissionInputs& in) {
+bool Mission::replan_if_due(const MissionInputs& in) {
+  const double t = in.t_s;
+  if (t + kScheduleSlack < next_replan_s_) return false;
+  while (next_replan_s_ <= t + kScheduleSlack) next_replan_s_ += config_.replan_period_s;
+  return replan(in);
+}
+
+bool Mission::replan(const MissionInputs& in) {
   const double t = in.t_s;
   ++stats_.replans;
   planning::PlanResult result;
   if (!in.field) {
     result.detail = "no distance field";
   } else {
-    const FlatState start = planner_.start_for_replan(*executing_, t - executing_t0_s_);
+    // While hovering (RECOVER) there is no executing trajectory: plan from the hover point.
+    const FlatState start = executing_
+                                ? planner_.start_for_replan(*executing_, t - executing_t0_s_)
+                                : server_.executing_state(t);
     try {
-      result = planner_.plan(start, v_des_mps_, in.tunnel_dimension_m, *in.field);
+      result = planner_.plan(start, v_des_mps_, in.tunnel_dimension_m, *in.field,
+                             travel_dir_world_);
     } catch (const std::invalid_argument& e) {
       result.detail = std::string("planner rejected its input: ") + e.what();
     }
@@ -67,44 +68,96 @@ void Mission::replan(const MissionInputs& in) {
   if (result.ok() && executing_reaches_further(result, in, t)) {
     ++stats_.shorter_plans_skipped;
     consecutive_failures_ = 0;  // the planner works; the map ahead is just short for now
-    return;
+    return false;
   }
   if (result.ok()) {
-    const double commit_s = planner_.config().commit_time_s;
-    auto planned = std::make_shared<const PiecewiseQuintic>(*result.trajectory);
-    execute_trajectory(SplicedTrajectory::make(executing_, t - executing_t0_s_, commit_s, planned),
-                       t);
-    consecutive_failures_ = 0;
-    ++stats_.replans_ok;
-    last_plan_ = std::move(result);
-    last_plan_start_s_ = t + commit_s;
-    return;
+    take_plan(std::move(result), t);
+    return true;
   }
-  const bool exit_ahead = result.status == planning::PlanStatus::kTooShort &&
-                          result.center_line.stop == planning::CenterLineStop::kExitReached;
-  if (exit_ahead) return;  // not a failure: the last plan already runs to the exit
+  if (result.status == planning::PlanStatus::kExitAhead) return false;  // the plan runs there
   ++consecutive_failures_;
   ++stats_.replan_failures;
   stats_.max_consecutive_failures =
       std::max(stats_.max_consecutive_failures, consecutive_failures_);
-  const std::string what = std::string(planning::to_string(result.status)) + ": " + result.detail;
-  event(MissionEvent::Kind::kWarning, t,
-        "replan failed (" + std::to_string(consecutive_failures_) + "/" +
-            std::to_string(config_.max_replan_failures) +
-            "), keeping the last trajectory: " + what);
-  if (consecutive_failures_ >= config_.max_replan_failures) {
-    safe_stop(
-        t, std::to_string(consecutive_failures_) + " consecutive replan failures, last: " + what);
+  last_failure_ = std::string(planning::to_string(result.status)) + ": " + result.detail;
+  if (consecutive_failures_ == 1 && state_ == MissionState::kInTunnel) {
+    event(MissionEvent::Kind::kWarning, t,
+          "replan failed, flying on the last trajectory (stops in known space if the horizon "
+          "runs out): " + last_failure_);
   }
+  return false;
+}
+
+void Mission::take_plan(planning::PlanResult result, double t_s) {
+  const double commit_s = planner_.config().commit_time_s;
+  auto planned = std::make_shared<const PiecewiseQuintic>(*result.trajectory);
+  if (executing_) {
+    execute_trajectory(
+        SplicedTrajectory::make(executing_, t_s - executing_t0_s_, commit_s, planned), t_s);
+    last_plan_start_s_ = t_s + commit_s;
+  } else {  // from a hover: the plan starts at the hover point now
+    execute_trajectory(planned, t_s);
+    last_plan_start_s_ = t_s;
+  }
+  consecutive_failures_ = 0;
+  ++stats_.replans_ok;
+  const double v = result.v_plan_mps;
+  if (!(stats_.min_plan_speed_mps <= v)) stats_.min_plan_speed_mps = v;
+  const bool governed = v < v_des_mps_ - 1e-9;
+  if (governed && !governed_) {
+    ++stats_.governor_slowdowns;
+    event(MissionEvent::Kind::kInfo, t_s,
+          "known horizon " + text::num(result.horizon_m) + " m: slowing to " + text::num(v) +
+              " m/s (v_des " + text::num(v_des_mps_) + ")");
+  } else if (!governed && governed_) {
+    event(MissionEvent::Kind::kInfo, t_s, "horizon clear again: back to " + text::num(v) + " m/s");
+  }
+  governed_ = governed;
+  last_plan_ = std::move(result);
+}
+
+double Mission::remaining_path_m(double t_s) const {
+  if (!executing_) return 0.0;
+  constexpr double kStepS = 0.05;
+  const double end = executing_->duration();
+  double tau = std::clamp(t_s - executing_t0_s_, 0.0, end), length = 0.0;
+  Vec3 p = executing_->sample(tau).p;
+  while (tau < end) {
+    tau = std::min(end, tau + kStepS);
+    const Vec3 q = executing_->sample(tau).p;
+    length += (q - p).norm();
+    p = q;
+  }
+  return length;
+}
+
+void Mission::check_horizon(double t_s) {
+  const planning::SpeedGovernorConfig& g = planner_.config().governor;
+  const double speed = server_.executing_state(t_s).v.norm();
+  const double braking_m = speed * speed / (2.0 * g.braking_mps2) + g.stop_margin_m;
+  const double left_m = remaining_path_m(t_s);
+  if (left_m > braking_m) return;
+  if (exit_point_dir_) {
+    begin_exit(t_s, "executing trajectory ends at the exit found by the centre line");
+    return;
+  }
+  std::string why = "the executing trajectory has " + text::num(left_m) +
+                    " m of known path left, the braking distance from " + text::num(speed) +
+                    " m/s";
+  if (consecutive_failures_ > 0) {
+    why += "; " + std::to_string(consecutive_failures_) + " replans failed, last: " + last_failure_;
+  }
+  begin_recovery(t_s, why);
 }
 
 bool Mission::executing_reaches_further(const planning::PlanResult& planned,
                                         const MissionInputs& in, double t_s) const {
   if (!executing_ || !in.field) return false;
   if (planned.center_line.stop == planning::CenterLineStop::kExitReached) return false;
+  // Compared as path: a governed plan is slower, so its duration says nothing of its reach.
   const double from_s = t_s - executing_t0_s_ + planner_.config().commit_time_s;
-  const double executing_left_s = executing_->duration() - from_s;
-  if (planned.trajectory->duration() + config_.keep_horizon_margin_s > executing_left_s) {
+  const double executing_left_m = remaining_path_m(executing_t0_s_ + from_s);
+  if (planned.center_line.length_m + config_.keep_horizon_margin_m > executing_left_m) {
     return false;
   }
   constexpr double kCheckStepS = 0.05;

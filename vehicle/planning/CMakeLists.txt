@@ -9,6 +9,8 @@ tunnelfly_module(planning
     bspline_cost_terms.cpp
     bspline_optimizer.cpp
     final_trajectory.cpp
+    speed_governor.cpp
+    time_allocation.cpp
     tunnel_planner.cpp
   PUBLIC_LIBS tunnelfly::common
   PRIVATE_LIBS Ceres::ceres)

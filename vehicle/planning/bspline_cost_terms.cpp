@@ -93,8 +93,8 @@ TermCosts evaluate_terms(const std::vector<Vec3>& ctrl, const BSplineProblem& pr
   costs.start = squared_sum(terms.start, ctrl);
   costs.end = squared_sum(terms.end, ctrl);
   for (int i = 0; i + 1 < n; ++i) {
-    const double r = speed_residual(ctrl[i], ctrl[i + 1], problem.knot_span_s, problem.v_des_mps,
-                                    nullptr, nullptr);
+    const double r = speed_residual(ctrl[i], ctrl[i + 1], problem.knot_span_s,
+                                    problem.speed_target(i), nullptr, nullptr);
     costs.speed += r * r;
   }
   return costs;

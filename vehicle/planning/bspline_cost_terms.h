@@ -27,6 +27,12 @@ struct BSplineProblem {
   double knot_span_s = 0.05;    // dt
   std::vector<Vec3> waypoints;  // W_i at t = i * dt; needs N = waypoints.size() + degree - 1
   double v_des_mps = 1.0;
+  // Target speed per control-point interval (N - 1 of them) when the speed changes along the
+  // plan (time_allocation.h); empty: v_des_mps everywhere.
+  std::vector<double> v_des_per_interval;
+  double speed_target(int interval) const {
+    return v_des_per_interval.empty() ? v_des_mps : v_des_per_interval.at(interval);
+  }
   KinematicState start;  // I_0..I_2 (p, v, a) at t = 0
   KinematicState end;    // E_0..E_2 at the end of the spline
 };

@@ -154,8 +154,9 @@ void build_problem(const BSplineProblem& problem, const CostWeights& w, std::vec
   add_linear(ceres_problem, terms.end, w.end, ctrl);
   if (w.speed <= 0.0) return;
   for (int i = 0; i + 1 < n; ++i) {
-    ceres_problem->AddResidualBlock(new SpeedCost(problem.knot_span_s, problem.v_des_mps, w.speed),
-                                    nullptr, (*ctrl)[i].data(), (*ctrl)[i + 1].data());
+    ceres_problem->AddResidualBlock(
+        new SpeedCost(problem.knot_span_s, problem.speed_target(i), w.speed), nullptr,
+        (*ctrl)[i].data(), (*ctrl)[i + 1].data());
   }
 }
 

@@ -139,8 +139,13 @@ int unknown_on_ring(const Vec3& p_world, const Vec3& dir, double radius,
 }
 
 void check_input(const CenterLineInput& input) {
-  if (!input.p_start_world.allFinite() || !input.v_start_world.allFinite()) {
-    throw std::invalid_argument("CenterLineExtractor: p_start_world / v_start_world not finite");
+  if (!input.p_start_world.allFinite() || !input.v_start_world.allFinite() ||
+      !input.dir_hint_world.allFinite()) {
+    throw std::invalid_argument(
+        "CenterLineExtractor: p_start_world / v_start_world / dir_hint_world not finite");
+  }
+  if (!std::isfinite(input.plan_range_m)) {
+    throw std::invalid_argument("CenterLineExtractor: plan_range_m not finite");
   }
   if (!(input.tunnel_dimension_m > 0.0) || !std::isfinite(input.tunnel_dimension_m)) {
     throw std::invalid_argument(describe("CenterLineExtractor: tunnel_dimension_m",
@@ -555,18 +560,24 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
   }
   line.waypoints_world.push_back(p_start);
   line.distance_m.push_back(field.distance(p_start));
-  line.direction_world.push_back(speed > 0.0 ? Vec3(input.v_start_world / speed) : Vec3::UnitX());
-  if (speed < config_.min_start_speed_mps) {
+  const bool has_hint = input.dir_hint_world.norm() > 0.5;
+  const bool from_velocity = speed >= config_.min_start_speed_mps;
+  if (!from_velocity && !has_hint) {
+    line.direction_world.push_back(speed > 0.0 ? Vec3(input.v_start_world / speed)
+                                               : Vec3::UnitX());
     return finish(CenterLineStop::kDegenerate,
                   describe("start speed", speed,
                            "m/s < min_start_speed " + std::to_string(config_.min_start_speed_mps)));
   }
-  Vec3 dir = input.v_start_world / speed;
+  Vec3 dir = from_velocity ? Vec3(input.v_start_world / speed)
+                           : Vec3(input.dir_hint_world.normalized());
+  line.direction_world.push_back(dir);
   line.end_direction_world = dir;
+  const double plan_range = input.plan_range_m > 0.0 ? input.plan_range_m : config_.plan_range_m;
   const double exit_distance = 0.5 * input.tunnel_dimension_m + config_.exit_margin_m;
   // Enough steps for the range even if the ascent shortens some; a cap, never the normal exit.
   const int max_steps =
-      static_cast<int>(std::ceil(4.0 * config_.plan_range_m / config_.step_length_m));
+      static_cast<int>(std::ceil(4.0 * plan_range / config_.step_length_m));
   int consecutive_fallbacks = 0, walls_lost_run = 0;
   Ascent next = gradient_ascend(p_start + config_.step_length_m * dir, dir, field);
   for (int step = 0; step < max_steps; ++step) {
@@ -588,7 +599,7 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
           describe("EDF", next.distance_m, "m > D/2 + margin " + std::to_string(exit_distance)));
     }
     const double length = line.length_m + (next.p_world - line.waypoints_world.back()).norm();
-    if (length > config_.plan_range_m) {
+    if (length > plan_range) {
       return finish(CenterLineStop::kRangeReached, describe("plan distance", length, "m > R_p"));
     }
     line.length_m = length;

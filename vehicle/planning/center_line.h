@@ -62,6 +62,10 @@ struct CenterLineInput {
   Vec3 v_start_world = Vec3::Zero();  // V [m/s]; its direction starts the search
   double tunnel_dimension_m = 0.6;    // D [m]
   double v_des_mps = 1.0;             // desired speed [m/s]: the spline's knot span is S / v_des
+  double plan_range_m = 0.0;          // R_p [m]; <= 0: the config's plan_range
+  // Direction the search starts along when V is too slow to give one (a replan from a hover):
+  // the direction the vehicle was travelling. Unit or zero (zero: no hint, degenerate as before).
+  Vec3 dir_hint_world = Vec3::Zero();
 };
 
 struct CenterLine {

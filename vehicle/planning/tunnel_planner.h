@@ -12,6 +12,7 @@
 #include "vehicle/planning/bspline_optimizer.h"
 #include "vehicle/planning/center_line.h"
 #include "vehicle/planning/final_trajectory.h"
+#include "vehicle/planning/speed_governor.h"
 
 namespace tunnelfly::planning {
 
@@ -19,9 +20,8 @@ struct PlannerConfig {
   CenterLineConfig center_line;
   OptimizerConfig optimizer;
   FinalTrajectoryConfig final_trajectory;
-  double replan_rate_hz = 10.0;  // for the mission's scheduler
-  double commit_time_s = 0.1;    // the plan starts at the executing trajectory's now + this
-  double min_plan_length_m = 0.25;
+  SpeedGovernorConfig governor;
+  double commit_time_s = 0.1;  // the plan starts at the executing trajectory's now + this
 };
 
 // Declares every planner parameter under "planning.".
@@ -30,10 +30,12 @@ void validate(const PlannerConfig& config);
 
 enum class PlanStatus {
   kOk,
-  kCenterLineFailed,  // the centre line stopped degenerate before min_plan_length (see detail)
-  kOptimizerFailed,   // Ceres returned no usable solution
+  kHorizonTooShort,  // the known centre line is too short to fly on: the governed speed is below
+                     // its minimum, or the plan's start speed cannot be braked within it
+  kOptimizerFailed,  // Ceres returned no usable solution
   kTrajectoryFailed,  // the minimum-jerk problem could not be solved
-  kTooShort,          // exit, frontier or range came before min_plan_length
+  kExitAhead,         // the centre line reached the exit within a spline's few waypoints: the
+                      // executing plan already runs there (not a failure)
 };
 const char* to_string(PlanStatus status);
 
@@ -47,13 +49,17 @@ struct StageTimings {
 };
 
 struct PlanResult {
-  PlanStatus status = PlanStatus::kCenterLineFailed;
+  PlanStatus status = PlanStatus::kHorizonTooShort;
   std::string detail;                          // human-readable reason for anything but kOk
   CenterLine center_line;                      // always filled (its stop says why it ended)
   std::optional<UniformBSpline> optimized;     // set from the optimiser stage on
   std::optional<PiecewiseQuintic> trajectory;  // set when status == kOk; t = 0 is `start`
   OptimizerReport optimizer;
   StageTimings timings;
+  // The known horizon the governor used [m] (+inf when the line reached the exit: free space
+  // beyond) and the speed the plan was made for [m/s], <= v_des.
+  double horizon_m = 0.0;
+  double v_plan_mps = 0.0;
   bool ok() const { return status == PlanStatus::kOk; }
 };
 
@@ -63,8 +69,10 @@ class TunnelPlanner {
 
   // start: the executing trajectory's state at now + commit_time (see start_for_replan()).
   // v_des [m/s] > 0, tunnel_dimension D [m] > 0; bad values throw std::invalid_argument.
+  // dir_hint (unit or zero): the travel direction when start is (nearly) at rest, e.g. a replan
+  // from a hover after a stop. The speed flown is the governor's for the line found (<= v_des).
   PlanResult plan(const FlatState& start, double v_des, double tunnel_dimension_m,
-                  const mapping::DistanceField& field);
+                  const mapping::DistanceField& field, const Vec3& dir_hint = Vec3::Zero());
 
   // The state a replan at time t_now [s] (on `executing`'s own clock) must start from.
   FlatState start_for_replan(const Trajectory& executing, double t_now_s) const {
@@ -73,7 +81,13 @@ class TunnelPlanner {
 
   const PlannerConfig& config() const { return config_; }
 
+  // R_p for v_des: the configured range, or the governor's stopping length if that is longer.
+  double plan_range(double v_des) const;
+
  private:
+  std::string govern(const CenterLine& line, const FlatState& start, double v_des,
+                     PlanResult* result) const;
+
   PlannerConfig config_;
   CenterLineExtractor extractor_;
   BSplineOptimizer optimizer_;

@@ -123,14 +123,14 @@ TEST(MissionParams, DeclaredOnceWithDefaultsUnitsAndReasons) {
   EXPECT_DOUBLE_EQ(params.get("mission.speed.default"), 1.0);
   EXPECT_DOUBLE_EQ(params.get("mission.speed.min"), 0.1);
   EXPECT_DOUBLE_EQ(params.get("mission.speed.max"), 2.5);
-  EXPECT_DOUBLE_EQ(params.get("mission.max_replan_failures"), 5);
+  EXPECT_DOUBLE_EQ(params.get("mission.recovery.timeout"), 20.0);
   for (const ParamSpec& spec : params.specs()) {
     EXPECT_EQ(spec.key.rfind("mission.", 0), 0u) << spec.key;
     EXPECT_FALSE(spec.unit.empty()) << spec.key;
     EXPECT_GT(spec.description.size(), 30u) << spec.key;
   }
-  params.set("mission.max_replan_failures", 3);
-  EXPECT_EQ(config.max_replan_failures, 3);
+  params.set("mission.recovery.timeout", 3.0);
+  EXPECT_DOUBLE_EQ(config.recovery_timeout_s, 3.0);
   EXPECT_THROW(params.set("mission.speed.max", 4.0), std::invalid_argument);
   validate(config);
 }

@@ -1,6 +1,8 @@
 // Every failure path of the mission on analytic fields: no or unconfident entrance, a map frontier
-// at the entrance, replan failures mid-tunnel (lagging map, degenerate geometry), clearance below
-// the bound, an unhealthy pose estimate. Each ends in ABORT, at rest, with the reason stated.
+// at the entrance or ahead (the governor slows, the vehicle stops in known space, recovers or
+// ends STUCK), replan failures mid-tunnel (lagging map, degenerate geometry), clearance below the
+// bound, an unhealthy pose estimate. Safety failures end in ABORT, at rest, with the reason
+// stated; a horizon that never grows ends in STUCK, hovering, with the reason.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -60,54 +62,82 @@ TEST(MissionFailure, ConfidenceRisingBeforeTheTimeoutProceeds) {
   EXPECT_NEAR(rig.t, 8.0, 0.02);
 }
 
-TEST(MissionFailure, FrontierAtTheEntranceStopsSafelyInsideTheTunnel) {
+TEST(MissionFailure, FrontierAtTheEntranceStopsInKnownSpaceAndEndsStuckIfItNeverClears) {
   // GIVEN a map that has seen nothing past 5 cm inside the entrance
   MissionRig rig;
   rig.mission.set_auto_confirm(true);
   rig.tube.set_frontier(0.05);
   // WHEN the vehicle arrives at the entrance
-  ASSERT_TRUE(rig.run_until_state(MissionState::kAbort, 40.0)) << rig.events_text();
-  // THEN every replan failed at the frontier, the last valid trajectory (the approach run-in) was
-  // kept, and the mission stopped before it ran out
-  const MissionStats stats = rig.mission.stats();
+  ASSERT_TRUE(rig.run_until_state(MissionState::kRecover, 40.0)) << rig.events_text();
+  const double t_recover = rig.t;
+  // THEN every replan found no horizon, the approach run-in was kept and braked to a stop before
+  // it ran out, facing into the tunnel
+  MissionStats stats = rig.mission.stats();
   EXPECT_EQ(stats.replans_ok, 0);
   EXPECT_GE(stats.replan_failures, 1);
   ASSERT_NE(rig.mission.last_attempt(), nullptr);
   EXPECT_EQ(rig.mission.last_attempt()->center_line.stop, planning::CenterLineStop::kMapFrontier);
   EXPECT_EQ(rig.mission.last_plan(), nullptr);
-  EXPECT_TRUE(rig.has_event_containing("too_short")) << rig.events_text();
-  EXPECT_NE(rig.last_state_text().find("safe stop inside the tunnel"), std::string::npos);
+  EXPECT_TRUE(rig.has_event_containing("horizon_too_short")) << rig.events_text();
+  EXPECT_NE(rig.last_state_text().find("stopping in known free space"), std::string::npos);
   settle(rig);
   EXPECT_LT(rig.vehicle.v_world.norm(), 1e-6);
   EXPECT_GT(rig.vehicle.p_world_body.x(), 0.0);
   EXPECT_LT(rig.vehicle.p_world_body.tail<2>().norm(), 0.01);  // stopped on the axis
-  for (MissionState s : rig.state_sequence()) EXPECT_NE(s, MissionState::kExit);
+  // AND it keeps replanning until the bounded recovery time, then declares STUCK with the reason
+  ASSERT_TRUE(rig.run_until_state(MissionState::kStuck, t_recover + 60.0));
+  EXPECT_NEAR(rig.t - t_recover, rig.mission.config().recovery_timeout_s, 0.02);
+  stats = rig.mission.stats();
+  EXPECT_GT(stats.replans, 100);
+  EXPECT_NE(stats.stuck_reason.find("map_frontier"), std::string::npos) << stats.stuck_reason;
+  EXPECT_TRUE(stats.abort_reason.empty()) << stats.abort_reason;
+  for (MissionState s : rig.state_sequence()) {
+    EXPECT_NE(s, MissionState::kExit);
+    EXPECT_NE(s, MissionState::kAbort);
+  }
 }
 
-TEST(MissionFailure, ConsecutiveReplanFailuresTriggerTheSafeStopAlongTheCentreLine) {
-  // GIVEN a flight 1.5 m into a 6 m tunnel whose map then stops updating right ahead of it
+TEST(MissionFailure, AFrontierAheadSlowsTheVehicleSoItCanAlwaysStopInKnownSpace) {
+  // GIVEN a flight 1.5 m into a 6 m tunnel whose map then stops growing 1 m ahead of it
   MissionRig rig(testing::default_mission_config(), 6.0);
   rig.mission.set_auto_confirm(true);
   ASSERT_TRUE(rig.run_until([&] { return rig.vehicle.p_world_body.x() > 1.5; }, 40.0));
   ASSERT_EQ(rig.mission.state(), MissionState::kInTunnel);
-  const int ok_before = rig.mission.stats().replans_ok;
-  rig.tube.set_frontier(rig.vehicle.p_world_body.x() + 0.2);
-  const double t_lag = rig.t;
-  // WHEN the replans keep failing
-  ASSERT_TRUE(rig.run_until_state(MissionState::kAbort, 40.0));
-  // THEN the fifth consecutive failure (0.4-0.5 s later) stopped it, not the trajectory running out
-  const MissionStats stats = rig.mission.stats();
-  EXPECT_EQ(stats.max_consecutive_failures, 5);
-  EXPECT_EQ(stats.replans_ok, ok_before);
-  EXPECT_GE(rig.t - t_lag, 0.4 - 1e-9);
-  EXPECT_LE(rig.t - t_lag, 0.5 + 1e-9);
-  EXPECT_NE(stats.abort_reason.find("5 consecutive replan failures"), std::string::npos)
-      << stats.abort_reason;
-  // AND it decelerated along the centre line to rest inside the tunnel
+  const double frontier = rig.vehicle.p_world_body.x() + 1.0;
+  rig.tube.set_frontier(frontier);
+  // WHEN it flies on
+  const planning::SpeedGovernorConfig& g = rig.planner.config().governor;
+  double worst_excess = -1.0;  // braking distance beyond the frontier, worst over the flight
+  ASSERT_TRUE(rig.run_until(
+      [&] {
+        const double v = rig.vehicle.v_world.norm();
+        const double brake = v * v / (2.0 * g.braking_mps2);
+        worst_excess = std::max(worst_excess, rig.vehicle.p_world_body.x() + brake - frontier);
+        return rig.mission.state() == MissionState::kRecover;
+      },
+      rig.t + 20.0))
+      << rig.events_text();
   settle(rig);
+  EXPECT_LT(worst_excess, 0.0);
+  // THEN it slowed as the horizon shrank (the governor) and came to rest before the frontier,
+  // its braking distance within the known space all along
+  EXPECT_GE(rig.mission.stats().governor_slowdowns, 1) << rig.events_text();
   EXPECT_LT(rig.vehicle.v_world.norm(), 1e-6);
-  EXPECT_LT(rig.vehicle.p_world_body.x(), 6.0);
-  EXPECT_LT(rig.vehicle.p_world_body.tail<2>().norm(), 0.01);
+  EXPECT_LT(rig.vehicle.p_world_body.x(), frontier - 0.5 * g.stop_margin_m);
+  // AND once the map grows again it flies on, back at v_des, to the exit
+  rig.tube.clear_frontier();
+  ASSERT_TRUE(rig.run_until_state(MissionState::kInTunnel, rig.t + 2.0)) << rig.events_text();
+  double v_max = 0.0;
+  ASSERT_TRUE(rig.run_until(
+      [&] {
+        v_max = std::max(v_max, rig.vehicle.v_world.norm());
+        return rig.mission.state() == MissionState::kHover;
+      },
+      rig.t + 40.0))
+      << rig.events_text();
+  EXPECT_NEAR(v_max, rig.mission.speed_setpoint(), 0.05);
+  EXPECT_EQ(rig.mission.stats().recoveries, 1);
+  EXPECT_TRUE(rig.mission.stats().abort_reason.empty());
 }
 
 TEST(MissionFailure, AMapThatLagsBrieflyCostsFailuresButTheFlightContinues) {
@@ -124,17 +154,24 @@ TEST(MissionFailure, AMapThatLagsBrieflyCostsFailuresButTheFlightContinues) {
   EXPECT_TRUE(stats.abort_reason.empty());
 }
 
-TEST(MissionFailure, DegenerateGeometryIsACentreLineFailureCountedTowardsTheStop) {
+TEST(MissionFailure, DegenerateGeometryAheadStopsTheVehicleAndRecoveryEndsStuckWithTheReason) {
   MissionRig rig(testing::default_mission_config(), 6.0);
   rig.mission.set_auto_confirm(true);
   const testing::SlotField slot(0.3);
   ASSERT_TRUE(rig.run_until([&] { return rig.vehicle.p_world_body.x() > 1.0; }, 40.0));
   rig.field.point_at(&slot);
-  ASSERT_TRUE(rig.run_until_state(MissionState::kAbort, 40.0));
+  ASSERT_TRUE(rig.run_until_state(MissionState::kStuck, rig.t + 40.0)) << rig.events_text();
   ASSERT_NE(rig.mission.last_attempt(), nullptr);
-  EXPECT_EQ(rig.mission.last_attempt()->status, planning::PlanStatus::kCenterLineFailed);
-  EXPECT_NE(rig.mission.stats().abort_reason.find("center_line_failed"), std::string::npos)
-      << rig.mission.stats().abort_reason;
+  EXPECT_EQ(rig.mission.last_attempt()->status, planning::PlanStatus::kHorizonTooShort);
+  const std::string reason = rig.mission.stats().stuck_reason;
+  EXPECT_NE(reason.find("horizon_too_short"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("degenerate"), std::string::npos) << reason;
+  EXPECT_LT(rig.vehicle.v_world.norm(), 1e-6);
+  // AND the operator may retry the recovery, or abort to a hover
+  EXPECT_EQ(rig.send(CommandKind::kResume).result, CommandResult::kAccepted);
+  EXPECT_EQ(rig.mission.state(), MissionState::kRecover);
+  EXPECT_EQ(rig.send(CommandKind::kAbort).result, CommandResult::kAccepted);
+  EXPECT_EQ(rig.mission.state(), MissionState::kAbort);
 }
 
 // The tube until x_slot, then only its side walls (a slot: known, clear, but Algorithm 1 finds no
@@ -160,13 +197,12 @@ class TubeThenSlot : public mapping::DistanceField {
 
 // GIVEN a flight on full plans WHEN for a moment the map ahead turns into a stretch where the
 // centre line stops short (the executing trajectory through it stays clear), as just past a bend
-// before its inner wall is seen, THEN the short plans are not taken and the flight goes on to the
-// hover; taking every plan leaves the vehicle on a short trajectory that ends before the map
-// recovers: a safe stop.
+// before its inner wall is seen, THEN the short plans are not taken and the flight goes on at
+// v_des to the hover; taking every plan slows the vehicle (the governor) or stops it for nothing.
 TEST(MissionFailure, AShortPlanDoesNotReplaceALongerClearTrajectory) {
-  const auto fly = [](double keep_horizon_margin_s, MissionStats* stats) {
+  const auto fly = [](double keep_horizon_margin_m, MissionStats* stats) {
     MissionConfig config = testing::default_mission_config();
-    config.keep_horizon_margin_s = keep_horizon_margin_s;
+    config.keep_horizon_margin_m = keep_horizon_margin_m;
     MissionRig rig(config, 6.0);
     rig.mission.set_auto_confirm(true);
     EXPECT_TRUE(rig.run_until([&] { return rig.vehicle.p_world_body.x() > 1.0; }, 40.0));
@@ -179,17 +215,20 @@ TEST(MissionFailure, AShortPlanDoesNotReplaceALongerClearTrajectory) {
           return rig.mission.state() == MissionState::kHover ||
                  rig.mission.state() == MissionState::kAbort;
         },
-        40.0);
+        60.0);
     *stats = rig.mission.stats();
     return rig.mission.state();
   };
   MissionStats keep, take;
-  EXPECT_EQ(fly(testing::default_mission_config().keep_horizon_margin_s, &keep),
+  EXPECT_EQ(fly(testing::default_mission_config().keep_horizon_margin_m, &keep),
             MissionState::kHover)
       << keep.abort_reason;
   EXPECT_GT(keep.shorter_plans_skipped, 0);
-  EXPECT_EQ(fly(10.0, &take), MissionState::kAbort);  // no plan is 10 s shorter: all are taken
+  EXPECT_EQ(keep.governor_slowdowns, 0);
+  EXPECT_EQ(keep.recovery_stops, 0);
+  EXPECT_EQ(fly(10.0, &take), MissionState::kHover);  // no plan is 10 m shorter: all are taken
   EXPECT_EQ(take.shorter_plans_skipped, 0);
+  EXPECT_GT(take.governor_slowdowns + take.recovery_stops, 0);
 }
 
 TEST(MissionFailure, BriefLowClearanceInsideTheTunnelIsAWarningNotAStop) {

@@ -7,5 +7,5 @@ tunnelfly_gtest(planning_optimizer_test LABELS unit
   SOURCES bspline_optimizer_test.cpp final_trajectory_test.cpp
   LIBS tunnelfly::planning)
 tunnelfly_gtest(planning_tunnel_planner_test LABELS unit
-  SOURCES analytic_tube.cpp tunnel_planner_test.cpp
+  SOURCES analytic_tube.cpp tunnel_planner_test.cpp speed_governor_test.cpp
   LIBS tunnelfly::planning)

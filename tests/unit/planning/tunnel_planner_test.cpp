@@ -60,6 +60,8 @@ TEST(TunnelPlanner, BentTunnelPlanFollowsTheCentreLine) {
   }
 }
 
+constexpr double kReplanPeriodS = 0.1;  // the mission's 10 Hz
+
 TEST(TunnelPlanner, TenHertzReplanningStaysContinuousAndOnTheAxis) {
   // GIVEN a bent tunnel and a first plan from its start
   const AnalyticTube tube =
@@ -69,7 +71,7 @@ TEST(TunnelPlanner, TenHertzReplanningStaysContinuousAndOnTheAxis) {
   ASSERT_TRUE(current.ok()) << current.detail;
   // A plan made at T starts at T + commit; the next replan comes at T + period, when the executing
   // plan's own clock reads period - commit.
-  const double t_now = 1.0 / planner.config().replan_rate_hz - planner.config().commit_time_s;
+  const double t_now = kReplanPeriodS - planner.config().commit_time_s;
   // WHEN it replans every 0.1 s from the executing trajectory at now + commit time
   for (int cycle = 0; cycle < 30; ++cycle) {
     const FlatState start = planner.start_for_replan(*current.trajectory, t_now);
@@ -104,20 +106,28 @@ TEST(TunnelPlanner, SameSeedSamePlans) {
   }
 }
 
-TEST(TunnelPlanner, NearTheExitThePlanIsTooShort) {
+TEST(TunnelPlanner, NearTheExitThePlanRunsOutAtFullSpeedAndPastItTheExitIsAhead) {
   const AnalyticTube tube = AnalyticTube::straight_square(-0.5, 1.2, 0.3);
   TunnelPlanner planner({});
-  const PlanResult r = planner.plan(moving_at(Vec3(1.1, 0, 0), Vec3(1, 0, 0)), 1.0, 0.6, tube);
-  EXPECT_EQ(r.status, PlanStatus::kTooShort) << r.detail;
-  EXPECT_EQ(r.center_line.stop, CenterLineStop::kExitReached);
-  EXPECT_FALSE(r.trajectory.has_value());
+  // Just before the exit: a short line, but free space beyond it, so the governor does not slow
+  const PlanResult near = planner.plan(moving_at(Vec3(1.0, 0, 0), Vec3(1, 0, 0)), 1.0, 0.6, tube);
+  ASSERT_TRUE(near.ok()) << near.detail;
+  EXPECT_EQ(near.center_line.stop, CenterLineStop::kExitReached);
+  EXPECT_LT(near.center_line.length_m, 0.6);
+  EXPECT_DOUBLE_EQ(near.v_plan_mps, 1.0);
+  EXPECT_TRUE(std::isinf(near.horizon_m));
+  // At the exit plane: no line to plan on, and that is no failure
+  const PlanResult at = planner.plan(moving_at(Vec3(1.25, 0, 0), Vec3(1, 0, 0)), 1.0, 0.6, tube);
+  EXPECT_EQ(at.status, PlanStatus::kExitAhead) << at.detail;
+  EXPECT_EQ(at.center_line.stop, CenterLineStop::kExitReached);
+  EXPECT_FALSE(at.trajectory.has_value());
 }
 
-TEST(TunnelPlanner, DegenerateGeometryIsACentreLineFailureWithTheReason) {
+TEST(TunnelPlanner, DegenerateGeometryGivesNoHorizonWithTheReason) {
   const testing::SlotField slot(0.3);
   TunnelPlanner planner({});
   const PlanResult r = planner.plan(moving_at(Vec3::Zero(), Vec3(1, 0, 0)), 1.0, 0.6, slot);
-  EXPECT_EQ(r.status, PlanStatus::kCenterLineFailed);
+  EXPECT_EQ(r.status, PlanStatus::kHorizonTooShort);
   EXPECT_NE(r.detail.find("fallback steps in a row"), std::string::npos) << r.detail;
 }
 
@@ -142,7 +152,7 @@ TEST(PlannerParams, EveryParameterDeclaredOnceWithItsDefault) {
   EXPECT_DOUBLE_EQ(params.get("planning.optimizer.weight.waypoint"), 4.0);
   EXPECT_DOUBLE_EQ(params.get("planning.optimizer.weight.start"), 100.0);
   EXPECT_DOUBLE_EQ(params.get("planning.commit_time"), 0.1);
-  EXPECT_DOUBLE_EQ(params.get("planning.replan_rate"), 10.0);
+  EXPECT_DOUBLE_EQ(params.get("planning.governor.braking"), 2.0);
   for (const ParamSpec& spec : params.specs()) {
     EXPECT_FALSE(spec.unit.empty()) << spec.key;
     EXPECT_GT(spec.description.size(), 20u) << spec.key;

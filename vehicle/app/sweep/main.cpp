@@ -2,31 +2,49 @@
 // flies the reference line through a tunnel world and, at the same speeds, through the open world
 // (the broad-area comparison); writes every flight to CSV and prints per speed the fail rate and
 // the median RMSE per axis in the tunnel, in the open and their difference.
-// Exit status: 0 sweep ran (whatever the flights' outcomes), 2 bad input.
+// --mode mission flies whole autonomous missions over one world, a folder of worlds or generated
+// ones (issue 9's robustness sweep) and, with --out, writes robustness.csv / robustness.md and
+// keeps each failed flight's artefacts (flight_artefacts.h). Exit status: 0 sweep ran (whatever the
+// flights' outcomes), 1 with --require-success when a flight was not a success, 2 bad input.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "common/log/log.h"
+#include "vehicle/app/sweep/flight_artefacts.h"
+#include "vehicle/app/sweep/robustness_report.h"
 #include "vehicle/app/sweep/speed_list.h"
 #include "vehicle/app/sweep/sweep_report.h"
 #include "vehicle/app/sweep/sweep_runner.h"
+#include "vehicle/app/sweep/sweep_worlds.h"
 #include "vehicle/app/vehicle_config.h"
+#include "vehicle/sim/worldgen/world_generator.h"
 
 namespace {
 
+namespace fs = std::filesystem;
+using namespace tunnelfly;
+
 struct CliOptions {
   std::string world = "straight";
+  bool world_given = false;
+  std::string worlds_dir;
+  int generate = 0;
+  bool generate_given = false;
+  std::string gen_seed = "1";
   std::string open_world = "open";
   std::string speeds = "0.1:2.5:0.1";
   int seeds = 10;
+  int seed_offset = 0;
   int open_seeds = -1;  // -1: same as seeds
   int jobs = 1;
   std::string mode = "reference";
@@ -34,8 +52,10 @@ struct CliOptions {
   std::string params_file;
   std::vector<std::string> overrides;
   bool quiet = false;
+  bool require_success = false;
 };
 
+constexpr int kExitFlightFailed = 1;
 constexpr int kExitBadInput = 2;
 
 void write_file(const std::string& path, const std::string& text) {
@@ -51,77 +71,177 @@ std::string to_text(Writer&& write) {
   return s.str();
 }
 
-void print_progress(const tunnelfly::app::SweepFlight& f, int done, int total) {
+void print_progress(const app::SweepFlight& f, int done, int total) {
   std::fprintf(stderr, "[%d/%d] %s %.2f m/s seed %llu: %s lat %.1f cm max lat %.1f cm (%.0fx)\n",
                done, total, f.world.c_str(), f.speed_mps, static_cast<unsigned long long>(f.seed),
                f.result.outcome.c_str(), 100.0 * f.result.rmse.lateral,
                100.0 * f.result.max_lateral_error_m, f.result.realtime_factor);
 }
 
-}  // namespace
+std::string command_line(int argc, char** argv) {
+  std::string line = "tunnelfly-sweep";
+  for (int i = 1; i < argc; ++i) line += std::string(" ") + argv[i];
+  return line;
+}
 
-int main(int argc, char** argv) {
-  using namespace tunnelfly;
-  CliOptions cli;
-  CLI::App app{"tunnelfly-sweep: speed-selection flights (reference line, tunnel vs open air)"};
+void add_options(CLI::App& app, CliOptions& cli) {
   app.add_option("--world", cli.world, "tunnel world (built-in name or YAML path)");
+  app.add_option("--worlds", cli.worlds_dir,
+                 "mission mode: every *.yaml world in this folder, sorted by file name");
+  app.add_option("--generate", cli.generate,
+                 "mission mode: N worlds from the world generator (also written to OUT/worlds/)");
+  app.add_option("--gen-seed", cli.gen_seed, "seed of --generate (same seed, same worlds)");
   app.add_option("--open-world", cli.open_world,
                  "broad-area comparison world at the same speeds; 'none' skips it");
   app.add_option("--speeds", cli.speeds, "first:last:step or a comma list [m/s]");
-  app.add_option("--seeds", cli.seeds, "tunnel flights per speed (seeds 1..N)");
+  app.add_option("--seeds", cli.seeds, "tunnel flights per speed (seeds K+1..K+N)");
+  app.add_option("--seed-offset", cli.seed_offset, "K of --seeds: fly seeds K+1..K+N (default 0)");
   app.add_option("--open-seeds", cli.open_seeds, "open-air flights per speed (default: --seeds)");
   app.add_option("--jobs", cli.jobs,
                  "flights run in parallel threads (results do not depend on it)");
   app.add_option("--mode", cli.mode,
                  "reference (true state on the true centre line) or mission (the whole "
                  "autonomous mission with --auto-confirm; needs --open-world none)");
-  app.add_option("--out", cli.out_dir, "write flights.csv, summary.csv and summary.md here");
+  app.add_option("--out", cli.out_dir,
+                 "write flights.csv, summary.csv and summary.md here (mission mode: also "
+                 "robustness.csv, robustness.md and failures/)");
   app.add_option("--params", cli.params_file, "YAML file of parameter overrides");
   app.add_option("--param", cli.overrides, "override one parameter: key=value (repeatable)");
   app.add_flag("--quiet", cli.quiet, "no per-flight progress on stderr");
+  app.add_flag("--require-success", cli.require_success,
+               "exit 1 if any flight is not a success (for CI)");
+}
+
+// Mission mode flies exactly one of: --world (default straight), --worlds DIR, --generate N.
+std::vector<app::SweepWorld> mission_worlds(const CliOptions& cli) {
+  const int sources =
+      (cli.world_given ? 1 : 0) + (cli.worlds_dir.empty() ? 0 : 1) + (cli.generate_given ? 1 : 0);
+  if (sources > 1) {
+    throw std::invalid_argument("give one of --world, --worlds and --generate, not several");
+  }
+  if (!cli.worlds_dir.empty()) return app::folder_worlds(cli.worlds_dir);
+  if (cli.generate_given) {
+    if (cli.generate < 1 || cli.generate > sim::kMaxGeneratedWorlds) {
+      throw std::invalid_argument("--generate " + std::to_string(cli.generate) +
+                                  ": must be in 1.." + std::to_string(sim::kMaxGeneratedWorlds));
+    }
+    return app::generated_worlds(cli.generate,
+                                 sim::parse_generator_seed(cli.gen_seed, "--gen-seed"));
+  }
+  return {app::named_world(cli.world)};
+}
+
+app::SweepPlan make_plan(const CliOptions& cli) {
+  if (cli.mode != "reference" && cli.mode != "mission") {
+    throw std::invalid_argument("--mode '" + cli.mode + "': must be reference or mission");
+  }
+  app::SweepPlan plan;
+  plan.tunnel_world = cli.world;
+  plan.open_world = cli.open_world == "none" ? "" : cli.open_world;
+  plan.speeds_mps = app::parse_speed_list(cli.speeds);
+  plan.seeds = cli.seeds;
+  plan.seed_offset = cli.seed_offset;
+  plan.open_seeds = cli.open_seeds < 0 ? cli.seeds : cli.open_seeds;
+  plan.jobs = cli.jobs;
+  plan.mission = cli.mode == "mission";
+  if (!plan.mission && (!cli.worlds_dir.empty() || cli.generate_given)) {
+    throw std::invalid_argument("--worlds and --generate need --mode mission");
+  }
+  if (plan.mission) plan.mission_worlds = mission_worlds(cli);
+  if (plan.mission && !cli.out_dir.empty()) plan.log_root = app::flights_log_root(cli.out_dir);
+  return plan;
+}
+
+// replay.sh re-flies with the tunnelfly-vehicle built beside this tool (build/vehicle/app/).
+app::ReplaySettings replay_settings(const CliOptions& cli) {
+  app::ReplaySettings replay;
+  std::error_code ec;
+  const fs::path self = fs::canonical("/proc/self/exe", ec);
+  replay.vehicle_binary = ec ? "build/vehicle/app/tunnelfly-vehicle"
+                             : (self.parent_path().parent_path() / "tunnelfly-vehicle").string();
+  if (!cli.params_file.empty()) {
+    replay.param_args = {"--params", fs::absolute(cli.params_file).string()};
+  }
+  for (const std::string& kv : cli.overrides) {
+    replay.param_args.push_back("--param");
+    replay.param_args.push_back(kv);
+  }
+  return replay;
+}
+
+void write_generated(const app::SweepPlan& plan, const std::string& out_dir) {
+  fs::create_directories(out_dir + "/worlds");
+  for (const app::SweepWorld& w : plan.mission_worlds) {
+    write_file(out_dir + "/worlds/" + w.label + ".yaml", w.yaml);
+  }
+}
+
+void write_speed_reports(const std::string& out_dir, const std::vector<app::SweepFlight>& flights,
+                         const std::vector<app::SpeedSummary>& rows, const std::string& table) {
+  write_file(out_dir + "/flights.csv",
+             to_text([&](std::ostream& o) { app::write_flights_csv(o, flights); }));
+  write_file(out_dir + "/summary.csv",
+             to_text([&](std::ostream& o) { app::write_summary_csv(o, rows); }));
+  write_file(out_dir + "/summary.md", table);
+}
+
+void write_robustness(const std::string& out_dir, const std::vector<app::SweepFlight>& flights,
+                      const std::string& command) {
+  write_file(out_dir + "/robustness.csv",
+             to_text([&](std::ostream& o) { app::write_robustness_csv(o, flights); }));
+  const std::string md =
+      to_text([&](std::ostream& o) { app::write_robustness_md(o, flights, command, true); });
+  write_file(out_dir + "/robustness.md", md);
+  std::cout << "\n" << md << std::flush;
+  fs::remove(app::flights_log_root(out_dir));  // empty now: each flight's folder moved or deleted
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CliOptions cli;
+  CLI::App app{"tunnelfly-sweep: speed-selection flights (reference line, tunnel vs open air)"};
+  add_options(app, cli);
   try {
     app.parse(argc, argv);
+    cli.world_given = app.count("--world") > 0;
+    cli.generate_given = app.count("--generate") > 0;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitBadInput;
   }
 
   try {
-    if (cli.mode != "reference" && cli.mode != "mission") {
-      throw std::invalid_argument("--mode '" + cli.mode + "': must be reference or mission");
-    }
     app::VehicleConfig config;
     ParamSet params;
     app::declare_all_params(params, config);
     if (!cli.params_file.empty()) params.apply_yaml_file(cli.params_file);
     for (const auto& kv : cli.overrides) params.apply_override(kv);
 
-    app::SweepPlan plan;
-    plan.tunnel_world = cli.world;
-    plan.open_world = cli.open_world == "none" ? "" : cli.open_world;
-    plan.speeds_mps = app::parse_speed_list(cli.speeds);
-    plan.seeds = cli.seeds;
-    plan.open_seeds = cli.open_seeds < 0 ? cli.seeds : cli.open_seeds;
-    plan.jobs = cli.jobs;
-    plan.mission = cli.mode == "mission";
+    const app::SweepPlan plan = make_plan(cli);
     // Dozens of missions' state logs would bury the progress lines; warnings still show.
     log::set_level(log::Level::kWarn);
-    if (!cli.out_dir.empty()) std::filesystem::create_directories(cli.out_dir);
+    if (!cli.out_dir.empty()) fs::create_directories(cli.out_dir);
+    if (!cli.out_dir.empty() && cli.generate_given) write_generated(plan, cli.out_dir);
 
-    app::SweepProgress progress;
-    if (!cli.quiet) progress = print_progress;
+    std::map<std::string, const app::SweepWorld*> by_label;
+    for (const app::SweepWorld& w : plan.mission_worlds) by_label[w.label] = &w;
+    const app::ReplaySettings replay = replay_settings(cli);
+    const app::SweepProgress progress = [&](const app::SweepFlight& f, int done, int total) {
+      if (!cli.quiet) print_progress(f, done, total);
+      if (plan.mission) app::keep_or_drop_artefacts(f, *by_label.at(f.world), cli.out_dir, replay);
+    };
     const std::vector<app::SweepFlight> flights = app::run_sweep(plan, config, progress);
-    const auto rows = app::summarise(flights, plan.tunnel_world, plan.open_world);
+    const auto rows = plan.mission ? app::summarise_all(flights)
+                                   : app::summarise(flights, plan.tunnel_world, plan.open_world);
     const std::string table = to_text([&](std::ostream& o) { app::write_summary_table(o, rows); });
     std::cout << table << std::flush;
-    if (!cli.out_dir.empty()) {
-      write_file(cli.out_dir + "/flights.csv",
-                 to_text([&](std::ostream& o) { app::write_flights_csv(o, flights); }));
-      write_file(cli.out_dir + "/summary.csv",
-                 to_text([&](std::ostream& o) { app::write_summary_csv(o, rows); }));
-      write_file(cli.out_dir + "/summary.md", table);
+    if (!cli.out_dir.empty()) write_speed_reports(cli.out_dir, flights, rows, table);
+    if (!cli.out_dir.empty() && plan.mission) {
+      write_robustness(cli.out_dir, flights, command_line(argc, argv));
     }
-    return 0;
+    const bool all_success = std::all_of(flights.begin(), flights.end(), app::is_success);
+    return cli.require_success && !all_success ? kExitFlightFailed : 0;
   } catch (const std::exception& e) {
     std::cerr << "tunnelfly-sweep: " << e.what() << "\n";
     return kExitBadInput;

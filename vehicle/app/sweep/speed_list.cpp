@@ -1,5 +1,6 @@
 #include "vehicle/app/sweep/speed_list.h"
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -72,6 +73,12 @@ std::vector<double> parse_speed_list(const std::string& spec) {
     }
   }
   return speeds;
+}
+
+std::string speed_text(double v) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof(buf), v).ptr;
+  return std::string(buf, end);
 }
 
 }  // namespace tunnelfly::app

@@ -12,4 +12,7 @@ constexpr double kMaxSweepSpeedMps = 3.0;   // and its upper one (tunnelfly-vehi
 // Throws std::invalid_argument naming the spec and the limit it breaks.
 std::vector<double> parse_speed_list(const std::string& spec);
 
+// The shortest text that reads back as exactly v ("1", "0.35"): folder names and replay commands.
+std::string speed_text(double v);
+
 }  // namespace tunnelfly::app

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 
 namespace tunnelfly::app {
@@ -32,6 +33,39 @@ std::string fmt(const char* format, double v) {
   return buf;
 }
 
+// Per speed over the flights `tunnel` selects, with the open-air medians of those `open` selects.
+std::vector<SpeedSummary> summarise_speeds(const std::vector<SweepFlight>& flights,
+                                           const std::function<bool(const SweepFlight&)>& tunnel,
+                                           const std::function<bool(const SweepFlight&)>& open) {
+  std::map<long long, SpeedAccumulator> by_speed;
+  for (const SweepFlight& f : flights) {
+    if (!tunnel(f)) continue;
+    SpeedAccumulator& acc = by_speed[speed_key(f.speed_mps)];
+    if (acc.row.flights == 0) acc.row.tunnel_min_clearance_m = f.result.min_clearance_m;
+    acc.row.speed_mps = f.speed_mps;
+    ++acc.row.flights;
+    if (is_failure(f.result)) ++acc.row.failures;
+    if (f.result.outcome == "timeout") ++acc.row.timeouts;
+    acc.tunnel.add(f.result.rmse);
+    acc.max_lateral.push_back(f.result.max_lateral_error_m);
+    acc.row.tunnel_min_clearance_m =
+        std::min(acc.row.tunnel_min_clearance_m, f.result.min_clearance_m);
+  }
+  for (const SweepFlight& f : flights) {
+    if (!open(f)) continue;
+    auto it = by_speed.find(speed_key(f.speed_mps));
+    if (it != by_speed.end()) it->second.open.add(f.result.rmse);
+  }
+  std::vector<SpeedSummary> rows;
+  for (auto& [key, acc] : by_speed) {
+    acc.row.tunnel_median_rmse = acc.tunnel.medians();
+    if (!acc.open.lon.empty()) acc.row.open_median_rmse = acc.open.medians();
+    acc.row.tunnel_median_max_lateral_m = median(acc.max_lateral);
+    rows.push_back(acc.row);
+  }
+  return rows;
+}
+
 }  // namespace
 
 // A mission that ended aborted or stuck did not traverse: a failure like a wall contact.
@@ -50,33 +84,14 @@ double median(std::vector<double> values) {
 std::vector<SpeedSummary> summarise(const std::vector<SweepFlight>& flights,
                                     const std::string& tunnel_world,
                                     const std::string& open_world) {
-  std::map<long long, SpeedAccumulator> by_speed;
-  for (const SweepFlight& f : flights) {
-    if (f.world != tunnel_world) continue;
-    SpeedAccumulator& acc = by_speed[speed_key(f.speed_mps)];
-    if (acc.row.flights == 0) acc.row.tunnel_min_clearance_m = f.result.min_clearance_m;
-    acc.row.speed_mps = f.speed_mps;
-    ++acc.row.flights;
-    if (is_failure(f.result)) ++acc.row.failures;
-    if (f.result.outcome == "timeout") ++acc.row.timeouts;
-    acc.tunnel.add(f.result.rmse);
-    acc.max_lateral.push_back(f.result.max_lateral_error_m);
-    acc.row.tunnel_min_clearance_m =
-        std::min(acc.row.tunnel_min_clearance_m, f.result.min_clearance_m);
-  }
-  for (const SweepFlight& f : flights) {
-    if (open_world.empty() || f.world != open_world) continue;
-    auto it = by_speed.find(speed_key(f.speed_mps));
-    if (it != by_speed.end()) it->second.open.add(f.result.rmse);
-  }
-  std::vector<SpeedSummary> rows;
-  for (auto& [key, acc] : by_speed) {
-    acc.row.tunnel_median_rmse = acc.tunnel.medians();
-    if (!acc.open.lon.empty()) acc.row.open_median_rmse = acc.open.medians();
-    acc.row.tunnel_median_max_lateral_m = median(acc.max_lateral);
-    rows.push_back(acc.row);
-  }
-  return rows;
+  return summarise_speeds(
+      flights, [&](const SweepFlight& f) { return f.world == tunnel_world; },
+      [&](const SweepFlight& f) { return !open_world.empty() && f.world == open_world; });
+}
+
+std::vector<SpeedSummary> summarise_all(const std::vector<SweepFlight>& flights) {
+  return summarise_speeds(
+      flights, [](const SweepFlight&) { return true; }, [](const SweepFlight&) { return false; });
 }
 
 void write_flights_csv(std::ostream& out, const std::vector<SweepFlight>& flights) {

@@ -32,6 +32,8 @@ bool is_failure(const FlightResult& r);  // wall contact, crash, or a mission ab
 // One summary per speed of the tunnel world, in ascending speed.
 std::vector<SpeedSummary> summarise(const std::vector<SweepFlight>& flights,
                                     const std::string& tunnel_world, const std::string& open_world);
+// The same over every flight (mission mode: all worlds together, no open-air comparison).
+std::vector<SpeedSummary> summarise_all(const std::vector<SweepFlight>& flights);
 
 double median(std::vector<double> values);  // 0 for an empty list
 

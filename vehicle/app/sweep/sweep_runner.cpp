@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 
-#include "vehicle/app/mission_flight.h"
+#include "vehicle/app/sweep/speed_list.h"
 #include "vehicle/sim/world/world.h"
 
 namespace tunnelfly::app {
@@ -24,6 +25,10 @@ void validate(const SweepPlan& plan) {
     throw std::invalid_argument("sweep: --open-seeds = " + std::to_string(plan.open_seeds) +
                                 " must be >= 0");
   }
+  if (plan.seed_offset < 0) {
+    throw std::invalid_argument("sweep: --seed-offset = " + std::to_string(plan.seed_offset) +
+                                " must be >= 0");
+  }
   if (plan.mission && !plan.open_world.empty()) {
     throw std::invalid_argument("sweep: --mode mission flies tunnels only: give --open-world none");
   }
@@ -32,47 +37,102 @@ void validate(const SweepPlan& plan) {
   }
 }
 
-// Tunnel flights first (speed-major), then the open-air ones.
+const char* section_name(sim::CrossSection s) {
+  return s == sim::CrossSection::kSquare   ? "square"
+         : s == sim::CrossSection::kCircle ? "circle"
+                                           : "none";
+}
+
+// Reference mode: tunnel flights first (speed-major), then the open-air ones. Mission mode: per
+// world (in the given order), speed-major.
 std::vector<SweepFlight> enumerate(const SweepPlan& plan) {
   std::vector<SweepFlight> flights;
-  auto add = [&](const std::string& world, int seeds) {
+  auto add = [&](const std::string& world, int seeds, const sim::WorldSpec* spec) {
     for (double v : plan.speeds_mps) {
       for (int s = 1; s <= seeds; ++s) {
         SweepFlight f;
         f.world = world;
         f.speed_mps = v;
-        f.seed = static_cast<uint64_t>(s);
+        f.seed = static_cast<uint64_t>(plan.seed_offset + s);
+        if (spec) {
+          f.section = section_name(spec->cross_section);
+          f.size_m = spec->size_m;
+        }
         flights.push_back(f);
       }
     }
   };
-  add(plan.tunnel_world, plan.seeds);
-  if (!plan.open_world.empty()) add(plan.open_world, plan.open_seeds);
+  if (plan.mission) {
+    for (const SweepWorld& w : plan.mission_worlds) add(w.label, plan.seeds, &w.spec);
+    return flights;
+  }
+  add(plan.tunnel_world, plan.seeds, nullptr);
+  if (!plan.open_world.empty()) add(plan.open_world, plan.open_seeds, nullptr);
   return flights;
 }
 
-// Each worker owns its worlds, so no query state is shared between threads.
+// Each worker owns its worlds, so no query state is shared between threads. A mission world is
+// built from its kept spec (the text flown), any other name is resolved.
 class WorldCache {
  public:
-  const sim::World& get(const std::string& name) {
-    auto it = worlds_.find(name);
-    if (it == worlds_.end()) {
-      it = worlds_.emplace(name, std::make_unique<sim::World>(sim::resolve_world(name))).first;
-    }
+  explicit WorldCache(const std::vector<SweepWorld>& known) : known_(known) {}
+  const sim::World& get(const std::string& label) {
+    auto it = worlds_.find(label);
+    if (it == worlds_.end()) it = worlds_.emplace(label, make(label)).first;
     return *it->second;
   }
 
  private:
+  std::unique_ptr<sim::World> make(const std::string& label) const {
+    for (const SweepWorld& w : known_) {
+      if (w.label == label) return std::make_unique<sim::World>(w.spec);
+    }
+    return std::make_unique<sim::World>(sim::resolve_world(label));
+  }
+  const std::vector<SweepWorld>& known_;
   std::map<std::string, std::unique_ptr<sim::World>> worlds_;
 };
 
+void fly(const SweepPlan& plan, const VehicleConfig& config, WorldCache& worlds, SweepFlight& f) {
+  if (!plan.mission) {
+    FlightOptions options;
+    options.speed_mps = f.speed_mps;
+    options.seed = f.seed;
+    f.result = fly_reference(worlds.get(f.world), config, options);
+    return;
+  }
+  if (!plan.log_root.empty()) {
+    f.log_dir = plan.log_root + "/" + flight_id(f);
+    std::filesystem::create_directories(f.log_dir);
+  }
+  f.mission = fly_mission(worlds.get(f.world), config, mission_options(f));
+  f.result = f.mission.flight;
+}
+
 }  // namespace
 
-std::vector<SweepFlight> run_sweep(const SweepPlan& plan, const VehicleConfig& config,
+std::string flight_id(const SweepFlight& f) {
+  return f.world + "_v" + speed_text(f.speed_mps) + "_s" + std::to_string(f.seed);
+}
+
+MissionOptions mission_options(const SweepFlight& f) {
+  MissionOptions mission;
+  mission.flight.speed_mps = f.speed_mps;
+  mission.flight.seed = f.seed;
+  mission.flight.log_dir = f.log_dir;
+  mission.auto_confirm = true;
+  return mission;
+}
+
+std::vector<SweepFlight> run_sweep(const SweepPlan& plan_in, const VehicleConfig& config,
                                    const SweepProgress& progress) {
-  validate(plan);
+  validate(plan_in);
+  SweepPlan plan = plan_in;
+  if (plan.mission && plan.mission_worlds.empty()) {
+    plan.mission_worlds.push_back(named_world(plan.tunnel_world));
+  }
   // Resolve every world once up front so a bad name fails before any flight runs.
-  sim::resolve_world(plan.tunnel_world);
+  if (!plan.mission) sim::resolve_world(plan.tunnel_world);
   if (!plan.open_world.empty()) sim::resolve_world(plan.open_world);
 
   std::vector<SweepFlight> flights = enumerate(plan);
@@ -81,21 +141,13 @@ std::vector<SweepFlight> run_sweep(const SweepPlan& plan, const VehicleConfig& c
   int done = 0;
   std::exception_ptr first_error;
   auto worker = [&]() {
-    WorldCache worlds;
+    WorldCache worlds(plan.mission_worlds);
     for (std::size_t i = next++; i < flights.size(); i = next++) {
-      SweepFlight& f = flights[i];
-      FlightOptions options;
-      options.speed_mps = f.speed_mps;
-      options.seed = f.seed;
       try {
-        if (plan.mission) {
-          MissionOptions mission;
-          mission.flight = options;
-          mission.auto_confirm = true;
-          f.result = fly_mission(worlds.get(f.world), config, mission).flight;
-        } else {
-          f.result = fly_reference(worlds.get(f.world), config, options);
-        }
+        fly(plan, config, worlds, flights[i]);
+        const std::lock_guard<std::mutex> lock(report_mutex);
+        ++done;
+        if (progress) progress(flights[i], done, static_cast<int>(flights.size()));
       } catch (...) {
         // Stop handing out flights and rethrow on the calling thread after the join.
         const std::lock_guard<std::mutex> lock(report_mutex);
@@ -103,9 +155,6 @@ std::vector<SweepFlight> run_sweep(const SweepPlan& plan, const VehicleConfig& c
         next = flights.size();
         return;
       }
-      const std::lock_guard<std::mutex> lock(report_mutex);
-      ++done;
-      if (progress) progress(f, done, static_cast<int>(flights.size()));
     }
   };
   const int threads = std::min<int>(plan.jobs, static_cast<int>(flights.size()));

@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "vehicle/app/mission_flight.h"
 #include "vehicle/app/reference_flight.h"
+#include "vehicle/app/sweep/sweep_worlds.h"
 #include "vehicle/app/vehicle_config.h"
 
 namespace tunnelfly::app {
@@ -17,25 +19,42 @@ struct SweepPlan {
   std::string tunnel_world = "straight";
   std::string open_world = "open";  // empty: no open-air comparison
   std::vector<double> speeds_mps;
-  int seeds = 10;       // seeds 1..seeds in the tunnel
-  int open_seeds = 10;  // seeds 1..open_seeds in the open world (0: none)
+  int seeds = 10;       // seeds seed_offset+1..seed_offset+seeds in the tunnel
+  int open_seeds = 10;  // seeds seed_offset+1..seed_offset+open_seeds in the open world (0: none)
+  int seed_offset = 0;  // >= 0: lets a later sweep fly fresh seeds
   int jobs = 1;         // worker threads
   // false: the reference line (true state, true centre line); true: the whole autonomous mission
   // (onboard perception, mapping and planning, --auto-confirm), tunnel worlds only.
   bool mission = false;
+  // Mission mode: the tunnels flown, world-major (then speed, then seed); empty: tunnel_world.
+  std::vector<SweepWorld> mission_worlds;
+  // Mission mode: every flight logs flight.csv and map.bt into log_root/<flight_id>/ (the sweep's
+  // caller keeps a failed flight's folder and deletes a successful one); empty: no logs.
+  std::string log_root;
 };
 
 struct SweepFlight {
   std::string world;
   double speed_mps = 0.0;
   uint64_t seed = 0;
-  FlightResult result;
+  FlightResult result;  // for a mission: mission.flight
+  // Mission mode only:
+  MissionResult mission;
+  std::string section;  // square | circle
+  double size_m = 0.0;
+  std::string log_dir;  // where the flight logged (empty without SweepPlan::log_root)
 };
+
+// "<world>_v<speed, 2 decimals>_s<seed>": names the flight's log and artefact folders.
+std::string flight_id(const SweepFlight& f);
+// The options a mission flight of the sweep flies with (--auto-confirm, the flight's log_dir).
+MissionOptions mission_options(const SweepFlight& f);
 
 // Called after each finished flight (serialised), with the count done so far and the total.
 using SweepProgress = std::function<void(const SweepFlight&, int done, int total)>;
 
-// Throws std::invalid_argument for an empty speed list, seeds < 1, open_seeds < 0 or jobs < 1.
+// Throws std::invalid_argument for an empty speed list, seeds < 1, open_seeds < 0, seed_offset < 0
+// or jobs < 1. An exception from a flight or from progress stops the sweep and is rethrown.
 std::vector<SweepFlight> run_sweep(const SweepPlan& plan, const VehicleConfig& config,
                                    const SweepProgress& progress = {});
 

@@ -1,0 +1,5 @@
+tunnelfly_gtest(sim_worldgen_test LABELS unit
+  SOURCES
+    world_generator_test.cpp
+    reason_tally_test.cpp
+  LIBS tunnelfly::sim_worldgen)
