@@ -538,6 +538,44 @@ class FallbackNotes {
 
 }  // namespace
 
+CenterLineStop CenterLineExtractor::continue_into_open(Ascent p, const Vec3& dir,
+                                                      double tunnel_dimension_m,
+                                                      double plan_range_m,
+                                                      const mapping::DistanceField& field,
+                                                      CenterLine* line, std::string* detail) const {
+  const double exit_distance = 0.5 * tunnel_dimension_m + config_.exit_margin_m;
+  const double ring_m = std::max(0.0, 0.5 * tunnel_dimension_m - config_.voxel_size_m);
+  for (;;) {
+    const double length = line->length_m + (p.p_world - line->waypoints_world.back()).norm();
+    if (length > plan_range_m) {
+      *detail = describe("plan distance", length, "m > R_p before the exit was confirmed");
+      return CenterLineStop::kRangeReached;
+    }
+    line->length_m = length;
+    line->waypoints_world.push_back(p.p_world);
+    line->distance_m.push_back(p.distance_m);
+    line->direction_world.push_back(dir);
+    p.p_world += config_.step_length_m * dir;
+    if (!field.is_known(p.p_world)) {
+      *detail = "the open space ahead is not observed yet";
+      return CenterLineStop::kMapFrontier;
+    }
+    p.distance_m = field.distance(p.p_world);
+    if (p.distance_m <= exit_distance) {
+      *detail = describe("EDF fell back to", p.distance_m, "m: walls again past the opening");
+      return CenterLineStop::kMapFrontier;
+    }
+    if (unknown_on_ring(p.p_world, dir, ring_m, field) == 0) {
+      line->waypoints_world.push_back(p.p_world);
+      line->distance_m.push_back(p.distance_m);
+      line->direction_world.push_back(dir);
+      line->length_m += config_.step_length_m;
+      *detail = "exit confirmed where the whole cross-section ring is observed";
+      return CenterLineStop::kExitReached;
+    }
+  }
+}
+
 CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
                                         const mapping::DistanceField& field) {
   check_input(input);
@@ -583,16 +621,23 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
   for (int step = 0; step < max_steps; ++step) {
     if (!next.known) return finish(CenterLineStop::kMapFrontier, "next step lies in unknown space");
     if (next.distance_m > exit_distance) {
-      // The ring a voxel inside the inscribed sphere: at its full radius, just past the exit
-      // plane, it touches the tube's end rim and the space behind it, which no camera inside
-      // the tube sees.
-      const double ring_m = std::max(0.0, next.distance_m - config_.voxel_size_m);
+      // The walls fell away, unless unobserved space fakes the distance: the cross-section
+      // ring of the tunnel's own size (a voxel inside D/2) must be observed. Past the exit that
+      // ring is the bore's continuation, which the camera sees through the opening; a wider
+      // ring (the full EDF) reaches behind the tube's end rim, which no camera inside sees.
+      const double ring_m =
+          std::max(0.0, std::min(next.distance_m, 0.5 * input.tunnel_dimension_m) -
+                            config_.voxel_size_m);
       const int unknown = unknown_on_ring(next.p_world, dir, ring_m, field);
       if (unknown > 0) {
-        return finish(CenterLineStop::kMapFrontier,
-                      describe("EDF", next.distance_m,
-                               "m > D/2 + margin, but " + std::to_string(unknown) +
-                                   " of 8 points of its cross-section ring are in unknown space"));
+        std::string detail;
+        const CenterLineStop stop =
+            continue_into_open(next, dir, input.tunnel_dimension_m, plan_range, field, &line,
+                               &detail);
+        return finish(stop, describe("EDF", next.distance_m,
+                                     "m > D/2 + margin, but " + std::to_string(unknown) +
+                                         " of 8 points of its cross-section ring are in unknown "
+                                         "space; straight on: " + detail));
       }
       return finish(
           CenterLineStop::kExitReached,

@@ -131,6 +131,13 @@ class CenterLineExtractor {
 
  private:
   struct StepResult;
+  // Past a point where the walls fell away (EDF > D/2 + margin) but part of the tunnel-sized
+  // ring around it is still unobserved (beside an exit the camera has not looked yet): straight
+  // steps along dir through known open space, appended to *line, until a fully observed ring
+  // confirms the exit, the space ahead is unknown, the walls come back, or the range ends.
+  CenterLineStop continue_into_open(Ascent p, const Vec3& dir, double tunnel_dimension_m,
+                                    double plan_range_m, const mapping::DistanceField& field,
+                                    CenterLine* line, std::string* detail) const;
   Descent descend_on_sphere(Vec3* p_world, const Vec3& center_world, double radius,
                             const mapping::DistanceField& field) const;
   Descent descend_freely(Vec3* p_world, const mapping::DistanceField& field) const;
