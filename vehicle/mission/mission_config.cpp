@@ -78,9 +78,6 @@ const std::vector<Field>& table() {
       {&C::exit_margin_m, nullptr, "exit.margin", 0.0, 2.0, "m",
        "The exit counts as reached when the vehicle is this close along track to the point "
        "where the centre line stopped with 'exit reached' (half of a 0.6 m tunnel)."},
-      {&C::exit_clearance_margin_m, nullptr, "exit.clearance_margin", 0.0, 1.0, "m",
-       "The exit also counts as reached when the EDF at the vehicle exceeds D/2 plus this: the "
-       "walls have fallen away (Algorithm 1's stop rule, with margin for map noise)."},
       {&C::recovery_timeout_s, nullptr, "recovery.timeout", 1.0, 600.0, "s",
        "After a stop on a horizon too short to fly (RECOVER), the mission keeps mapping and "
        "replanning this long before it declares STUCK and hovers for the operator: 20 s is 200 "

@@ -26,7 +26,6 @@ struct MissionConfig {
   double keep_horizon_margin_m = 0.5;     // a new plan this much shorter than the executing one
                                           // is not taken while the executing one stays clear
   double exit_margin_m = 0.3;             // EXIT once this close (along track) to the exit point
-  double exit_clearance_margin_m = 0.05;  // or when the EDF at the vehicle exceeds D/2 + this
   // Recovery: stopped inside on a horizon too short to fly, mapping and replanning.
   double recovery_timeout_s = 20.0;  // in RECOVER this long without a plan -> STUCK
   double recovery_look_angle_rad = 0.35;  // yaw offsets tried to see past what blocks the view

@@ -190,7 +190,7 @@ void Mission::note_exit(const planning::CenterLine& line) {
       std::make_pair(line.waypoints_world.back(), line.end_direction_world.normalized());
 }
 
-bool Mission::exit_reached(const MissionInputs& in, std::string* why) const {
+bool Mission::exit_reached(const MissionInputs& /*in*/, std::string* why) const {
   if (exit_point_dir_) {
     const auto& [p_exit, dir] = *exit_point_dir_;
     const double along_m = (p_vehicle_world_ - p_exit).dot(dir);
@@ -200,15 +200,8 @@ bool Mission::exit_reached(const MissionInputs& in, std::string* why) const {
       return true;
     }
   }
-  // Algorithm 1's own stop rule at the vehicle, once clear of the entrance mouth.
-  const double open_m = 0.5 * in.tunnel_dimension_m + config_.exit_clearance_margin_m;
-  const double travelled_m = (p_vehicle_world_ - entrance_->center_world).norm();
-  if (std::isfinite(in.clearance_m) && in.clearance_m > open_m &&
-      travelled_m > in.tunnel_dimension_m) {
-    *why = "EDF at the vehicle " + text::num(in.clearance_m) +
-           " m exceeds D/2 + margin = " + text::num(open_m) + " m";
-    return true;
-  }
+  // Only the centre line decides: a wide EDF at the vehicle alone may be a hole in the map's
+  // wall, which the line's exit confirmation (an observed ring beyond the walls) tells apart.
   return false;
 }
 

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -90,8 +91,10 @@ const std::vector<ParamField<C>>& table() {
        "of rough map bridged, never a whole slot or open space. The last step's direction is its "
        "chord, re-centred by the ascent, so it follows a bend the fits cannot see."},
       {&C::exit_margin_m, nullptr, "exit_margin", 0.0, 0.5, "m",
-       "Exit when EDF(p) > D/2 + this: half a voxel of map quantisation so the centre of a tunnel "
-       "of exactly D does not read as its exit."},
+       "Exit when EDF(p) > D/2 + this: 1.5 voxels, above the voxel map's distance error inside "
+       "a tunnel (walls quantised to voxel centres on both sides: up to ~0.045 m measured in "
+       "generated 0.61-0.65 m tunnels' bends, which half a voxel read as exits). At a real exit "
+       "the EDF on the axis passes it ~0.22 m past the end of a 0.6 m tube."},
       {&C::min_start_speed_mps, nullptr, "min_start_speed", 1e-4, 1.0, "m/s",
        "Below this start speed V has no reliable direction and the search reports degenerate."},
       {nullptr, &C::spline_degree, "spline_degree", 3, 7, "1",
@@ -136,6 +139,19 @@ int unknown_on_ring(const Vec3& p_world, const Vec3& dir, double radius,
     if (!field.is_known(p_world + radius * (std::cos(a) * e1 + std::sin(a) * e2))) ++unknown;
   }
   return unknown;
+}
+
+double min_distance_on_ring(const Vec3& p_world, const Vec3& dir, double radius,
+                            const mapping::DistanceField& field) {
+  constexpr int kRingPoints = 8;
+  Vec3 e1, e2;
+  complete_frame(dir, &e1, &e2);
+  double d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kRingPoints; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / kRingPoints;
+    d = std::min(d, field.distance(p_world + radius * (std::cos(a) * e1 + std::sin(a) * e2)));
+  }
+  return d;
 }
 
 void check_input(const CenterLineInput& input) {
@@ -538,40 +554,48 @@ class FallbackNotes {
 
 }  // namespace
 
-CenterLineStop CenterLineExtractor::continue_into_open(Ascent p, const Vec3& dir,
-                                                      double tunnel_dimension_m,
-                                                      double plan_range_m,
-                                                      const mapping::DistanceField& field,
-                                                      CenterLine* line, std::string* detail) const {
+bool CenterLineExtractor::outside_the_walls(const Vec3& p_world, const Vec3& dir,
+                                            double tunnel_dimension_m,
+                                            const mapping::DistanceField& field) const {
+  // Where the tube's wall would be if it went on: a voxel beyond D/2 all round. Inside a tunnel
+  // those points are wall or unseen behind it; only past a real exit are they observed and free.
+  const double ring_m = 0.5 * tunnel_dimension_m + config_.voxel_size_m;
+  return unknown_on_ring(p_world, dir, ring_m, field) == 0 &&
+         min_distance_on_ring(p_world, dir, ring_m, field) >= 0.5 * config_.voxel_size_m;
+}
+
+std::optional<CenterLineStop> CenterLineExtractor::follow_opening(
+    Ascent* p, const Vec3& dir, double tunnel_dimension_m, double plan_range_m,
+    const mapping::DistanceField& field, CenterLine* line, std::string* detail) const {
   const double exit_distance = 0.5 * tunnel_dimension_m + config_.exit_margin_m;
-  const double ring_m = std::max(0.0, 0.5 * tunnel_dimension_m - config_.voxel_size_m);
+  const double first_edf = p->distance_m;
   for (;;) {
-    const double length = line->length_m + (p.p_world - line->waypoints_world.back()).norm();
+    if (outside_the_walls(p->p_world, dir, tunnel_dimension_m, field)) {
+      *detail = describe("EDF", first_edf, "m > D/2 + margin " + std::to_string(exit_distance)) +
+                ", and the ring where the walls would be is observed free: the exit";
+      return CenterLineStop::kExitReached;
+    }
+    const double length = line->length_m + (p->p_world - line->waypoints_world.back()).norm();
     if (length > plan_range_m) {
       *detail = describe("plan distance", length, "m > R_p before the exit was confirmed");
       return CenterLineStop::kRangeReached;
     }
     line->length_m = length;
-    line->waypoints_world.push_back(p.p_world);
-    line->distance_m.push_back(p.distance_m);
+    line->waypoints_world.push_back(p->p_world);
+    line->distance_m.push_back(p->distance_m);
     line->direction_world.push_back(dir);
-    p.p_world += config_.step_length_m * dir;
-    if (!field.is_known(p.p_world)) {
-      *detail = "the open space ahead is not observed yet";
+    p->p_world += config_.step_length_m * dir;
+    if (!field.is_known(p->p_world)) {
+      *detail = describe("EDF", first_edf, "m > D/2 + margin") +
+                ", straight on through the opening until unobserved space";
       return CenterLineStop::kMapFrontier;
     }
-    p.distance_m = field.distance(p.p_world);
-    if (p.distance_m <= exit_distance) {
-      *detail = describe("EDF fell back to", p.distance_m, "m: walls again past the opening");
-      return CenterLineStop::kMapFrontier;
-    }
-    if (unknown_on_ring(p.p_world, dir, ring_m, field) == 0) {
-      line->waypoints_world.push_back(p.p_world);
-      line->distance_m.push_back(p.distance_m);
-      line->direction_world.push_back(dir);
-      line->length_m += config_.step_length_m;
-      *detail = "exit confirmed where the whole cross-section ring is observed";
-      return CenterLineStop::kExitReached;
+    p->distance_m = field.distance(p->p_world);
+    if (p->distance_m <= exit_distance) {
+      *detail = describe("EDF", first_edf, "m > D/2 + margin, then back to") +
+                std::to_string(p->distance_m) + " m within " +
+                std::to_string(line->waypoints_world.size()) + " waypoints";
+      return std::nullopt;
     }
   }
 }
@@ -621,27 +645,14 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
   for (int step = 0; step < max_steps; ++step) {
     if (!next.known) return finish(CenterLineStop::kMapFrontier, "next step lies in unknown space");
     if (next.distance_m > exit_distance) {
-      // The walls fell away, unless unobserved space fakes the distance: the cross-section
-      // ring of the tunnel's own size (a voxel inside D/2) must be observed. Past the exit that
-      // ring is the bore's continuation, which the camera sees through the opening; a wider
-      // ring (the full EDF) reaches behind the tube's end rim, which no camera inside sees.
-      const double ring_m =
-          std::max(0.0, std::min(next.distance_m, 0.5 * input.tunnel_dimension_m) -
-                            config_.voxel_size_m);
-      const int unknown = unknown_on_ring(next.p_world, dir, ring_m, field);
-      if (unknown > 0) {
-        std::string detail;
-        const CenterLineStop stop =
-            continue_into_open(next, dir, input.tunnel_dimension_m, plan_range, field, &line,
-                               &detail);
-        return finish(stop, describe("EDF", next.distance_m,
-                                     "m > D/2 + margin, but " + std::to_string(unknown) +
-                                         " of 8 points of its cross-section ring are in unknown "
-                                         "space; straight on: " + detail));
-      }
-      return finish(
-          CenterLineStop::kExitReached,
-          describe("EDF", next.distance_m, "m > D/2 + margin " + std::to_string(exit_distance)));
+      std::string detail;
+      const std::optional<CenterLineStop> stop =
+          follow_opening(&next, dir, input.tunnel_dimension_m, plan_range, field, &line, &detail);
+      if (stop) return finish(*stop, detail);
+      // Walls again: a wide spot (or a hole in the map's wall), not the exit; carry on.
+      notes.add("wide spot passed straight", detail, line.waypoints_world.size() - 1);
+      next = gradient_ascend(next.p_world, dir, field);
+      if (!next.known) return finish(CenterLineStop::kMapFrontier, "next step lies in unknown space");
     }
     const double length = line.length_m + (next.p_world - line.waypoints_world.back()).norm();
     if (length > plan_range) {

@@ -36,7 +36,7 @@ struct CenterLineConfig {
   double max_turn_per_step_rad = 0.35;
   double min_collinear_spread_m = 0.05;  // a collinear fit needs its points this far apart
   int max_consecutive_fallbacks = 4;     // steps in a row on the previous direction, then stop
-  double exit_margin_m = 0.025;          // exit when EDF(p) > D / 2 + margin
+  double exit_margin_m = 0.075;          // exit when EDF(p) > D / 2 + margin
   double min_start_speed_mps = 0.05;     // below this V gives no direction
   int spline_degree = 3;
   int seed = 1;  // of the sampler's std::mt19937_64
@@ -131,13 +131,18 @@ class CenterLineExtractor {
 
  private:
   struct StepResult;
-  // Past a point where the walls fell away (EDF > D/2 + margin) but part of the tunnel-sized
-  // ring around it is still unobserved (beside an exit the camera has not looked yet): straight
-  // steps along dir through known open space, appended to *line, until a fully observed ring
-  // confirms the exit, the space ahead is unknown, the walls come back, or the range ends.
-  CenterLineStop continue_into_open(Ascent p, const Vec3& dir, double tunnel_dimension_m,
-                                    double plan_range_m, const mapping::DistanceField& field,
-                                    CenterLine* line, std::string* detail) const;
+  // True when the ring a voxel beyond D/2 around p (normal to dir), where the tube's wall would
+  // be, is observed and free: p is past the tunnel's end.
+  bool outside_the_walls(const Vec3& p_world, const Vec3& dir, double tunnel_dimension_m,
+                         const mapping::DistanceField& field) const;
+  // From *p, where EDF > D/2 + margin: the exit when outside_the_walls(); otherwise straight steps
+  // along dir through known space (appended to *line) until it is (kExitReached), the space ahead
+  // is unobserved (kMapFrontier) or the range ends. Empty when the EDF falls back (a wide spot, or
+  // a hole in the map's wall): *p is then the first point with walls again, to carry on from.
+  std::optional<CenterLineStop> follow_opening(Ascent* p, const Vec3& dir,
+                                               double tunnel_dimension_m, double plan_range_m,
+                                               const mapping::DistanceField& field,
+                                               CenterLine* line, std::string* detail) const;
   Descent descend_on_sphere(Vec3* p_world, const Vec3& center_world, double radius,
                             const mapping::DistanceField& field) const;
   Descent descend_freely(Vec3* p_world, const mapping::DistanceField& field) const;

@@ -19,6 +19,11 @@ const std::vector<ParamField<C>>& table() {
        "Deceleration the horizon stop is planned with: 2.0 m/s^2 is ~12 deg of pitch, which a "
        "0.40 m vehicle can take in a 0.6 m tunnel (its rotor disc rises ~4 cm), and stops 1 m/s "
        "in 0.25 m, 2.5 m/s in 1.56 m."},
+      {&C::accel_mps2, nullptr, "accel", 0.1, 8.0, "m/s^2",
+       "Rate of speed increases along a plan: flying on from a hover after a recovery stop, or "
+       "back to v_des when the horizon grows. 1.0 m/s^2 (~6 deg of tilt), as the approach: the "
+       "hover in a tunnel's recirculating downwash leaves the vehicle several cm off its "
+       "reference, and a gentle start keeps the tracking error from growing while it speeds up."},
       {&C::stop_margin_m, nullptr, "stop_margin", 0.0, 1.0, "m",
        "The stop ends this far before the end of the known centre line: two map voxels, so the "
        "vehicle never stands at a frontier it cannot see past."},

@@ -15,6 +15,7 @@ namespace tunnelfly::planning {
 struct SpeedGovernorConfig {
   double latency_s = 0.3;      // reaction time before braking can start [s]
   double braking_mps2 = 2.0;   // deceleration the stop is planned with [m/s^2]
+  double accel_mps2 = 1.0;     // speed increases along a plan (from a hover, back to v_des) [m/s^2]
   double stop_margin_m = 0.1;  // the stop ends this far before the end of the known line [m]
   double min_speed_mps = 0.1;  // below this a plan is not flown: the mission stops instead [m/s]
 };

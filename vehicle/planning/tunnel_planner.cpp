@@ -38,8 +38,8 @@ constexpr double kConstantSpeedToleranceMps = 0.05;
 // The optimiser's problem: the centre line's waypoints at one per knot of dt = S / v_plan, the
 // start state, and an end state on the last waypoint moving along the centre line's end
 // direction. When the plan's speed differs from the start speed (a start from a hover, a slowdown
-// for a short horizon), the waypoints are re-spaced along a speed ramp at the governor's braking
-// rate and each interval's speed target follows the ramp (time_allocation.h).
+// for a short horizon), the waypoints are re-spaced along a speed ramp at the governor's accel or
+// braking rate and each interval's speed target follows the ramp (time_allocation.h).
 BSplineProblem optimizer_problem(const CenterLine& line, const FlatState& start, double v_plan,
                                  const PlannerConfig& config) {
   BSplineProblem problem;
@@ -55,7 +55,8 @@ BSplineProblem optimizer_problem(const CenterLine& line, const FlatState& start,
     problem.end.v = v_plan * line.end_direction_world;
     return problem;
   }
-  const SpeedRamp ramp{v0, v_plan, config.governor.braking_mps2};
+  const double rate = v_plan > v0 ? config.governor.accel_mps2 : config.governor.braking_mps2;
+  const SpeedRamp ramp{v0, v_plan, rate};
   const double dt = problem.knot_span_s;
   problem.waypoints = resample_by_time(line.waypoints_world, ramp, dt);
   const double t_end = dt * static_cast<double>(problem.waypoints.size() - 1);

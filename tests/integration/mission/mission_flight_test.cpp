@@ -1,7 +1,9 @@
 // GIVEN a tunnel world WHEN the vehicle flies the whole mission on its own (entrance from markers,
 // auto-confirm, centre line from its own map, 10 Hz replanning) THEN it traverses without touching
-// a wall and ends hovering after the exit: every catalogue tunnel with seeds 1-5 at 1.0 m/s (the
-// issue's matrix), straight at other speeds, user-made world files. ctest runs it in shards.
+// a wall and ends hovering after the exit: every catalogue tunnel with seeds 1-3 at 1.0 m/s, a
+// fixed set of 12 generated tunnels nobody tuned on (generator seed kCiGeneratorSeed), straight at
+// other speeds, user-made world files. ctest runs it in shards. The full robustness matrices
+// (hundreds of generated worlds) are tunnelfly-sweep runs: docs/robustness.md.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -10,17 +12,18 @@
 #include "vehicle/app/mission_flight.h"
 #include "vehicle/app/vehicle_config.h"
 #include "vehicle/sim/world/world.h"
+#include "vehicle/sim/worldgen/world_generator.h"
 
 namespace tunnelfly::app {
 namespace {
 
-MissionResult fly(const std::string& world_name_or_path, double speed, uint64_t seed,
+MissionResult fly(const sim::WorldSpec& spec, double speed, uint64_t seed,
                   const std::vector<std::string>& overrides = {}) {
   VehicleConfig config;
   ParamSet params;
   declare_all_params(params, config);
   for (const std::string& kv : overrides) params.apply_override(kv);
-  const sim::World world(sim::resolve_world(world_name_or_path));
+  const sim::World world(spec);
   MissionOptions options;
   options.flight.speed_mps = speed;
   options.flight.seed = seed;
@@ -28,8 +31,13 @@ MissionResult fly(const std::string& world_name_or_path, double speed, uint64_t 
   return fly_mission(world, config, options);
 }
 
+MissionResult fly(const std::string& world_name_or_path, double speed, uint64_t seed,
+                  const std::vector<std::string>& overrides = {}) {
+  return fly(sim::resolve_world(world_name_or_path), speed, seed, overrides);
+}
+
 void expect_clean_traverse(const MissionResult& r, const std::string& what) {
-  EXPECT_EQ(r.flight.outcome, "success") << what << " abort: " << r.abort_reason;
+  EXPECT_EQ(r.flight.outcome, "success") << what << ": " << r.failure_reason;
   EXPECT_EQ(r.state_reached, "HOVER") << what;
   EXPECT_EQ(r.flight.wall_contacts, 0) << what;
   EXPECT_GT(r.replans, 10) << what << ": the tunnel must be flown on replanned trajectories";
@@ -55,7 +63,7 @@ TEST_P(CatalogueMission, TraversesAtOneMetrePerSecond) {
 std::vector<Case> catalogue_cases() {
   std::vector<Case> cases;
   for (const char* world : {"straight", "curved_1", "curved_2", "curved_3", "vent_1", "vent_2"}) {
-    for (uint64_t seed = 1; seed <= 5; ++seed) cases.push_back({world, seed});
+    for (uint64_t seed = 1; seed <= 3; ++seed) cases.push_back({world, seed});
   }
   return cases;
 }
@@ -66,6 +74,30 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
 
 INSTANTIATE_TEST_SUITE_P(Tunnels, CatalogueMission, ::testing::ValuesIn(catalogue_cases()),
                          case_name);
+
+// Generated tunnels (square and round, 0.6-1.0 m, 1-4 bends, S-bends, climbs): a seed that was
+// never used to tune anything, so these are tunnels nobody has seen.
+constexpr uint64_t kCiGeneratorSeed = 20261217;
+constexpr int kCiGeneratedWorlds = 12;
+
+const std::vector<sim::GeneratedWorld>& ci_worlds() {
+  static const std::vector<sim::GeneratedWorld> worlds =
+      sim::generate_worlds(kCiGeneratorSeed, kCiGeneratedWorlds).worlds;
+  return worlds;
+}
+
+class GeneratedMission : public ::testing::TestWithParam<int> {};
+
+TEST_P(GeneratedMission, TraversesAtOneMetrePerSecond) {
+  const sim::GeneratedWorld& w = ci_worlds().at(static_cast<size_t>(GetParam()));
+  const MissionResult r = fly(w.spec, 1.0, 1);
+  expect_clean_traverse(r, w.name + "\n" + w.yaml.substr(0, w.yaml.find("\nname:")));
+}
+
+INSTANTIATE_TEST_SUITE_P(Unseen, GeneratedMission, ::testing::Range(0, kCiGeneratedWorlds),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return "gen_" + std::to_string(info.param);
+                         });
 
 TEST(Mission, StraightTunnelAtOtherSpeeds) {
   for (double speed : {0.5, 1.5, 2.0}) {
@@ -84,8 +116,11 @@ TEST(Mission, UserMadeWorldFiles) {
 TEST(Mission, SameSeedSameFlight) {
   const MissionResult a = fly("curved_2", 1.0, 3);
   const MissionResult b = fly("curved_2", 1.0, 3);
+  expect_clean_traverse(a, "curved_2 seed 3, first");
+  EXPECT_EQ(a.flight.outcome, b.flight.outcome);
   EXPECT_EQ(a.flight.duration_s, b.flight.duration_s);
   EXPECT_EQ(a.flight.rmse.lateral, b.flight.rmse.lateral);
+  EXPECT_EQ(a.flight.min_clearance_m, b.flight.min_clearance_m);
   EXPECT_EQ(a.replans, b.replans);
   EXPECT_EQ(a.entrance_error_m, b.entrance_error_m);
 }
@@ -95,6 +130,8 @@ TEST(Mission, SameSeedSameFlight) {
 TEST(Mission, MappingThreadOrInlineSameFlight) {
   const MissionResult threaded = fly("curved_3", 1.0, 2);
   const MissionResult inline_mapping = fly("curved_3", 1.0, 2, {"mapping.worker_thread=0"});
+  expect_clean_traverse(threaded, "curved_3 seed 2, mapping thread");
+  EXPECT_EQ(threaded.flight.outcome, inline_mapping.flight.outcome);
   EXPECT_EQ(threaded.flight.duration_s, inline_mapping.flight.duration_s);
   EXPECT_EQ(threaded.flight.rmse.lateral, inline_mapping.flight.rmse.lateral);
   EXPECT_EQ(threaded.flight.min_clearance_m, inline_mapping.flight.min_clearance_m);

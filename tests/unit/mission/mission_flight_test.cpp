@@ -146,18 +146,17 @@ TEST(MissionFlight, SameInputsGiveTheSameFlight) {
   for (size_t i = 0; i < a.first.size(); ++i) ASSERT_EQ(a.first[i], b.first[i]) << "tick " << i;
 }
 
-TEST(MissionFlight, WallsFallingAwayAroundTheVehicleCountAsTheExit) {
-  // GIVEN an EDF reading at the vehicle wider than the tunnel's half width (a chamber), mid-tunnel
+TEST(MissionFlight, AWideReadingAtTheVehicleAloneIsNotTheExit) {
+  // GIVEN an EDF reading at the vehicle wider than the tunnel's half width all along (as over a
+  // hole in the map's wall), in a 6 m tunnel
   MissionRig rig(testing::default_mission_config(), 6.0);
   rig.mission.set_auto_confirm(true);
-  rig.clearance_override = 0.5;  // > D/2 + 0.05 everywhere, also at the entrance mouth
+  rig.clearance_override = 0.5;
   ASSERT_TRUE(rig.run_until_state(MissionState::kExit, 40.0)) << rig.events_text();
-  // THEN the exit is declared by Algorithm 1's rule at the vehicle, but only once clear of the
-  // entrance mouth (more than D past the entrance centre)
+  // THEN the exit is where the centre line confirmed the walls fell away, at the real end
   const std::string why = rig.mission.stats().exit_reason;
-  EXPECT_NE(why.find("EDF at the vehicle 0.5 m exceeds D/2 + margin = 0.35 m"), std::string::npos)
-      << why;
-  EXPECT_NEAR(rig.vehicle.p_world_body.x(), MissionRig::kD, 0.02);
+  EXPECT_NE(why.find("centre line"), std::string::npos) << why;
+  EXPECT_GT(rig.vehicle.p_world_body.x(), 5.5);
   ASSERT_TRUE(rig.run_until_state(MissionState::kHover, 40.0));
 }
 

@@ -108,9 +108,10 @@ TEST(CenterLine, ExitIsDetectedWhereTheTubeEnds) {
   CenterLineExtractor extractor({});
   const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), tube);
   EXPECT_EQ(line.stop, CenterLineStop::kExitReached) << line.detail;
-  // Exit when EDF > 0.325 m: hypot(e, 0.3) > 0.325 beyond the end, e > 0.125 m, within a step.
-  EXPECT_GT(line.waypoints_world.back().x(), 1.2);
-  EXPECT_LT(line.waypoints_world.back().x(), 1.2 + 0.125 + 0.001);
+  // Exit when EDF > D/2 + exit_margin = 0.375 m: hypot(e, 0.3) > 0.375 beyond the end, e > 0.225
+  // m (the ring where the walls would be is free by then); the line ends a step before that.
+  EXPECT_GT(line.waypoints_world.back().x(), 1.2 + 0.225 - 0.05 - 0.001);
+  EXPECT_LT(line.waypoints_world.back().x(), 1.2 + 0.225 + 0.001);
   for (const Vec3& w : line.waypoints_world) EXPECT_LT(std::hypot(w.y(), w.z()), kVoxel);
 }
 
@@ -124,18 +125,20 @@ TEST(CenterLine, ExitOfABendIsDetected) {
   EXPECT_EQ(line.stop, CenterLineStop::kExitReached) << line.detail;
   const testing::AxisPiece& last = tube.axis().back();
   const double beyond = (line.waypoints_world.back() - last.end).dot(last.tangent(1.0));
-  EXPECT_GT(beyond, 0.0);
-  EXPECT_LT(beyond, 0.13);
+  EXPECT_GT(beyond, 0.225 - 0.05 - 0.01);  // a step before hypot(e, 0.3) > 0.375, as above
+  EXPECT_LT(beyond, 0.225 + 0.01);
 }
 
-// Past the open end of a tube, the space beside its end rim (outside the opening's projection) is
-// never seen by a camera inside the tube: unknown there, known everywhere else.
+// Past the open end of a tube, a camera inside sees only what lies in the view through the
+// opening, a cone widening from the rim (slope 0.5: a camera 0.6 m behind the end); beside the rim
+// and behind it all stays unknown. The tunnel-sized cross-section just past the end is seen.
 class RimUnseen : public mapping::DistanceField {
  public:
   double distance(const Vec3& p) const override { return tube_.distance(p); }
   Vec3 gradient(const Vec3& p) const override { return tube_.gradient(p); }
   bool is_known(const Vec3& p) const override {
-    return !(p.x() > 1.5 && std::max(std::abs(p.y()), std::abs(p.z())) > 0.31);
+    const double seen_m = 0.31 + 0.5 * (p.x() - 1.5);
+    return !(p.x() > 1.5 && std::max(std::abs(p.y()), std::abs(p.z())) > seen_m);
   }
   double max_distance() const override { return tube_.max_distance(); }
 
@@ -147,6 +150,34 @@ TEST(CenterLine, ExitIsDetectedThoughTheSpaceBesideTheEndRimIsUnseen) {
   CenterLineExtractor extractor({});
   const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), RimUnseen());
   EXPECT_EQ(line.stop, CenterLineStop::kExitReached) << line.detail;
+  EXPECT_LT(line.waypoints_world.back().x(), 1.5 + 0.4);
+}
+
+// A stretch where the map lost a wall (grazing rays, or a hole the camera has not filled yet):
+// the EDF reads wider than the tunnel there, but the tube goes on, so the ring where its walls
+// would be is not free. The line passes it straight and carries on to the real exit.
+class TubeWithAHoleInItsWall : public mapping::DistanceField {
+ public:
+  double distance(const Vec3& p) const override {
+    return in_hole(p) ? std::max(tube_.distance(p), 0.4) : tube_.distance(p);
+  }
+  Vec3 gradient(const Vec3& p) const override {
+    return in_hole(p) ? Vec3::Zero() : tube_.gradient(p);
+  }
+  bool is_known(const Vec3&) const override { return true; }
+  double max_distance() const override { return tube_.max_distance(); }
+
+ private:
+  static bool in_hole(const Vec3& p) { return p.x() > 0.8 && p.x() < 0.9 && p.y() > -0.05; }
+  AnalyticTube tube_ = AnalyticTube::straight_square(-0.5, 6.0, 0.3);
+};
+
+TEST(CenterLine, AHoleInTheMapsWallIsNotTheExit) {
+  CenterLineExtractor extractor({});
+  const CenterLine line =
+      extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), TubeWithAHoleInItsWall());
+  EXPECT_EQ(line.stop, CenterLineStop::kRangeReached) << line.detail << " | " << line.notes;
+  EXPECT_GT(line.length_m, 1.5);
 }
 
 TEST(CenterLine, MapFrontierStopsTheSearch) {

@@ -68,9 +68,8 @@ TEST(TunnelPlannerGovernor, AShortKnownLineIsFlownSlowerAndAClearOneAtVDes) {
               1e-12);
   EXPECT_LT(slow.v_plan_mps, 1.0);
   EXPECT_DOUBLE_EQ(fast.v_plan_mps, 1.5);
-  // AND the slow plan stays inside what is known, the clear one reaches the braking distance
-  const Vec3 end = slow.trajectory->sample(slow.trajectory->duration()).p;
-  EXPECT_LT(end.x(), 0.6 + 2e-3);  // the last waypoint sits on the frontier
+  // AND the slow plan can stop within what is known, the clear one reaches the braking distance
+  EXPECT_LE(stopping_length(slow.v_plan_mps, planner.config().governor), slow.horizon_m + 1e-9);
   EXPECT_GE(fast.center_line.length_m,
             stopping_length(1.5, planner.config().governor) - 1e-9);
 }

@@ -117,7 +117,7 @@ TEST(TunnelPlanner, NearTheExitThePlanRunsOutAtFullSpeedAndPastItTheExitIsAhead)
   EXPECT_DOUBLE_EQ(near.v_plan_mps, 1.0);
   EXPECT_TRUE(std::isinf(near.horizon_m));
   // At the exit plane: no line to plan on, and that is no failure
-  const PlanResult at = planner.plan(moving_at(Vec3(1.25, 0, 0), Vec3(1, 0, 0)), 1.0, 0.6, tube);
+  const PlanResult at = planner.plan(moving_at(Vec3(1.45, 0, 0), Vec3(1, 0, 0)), 1.0, 0.6, tube);
   EXPECT_EQ(at.status, PlanStatus::kExitAhead) << at.detail;
   EXPECT_EQ(at.center_line.stop, CenterLineStop::kExitReached);
   EXPECT_FALSE(at.trajectory.has_value());
