@@ -203,4 +203,24 @@ std::shared_ptr<const PiecewiseQuintic> stop_along_path(const KinematicState& st
   return std::make_shared<const PiecewiseQuintic>(solve_min_jerk(problem));
 }
 
+std::shared_ptr<const PiecewiseQuintic> retreat_along(const std::vector<Vec3>& trail,
+                                                      const Vec3& from, double length_m,
+                                                      double v_cruise, double accel_mps2) {
+  std::vector<Vec3> waypoints = {from};
+  double travelled = 0.0;
+  for (auto it = trail.rbegin(); it != trail.rend() && travelled < length_m; ++it) {
+    const double step = (*it - waypoints.back()).norm();
+    if (step < 1e-3) continue;
+    travelled += step;
+    waypoints.push_back(*it);
+  }
+  if (travelled < length_m) return nullptr;
+  MinJerkProblem problem;
+  problem.waypoints = waypoints;
+  problem.durations = allocate_durations(waypoints, v_cruise, 0.0, 0.0, accel_mps2);
+  problem.start.p = from;
+  problem.end.p = waypoints.back();
+  return std::make_shared<const PiecewiseQuintic>(solve_min_jerk(problem));
+}
+
 }  // namespace tunnelfly::mission

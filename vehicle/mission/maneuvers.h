@@ -76,4 +76,11 @@ std::shared_ptr<const PiecewiseQuintic> stop_along_path(const KinematicState& st
                                                         const std::vector<Vec3>& path,
                                                         double straight_m, double decel_mps2);
 
+// Rest-to-rest mini-jerk from `from` back along `trail` (positions flown, oldest first) to the
+// first trail point at least length_m of arc back, at about v_cruise (peaks below 2 v_cruise).
+// Nothing when the trail is shorter.
+std::shared_ptr<const PiecewiseQuintic> retreat_along(const std::vector<Vec3>& trail,
+                                                      const Vec3& from, double length_m,
+                                                      double v_cruise, double accel_mps2);
+
 }  // namespace tunnelfly::mission

@@ -171,6 +171,7 @@ void Mission::step_approach(const MissionInputs& in) {
   const double to_plane_m = (c - p_vehicle_world_).dot(n);
   if (to_plane_m <= config_.entrance_tolerance_m) {
     stats_.t_tunnel_entered_s = in.t_s;
+    travel_dir_world_ = n;
     consecutive_failures_ = 0;
     next_replan_s_ = in.t_s;
     transition(MissionState::kInTunnel, in.t_s,

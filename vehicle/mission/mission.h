@@ -148,7 +148,9 @@ class Mission {
   void begin_recovery(double t_s, const std::string& why);
   void retry_recovery(double t_s);  // STUCK -> RECOVER on the operator's resume
   void look_around(double t_s);
-  void note_travel_direction(double t_s);
+  void note_travel_direction(const planning::CenterLine& line);
+  void extend_trail(double t_s);
+  bool start_retreat(double t_s);
   // True when `planned` (from the commit time on) ends keep_horizon_margin sooner than the
   // executing trajectory and the executing one stays clear on the current map.
   bool executing_reaches_further(const planning::PlanResult& planned, const MissionInputs& in,
@@ -211,6 +213,9 @@ class Mission {
   bool governed_ = false;     // the last plan taken was slower than v_des
   // Recovery: the direction of travel before the stop (the replan's hint and the hover yaw).
   Vec3 travel_dir_world_ = Vec3::UnitX();
+  std::vector<Vec3> trail_;  // reference positions flown inside, every 5 cm, newest last (3 m)
+  bool retreating_ = false;  // RECOVER is backing off along trail_
+  bool retreated_ = false;   // once per recovery
   double recovery_since_s_ = 0.0;
   double next_look_s_ = 0.0;
   int look_index_ = 0;

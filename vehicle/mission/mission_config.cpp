@@ -88,6 +88,11 @@ const std::vector<Field>& table() {
        "turns the 0.40 m vehicle's rotor disc ~2 cm sideways, safe in a 0.6 m tunnel."},
       {&C::recovery_look_period_s, nullptr, "recovery.look_period", 0.2, 30.0, "s",
        "Hover this long at each look direction (settle ~1 s, then map ~20 frames)."},
+      {&C::recovery_retreat_m, nullptr, "recovery.retreat", 0.0, 2.0, "m",
+       "If facing the travel direction did not help, the vehicle backs off this far along the "
+       "path it flew (known free) at walking pace, yaw held: the depth camera measures nothing "
+       "nearer than 0.25 m (L515), so a frontier right in front of a stopped vehicle stays "
+       "unknown until it steps back. 0.35 m = that range + two voxels; 0 turns it off."},
       {&C::exit_runout_m, nullptr, "exit.runout", 0.0, 5.0, "m",
        "After the exit the post-planning mini-jerk keeps flying straight this far along the exit "
        "direction before braking, to clear the exit's recirculating downwash."},

@@ -28,13 +28,43 @@ double yaw_towards(const Vec3& dir_world, double fallback) {
 
 }  // namespace
 
-void Mission::note_travel_direction(double t_s) {
-  const Vec3 v = server_.executing_state(t_s).v;
-  if (v.norm() > 0.05) travel_dir_world_ = v.normalized();
+void Mission::note_travel_direction(const planning::CenterLine& line) {
+  // Along the tunnel as the centre line found it, where the plan starts: never the instantaneous
+  // velocity, which a stop's last wobble or a start from rest can point backwards.
+  const std::vector<Vec3>& dirs = line.direction_world;
+  const Vec3 d = dirs.size() >= 2 ? dirs[1] : line.end_direction_world;
+  if (d.norm() > 0.5) travel_dir_world_ = d.normalized();
+}
+
+void Mission::extend_trail(double t_s) {
+  constexpr double kSpacingM = 0.05;
+  constexpr size_t kMaxPoints = 60;
+  const Vec3 p = server_.executing_state(t_s).p;
+  if (!trail_.empty() && (p - trail_.back()).norm() < kSpacingM) return;
+  trail_.push_back(p);
+  if (trail_.size() > kMaxPoints) trail_.erase(trail_.begin());
+}
+
+bool Mission::start_retreat(double t_s) {
+  if (config_.recovery_retreat_m <= 0.0) return false;
+  // Walking pace, well below the speed at which the reference yaw starts following the
+  // velocity, so the camera keeps facing the way on while backing off.
+  constexpr double kRetreatSpeedMps = 0.1;
+  auto back = retreat_along(trail_, server_.executing_state(t_s).p, config_.recovery_retreat_m,
+                            kRetreatSpeedMps, planner_.config().governor.accel_mps2);
+  if (!back) return false;
+  retreated_ = retreating_ = true;
+  execute_trajectory(std::move(back), t_s);
+  event(MissionEvent::Kind::kInfo, t_s,
+        "backing off " + text::num(config_.recovery_retreat_m) +
+            " m along the path flown to see the space right ahead (closer than the depth "
+            "camera's minimum range)");
+  return true;
 }
 
 void Mission::begin_recovery(double t_s, const std::string& why) {
   ++stats_.recovery_stops;
+  retreated_ = retreating_ = false;
   recovery_since_s_ = t_s;
   look_index_ = 0;
   next_look_s_ = t_s;
@@ -59,6 +89,7 @@ void Mission::begin_recovery(double t_s, const std::string& why) {
 
 void Mission::retry_recovery(double t_s) {
   recovery_since_s_ = t_s;
+  retreated_ = false;
   look_index_ = 0;
   next_look_s_ = t_s;
   next_replan_s_ = t_s;
@@ -73,8 +104,12 @@ void Mission::step_recover(const MissionInputs& in) {
     begin_exit(t, why);
     return;
   }
-  if (executing_ && server_.finished(t)) hold_at(server_.executing_state(t).p);
+  if (executing_ && server_.finished(t)) {
+    hold_at(server_.executing_state(t).p);
+    retreating_ = false;
+  }
   if (!executing_) look_around(t);
+  if (retreating_) return;  // a plan spliced onto the way back would start moving backwards
   if (replan_if_due(in)) {
     ++stats_.recoveries;
     transition(MissionState::kInTunnel, t,
@@ -97,6 +132,7 @@ void Mission::look_around(double t_s) {
   // Facing the travel direction, then look_angle to the left, then to the right, and again.
   if (t_s + 1e-9 < next_look_s_) return;
   next_look_s_ = t_s + config_.recovery_look_period_s;
+  if (look_index_ == 1 && !retreated_ && start_retreat(t_s)) return;
   static constexpr double kSides[] = {0.0, 1.0, -1.0};
   const double yaw = yaw_towards(travel_dir_world_, server_.yaw_rad()) +
                      kSides[look_index_ % 3] * config_.recovery_look_angle_rad;

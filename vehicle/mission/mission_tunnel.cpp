@@ -30,7 +30,7 @@ void Mission::step_in_tunnel(const MissionInputs& in) {
     begin_exit(t, why);
     return;
   }
-  note_travel_direction(t);
+  extend_trail(t);
   replan_if_due(in);
   if (state_ == MissionState::kInTunnel) check_horizon(t);
 }
@@ -99,6 +99,7 @@ void Mission::take_plan(planning::PlanResult result, double t_s) {
     execute_trajectory(planned, t_s);
     last_plan_start_s_ = t_s;
   }
+  note_travel_direction(result.center_line);
   consecutive_failures_ = 0;
   ++stats_.replans_ok;
   const double v = result.v_plan_mps;

@@ -623,7 +623,10 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
   line.waypoints_world.push_back(p_start);
   line.distance_m.push_back(field.distance(p_start));
   const bool has_hint = input.dir_hint_world.norm() > 0.5;
-  const bool from_velocity = speed >= config_.min_start_speed_mps;
+  // A hint is the way the vehicle was travelling: a start velocity against it (a stop's last
+  // wobble) must not turn the search back the way it came.
+  const bool from_velocity = speed >= config_.min_start_speed_mps &&
+                             (!has_hint || input.v_start_world.dot(input.dir_hint_world) > 0.0);
   if (!from_velocity && !has_hint) {
     line.direction_world.push_back(speed > 0.0 ? Vec3(input.v_start_world / speed)
                                                : Vec3::UnitX());

@@ -140,6 +140,35 @@ TEST(MissionFailure, AFrontierAheadSlowsTheVehicleSoItCanAlwaysStopInKnownSpace)
   EXPECT_TRUE(rig.mission.stats().abort_reason.empty());
 }
 
+TEST(MissionFailure, WhileRecoveringItBacksOffAlongThePathFlownFacingTheWayOn) {
+  // GIVEN a vehicle stopped 1.5 m into a tunnel whose map ends just ahead of it
+  MissionRig rig(testing::default_mission_config(), 6.0);
+  rig.mission.set_auto_confirm(true);
+  ASSERT_TRUE(rig.run_until([&] { return rig.vehicle.p_world_body.x() > 1.5; }, 40.0));
+  rig.tube.set_frontier(rig.vehicle.p_world_body.x() + 0.5);
+  ASSERT_TRUE(rig.run_until_state(MissionState::kRecover, rig.t + 10.0));
+  settle(rig);
+  const double x_stop = rig.vehicle.p_world_body.x();
+  // WHEN the replans keep failing for a while
+  double x_min = x_stop, worst_yaw = 0.0;
+  rig.run_until(
+      [&] {
+        x_min = std::min(x_min, rig.vehicle.p_world_body.x());
+        const Vec3 heading = rig.vehicle.q_world_body * Vec3::UnitX();
+        worst_yaw = std::max(worst_yaw, std::abs(std::atan2(heading.y(), heading.x())));
+        return false;
+      },
+      rig.t + 6.0);
+  // THEN it backed off the retreat distance along the path it flew, still facing the way on
+  EXPECT_TRUE(rig.has_event_containing("backing off")) << rig.events_text();
+  // (to the first point of the 5 cm trail at least the retreat distance back)
+  EXPECT_GE(x_stop - x_min, rig.mission.config().recovery_retreat_m - 1e-6);
+  EXPECT_LE(x_stop - x_min, rig.mission.config().recovery_retreat_m + 0.05 + 1e-6);
+  EXPECT_LE(worst_yaw, rig.mission.config().recovery_look_angle_rad + 1e-6);
+  EXPECT_LT(rig.vehicle.p_world_body.tail<2>().norm(), 0.01);
+  EXPECT_EQ(rig.mission.state(), MissionState::kRecover);
+}
+
 TEST(MissionFailure, AMapThatLagsBrieflyCostsFailuresButTheFlightContinues) {
   MissionRig rig(testing::default_mission_config(), 6.0);
   rig.mission.set_auto_confirm(true);
