@@ -35,10 +35,6 @@ const std::vector<ParamField<C>>& table() {
       {nullptr, &C::min_samples, "min_samples", 8, 256, "1",
        "Sphere samples per waypoint, drawn 8 (one per octant) per round: 8 is the paper, >= 32 the "
        "follow-up system, which averages out map noise in the plane fit."},
-      {nullptr, &C::descent_on_sphere, "descent_on_sphere", 0, 1, "1",
-       "1: samples descend the EDF along the sphere (Algorithm 1's SphereGradientDescend) and "
-       "gather on the sphere's contact with the walls, the cross-section; 0: free descent to the "
-       "nearest wall, whose plane fit lags ~0.5 rad in a 1.5 m-radius circular bend."},
       {&C::sphere_margin_m, nullptr, "sphere_margin", 0.0, 0.25, "m",
        "The samples descend on a sphere of radius EDF(p) + this. A voxel map's EDF measures to "
        "occupied voxel centres and its trilinear interpolant is flat near a square tunnel's "
@@ -261,13 +257,6 @@ std::vector<Vec3> CenterLineExtractor::sphere_random_sample(const Vec3& p_world,
 CenterLineExtractor::Descent CenterLineExtractor::sphere_gradient_descend(
     Vec3* p_world, const Vec3& center_world, double radius,
     const mapping::DistanceField& field) const {
-  return config_.descent_on_sphere ? descend_on_sphere(p_world, center_world, radius, field)
-                                   : descend_freely(p_world, field);
-}
-
-CenterLineExtractor::Descent CenterLineExtractor::descend_on_sphere(
-    Vec3* p_world, const Vec3& center_world, double radius,
-    const mapping::DistanceField& field) const {
   Vec3& q = *p_world;
   if (!field.is_known(q)) return Descent::kUnknownSpace;
   double d = field.distance(q);
@@ -293,22 +282,6 @@ CenterLineExtractor::Descent CenterLineExtractor::descend_on_sphere(
   }
   if (d <= config_.descent_tolerance_m) return Descent::kOnSurface;
   return field.gradient(q).norm() < 1e-6 ? Descent::kFlatField : Descent::kStepCap;
-}
-
-CenterLineExtractor::Descent CenterLineExtractor::descend_freely(
-    Vec3* p_world, const mapping::DistanceField& field) const {
-  for (int step = 0; step <= config_.descent_max_steps; ++step) {
-    if (!field.is_known(*p_world)) return Descent::kUnknownSpace;
-    const double d = field.distance(*p_world);
-    if (d <= config_.descent_tolerance_m) return Descent::kOnSurface;
-    if (step == config_.descent_max_steps) break;
-    const Vec3 g = field.gradient(*p_world);
-    const double norm = g.norm();
-    if (norm < 1e-6) return Descent::kFlatField;
-    // On a distance field the nearest surface is d away along -gradient: one step of length d.
-    *p_world -= (d / norm) * g;
-  }
-  return Descent::kStepCap;
 }
 
 struct CenterLineExtractor::StepResult {

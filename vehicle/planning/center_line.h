@@ -23,7 +23,6 @@ struct CenterLineConfig {
   double ascent_min_step_m = 4e-4;  // ascent stops when its step halves below this
   int ascent_max_iterations = 100;
   int min_samples = 32;               // sphere samples drawn, 8 (one per octant) per round
-  int descent_on_sphere = 1;          // 1: descend along the sphere; 0: free descent
   double sphere_margin_m = 0.025;     // sphere radius = EDF(p) + this
   double descent_tolerance_m = 0.05;  // a descended sample counts as on the wall below this EDF
   double descent_min_step_m = 4e-4;   // on-sphere descent stops when its step halves below this
@@ -108,12 +107,12 @@ class CenterLineExtractor {
   // with dir, each round rotated about dir by a random angle, until >= min_samples points.
   std::vector<Vec3> sphere_random_sample(const Vec3& p_world, const Vec3& dir, double radius);
   enum class Descent { kOnSurface, kUnknownSpace, kFlatField, kStepCap };
-  // Moves a sample of the sphere (centre, radius) down the EDF to where the sphere touches the
-  // walls; *p_world is updated in place. With descent_on_sphere the sample stays on the sphere
-  // (projected gradient, step halved on failure, as the ascent): samples gather on the contact
-  // set of the inscribed sphere, which is the tunnel's cross-section, so its plane's normal is
-  // the tunnel direction. Otherwise it descends freely along -gradient (step = EDF) to the
-  // nearest wall. kOnSurface when it ends within descent_tolerance of a wall.
+  // Moves a sample of the sphere (centre, radius) down the EDF along the sphere (projected
+  // gradient, step halved on failure, as the ascent) to where the sphere touches the walls; *p_world
+  // is updated in place. Samples gather on the contact set of the inscribed sphere, which is the
+  // tunnel's cross-section, so its plane's normal is the tunnel direction (a free descent to the
+  // nearest wall instead lags ~0.5 rad in a 1.5 m-radius circular bend). kOnSurface when it ends
+  // within descent_tolerance of a wall.
   Descent sphere_gradient_descend(Vec3* p_world, const Vec3& center_world, double radius,
                                   const mapping::DistanceField& field) const;
 
@@ -143,9 +142,6 @@ class CenterLineExtractor {
                                                double tunnel_dimension_m, double plan_range_m,
                                                const mapping::DistanceField& field,
                                                CenterLine* line, std::string* detail) const;
-  Descent descend_on_sphere(Vec3* p_world, const Vec3& center_world, double radius,
-                            const mapping::DistanceField& field) const;
-  Descent descend_freely(Vec3* p_world, const mapping::DistanceField& field) const;
   // Sample, descend and fit at waypoint p (the line started at p_line_start): the next travel
   // direction, how it was found, or why there is none. fallback_dir (unit) is the direction a
   // step takes when the contacts do not define the cross-section: the last re-centred step.

@@ -363,20 +363,6 @@ TEST(CenterLineSteps, WallNormalsGiveTheAxisWhenTheContactsSpanNoCrossSection) {
   EXPECT_FALSE(extractor.axis_from_wall_normals(floor_and_ceiling, center, radius, tube));
 }
 
-TEST(CenterLineSteps, FreeDescentLandsOnTheNearestWall) {
-  const AnalyticTube bend =
-      AnalyticTube::lateral_bend(AnalyticTube::Section::kCircle, 0.3, -0.5, 0.5, 1.5, kPi / 2, 2.0);
-  CenterLineConfig config;
-  config.descent_on_sphere = 0;
-  CenterLineExtractor extractor(config);
-  Vec3 q(1.2, 0.35, 0.1);
-  ASSERT_GT(bend.distance(q), 0.05);
-  EXPECT_EQ(extractor.sphere_gradient_descend(&q, Vec3::Zero(), 1.0, bend),
-            CenterLineExtractor::Descent::kOnSurface);
-  EXPECT_LT(bend.distance(q), 0.025);
-  EXPECT_NEAR(bend.distance_to_axis(q), 0.3, 0.025);
-}
-
 TEST(CenterLineConfigTest, BadInputAndConfigNameTheKey) {
   CenterLineConfig config;
   config.step_length_m = 0.0;

@@ -8,3 +8,5 @@ tunnelfly_gtest(sim_world_test LABELS unit
     validation_test.cpp
     texture_test.cpp
   LIBS tunnelfly::sim_world)
+target_compile_definitions(sim_world_test PRIVATE
+  TUNNELFLY_SIM_WORLD_TEST_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/worlds")

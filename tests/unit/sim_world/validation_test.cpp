@@ -159,6 +159,20 @@ TEST(WorldSpec, RejectsTubesBelowTheGroundAndStartsInsideWalls) {
   expect_rejected(replaced("[-2.5, 0.0, 0.50]", "[-2.5, 0.0, -0.10]"), {"'start.position'"});
 }
 
+TEST(WorldSpec, RejectsATubeThatBlocksTheWayFromTheStartToItsEntrance) {
+  // Three left bends of ~90 deg bring the tube back across the line from the start to its own
+  // entrance: the vehicle could neither see the markers nor fly there.
+  const std::string path = std::string(TUNNELFLY_SIM_WORLD_TEST_WORLDS) + "/looped_in_front.yaml";
+  try {
+    load_world_spec_file(path);
+    FAIL() << "accepted " << path;
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("'start.position'"), std::string::npos) << message;
+    EXPECT_NE(message.find("passes through a solid"), std::string::npos) << message;
+  }
+}
+
 TEST(WorldSpec, FileErrorsNameThePath) {
   try {
     load_world_spec_file("/nonexistent/dir/world.yaml");

@@ -1,4 +1,5 @@
 // Checks a WorldSpec before anything flies in it: values first, then the geometry they make.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -152,6 +153,25 @@ void check_markers_fit(const WorldSpec& spec, const WorldGeometry& g, const std:
   }
 }
 
+// The vehicle starts facing the entrance and must see its markers and fly to it: the straight
+// line from the start to the entrance centre must not pass through a solid (a tube that loops back
+// in front of its own entrance hides it).
+void check_approach_clear(const WorldSpec& spec, const WorldGeometry& g, const std::string& source) {
+  constexpr double kStepM = 0.02;
+  const Vec3 a = spec.start_position, b = g.axis.point(0.0);
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kStepM)));
+  for (int i = 1; i < n; ++i) {
+    const Vec3 p = a + (b - a) * (static_cast<double>(i) / n);
+    const double d = signed_distance_at(g, p, nullptr);
+    if (d <= 0.0) {
+      fail(source, "start.position",
+           "the straight line from the start " + vec(a) + " to the entrance centre " + vec(b) +
+               " passes through a solid at " + vec(p) +
+               " (the vehicle could neither see the entrance nor fly to it)");
+    }
+  }
+}
+
 }  // namespace
 
 void fail(const std::string& source, const std::string& key, const std::string& what) {
@@ -202,6 +222,7 @@ void validate_geometry(const WorldSpec& spec, const WorldGeometry& g, const std:
          "start " + vec(spec.start_position) + " is inside a solid (signed distance " +
              num(clearance) + " m, must be > 0)");
   }
+  if (g.has_tube()) check_approach_clear(spec, g, source);
 }
 
 }  // namespace tunnelfly::sim::detail

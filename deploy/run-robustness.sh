@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The robustness matrices of docs/robustness.md, from a built tree (bash deploy/build.sh first).
+# Each writes robustness.md + robustness.csv (and failures/ with replayable artefacts) under
+# ${OUT:-out/robustness}/<matrix>/. About an hour on a 2-core machine; MATRICES picks some:
+#   MATRICES="generated catalogue speeds perturbation" bash deploy/run-robustness.sh
+# BUILD_DIR selects the build to fly (the float-level check flies a second build configuration).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="${BUILD_DIR:-$here/build}"
+out="${OUT:-$here/out/robustness}"
+jobs="${JOBS:-2}"
+sweep="$build_dir/vehicle/app/sweep/tunnelfly-sweep"
+# Generator seed of the evaluation set: never used to tune anything (tuning used 77, 1001, 1002).
+gen_seed=31337
+mission=(--mode mission --open-world none --jobs "$jobs" --quiet)
+
+generated() {
+  "$sweep" "${mission[@]}" --generate 300 --gen-seed "$gen_seed" --speeds 1.0 --seeds 1 \
+    --out "$out/generated"
+}
+
+catalogue() {
+  for w in straight curved_1 curved_2 curved_3 vent_1 vent_2; do
+    "$sweep" "${mission[@]}" --world "$w" --speeds 1.0 --seeds 10 --out "$out/catalogue/$w"
+  done
+}
+
+speeds() {
+  "$sweep" "${mission[@]}" --world straight --speeds 0.5,1.5,2.0 --seeds 10 --out "$out/speeds"
+}
+
+# The first 30 worlds of the evaluation set again, each with one setting moved.
+perturbation() {
+  local -A variants=(
+    [camera_noise_x1.5]="camera.depth.noise_sigma_1m=0.00375"
+    [pose_noise_x2]="estimator.truth.position_noise_m=0.01 estimator.truth.velocity_noise_mps=0.02"
+    [mapping_15hz]="mapping.rate_hz=15"
+    [mapping_30hz]="mapping.rate_hz=30"
+    [planner_seed_2]="planning.center_line.seed=2"
+  )
+  for name in "${!variants[@]}"; do
+    local params=()
+    for kv in ${variants[$name]}; do params+=(--param "$kv"); done
+    "$sweep" "${mission[@]}" --generate 30 --gen-seed "$gen_seed" --speeds 1.0 --seeds 1 \
+      "${params[@]}" --out "$out/perturbation/$name"
+  done
+}
+
+for m in ${MATRICES:-generated catalogue speeds perturbation}; do
+  echo "run-robustness: $m -> $out"
+  "$m"
+done
