@@ -100,11 +100,9 @@ std::vector<std::string> presence_problems(const WindowSamples& w,
     problems.push_back(std::to_string(kMarkers - static_cast<int>(missing.size())) + " of " +
                        std::to_string(kMarkers) + " markers: " + join(missing, ", "));
   }
-  for (const auto& [id, frames] : w.unexpected) {
-    if (frames < config.min_detections_per_marker) continue;  // a stray decode, see ignored_note
-    problems.push_back("id " + std::to_string(id) + " not expected (expected " +
-                       id_list(config.expected_ids) + ")");
-  }
+  // Unexpected ids do not block: the four expected markers, each lifted consistently, define the
+  // entrance whatever else decodes (ArUco finds ids in wall texture now and then; measured: a
+  // generated world's texture decoded as id 17 in every frame). They are named, see ignored_note.
   for (const auto& m : w.markers) {
     const int lifted = static_cast<int>(m.centers.size());
     if (m.seen == 0 || lifted >= config.min_detections_per_marker) continue;
@@ -123,10 +121,10 @@ std::vector<std::string> presence_problems(const WindowSamples& w,
 std::string ignored_note(const WindowSamples& w, const EntranceLocalizerConfig& config) {
   std::vector<std::string> ignored;
   for (const auto& [id, frames] : w.unexpected) {
-    if (frames >= config.min_detections_per_marker) continue;
-    ignored.push_back("id " + std::to_string(id) + " (" + std::to_string(frames) + " frames)");
+    ignored.push_back("id " + std::to_string(id) + " not expected (expected " +
+                      id_list(config.expected_ids) + ", " + std::to_string(frames) + " frames)");
   }
-  return ignored.empty() ? std::string() : "; ignored unexpected " + join(ignored, ", ");
+  return ignored.empty() ? std::string() : "; ignored " + join(ignored, ", ");
 }
 
 struct MarkerResult {
@@ -222,7 +220,7 @@ EntranceEstimate estimate_entrance(const std::deque<FrameDetections>& frames,
     e.spread_m = std::max(e.spread_m, results.back().observation.spread_m);
   }
   if (!problems.empty()) {
-    e.status = join(problems, "; ");
+    e.status = join(problems, "; ") + ignored_note(w, config);
     return e;
   }
   problems = marker_problems(results, config);

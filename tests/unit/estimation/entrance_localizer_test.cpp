@@ -230,7 +230,21 @@ TEST(EntranceLocalizer, UnexpectedIdIsNamed) {
   const EntranceEstimate e = localizer.estimate();
   EXPECT_FALSE(e.valid);
   EXPECT_TRUE(contains(e.status, "3 of 4 markers: id 2 missing")) << e.status;
-  EXPECT_TRUE(contains(e.status, "id 7 not expected (expected 0,1,2,3)")) << e.status;
+  EXPECT_TRUE(contains(e.status, "id 7 not expected (expected 0,1,2,3")) << e.status;
+}
+
+// GIVEN all four expected markers and a fifth, unexpected one on the face (a stray decode in wall
+// texture does the same) THEN the entrance is the four markers' and the fifth is only named.
+TEST(EntranceLocalizer, AnUnexpectedIdBesideTheFourDoesNotBlockTheEstimate) {
+  const CameraRig rig = testing::default_rig();
+  EntranceFace face;
+  face.markers.push_back({17, 0.0, -0.55});
+  EntranceLocalizer localizer(EntranceLocalizerConfig{});
+  add_views(&localizer, face, rig, testing::pose_facing(face, 1.5, 0.0, 0.0, 0.0, 0.0), 5, 61);
+  const EntranceEstimate e = localizer.estimate();
+  ASSERT_TRUE(e.valid) << e.status;
+  EXPECT_TRUE(contains(e.status, "ignored id 17 not expected")) << e.status;
+  EXPECT_LT((e.center_world - face.p_world_center).norm(), 0.002);
 }
 
 // GIVEN the mission's expected ids differ from the defaults THEN those ids are the ones required.
