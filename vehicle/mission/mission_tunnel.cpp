@@ -216,6 +216,10 @@ void Mission::begin_exit(double t_s, const std::string& why) {
   } else if (s.v.norm() > 0.05) {
     dir = s.v.normalized();
   }
+  // Level out: past the exit there is no floor or ceiling to follow, and the centre line's last
+  // direction out of a descending tube (noisy, steeper than the tube: measured 25 deg out of a
+  // 14 deg descent) aimed the 1 m run-out and the braking at the ground.
+  if (dir.head<2>().norm() > 0.1) dir = Vec3(dir.x(), dir.y(), 0.0).normalized();
   auto stop = stop_along_path(kinematic(s), {s.p, s.p + dir}, config_.exit_runout_m,
                               config_.deceleration_mps2);
   if (stop) {
