@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -124,29 +125,29 @@ double angle_between(const Vec3& a, const Vec3& b) {  // unit vectors [rad]
   return std::acos(std::clamp(a.dot(b), -1.0, 1.0));
 }
 
-int unknown_on_ring(const Vec3& p_world, const Vec3& dir, double radius,
-                    const mapping::DistanceField& field) {
-  constexpr int kRingPoints = 8;
+// The 8 points of the circle of `radius` around p in the plane normal to dir.
+std::array<Vec3, 8> ring_points(const Vec3& p_world, const Vec3& dir, double radius) {
   Vec3 e1, e2;
   complete_frame(dir, &e1, &e2);
-  int unknown = 0;
-  for (int i = 0; i < kRingPoints; ++i) {
-    const double a = 2.0 * std::numbers::pi * i / kRingPoints;
-    if (!field.is_known(p_world + radius * (std::cos(a) * e1 + std::sin(a) * e2))) ++unknown;
+  std::array<Vec3, 8> ring;
+  for (size_t i = 0; i < ring.size(); ++i) {
+    const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / ring.size();
+    ring[i] = p_world + radius * (std::cos(a) * e1 + std::sin(a) * e2);
   }
+  return ring;
+}
+
+int unknown_on_ring(const Vec3& p_world, const Vec3& dir, double radius,
+                    const mapping::DistanceField& field) {
+  int unknown = 0;
+  for (const Vec3& q : ring_points(p_world, dir, radius)) unknown += field.is_known(q) ? 0 : 1;
   return unknown;
 }
 
 double min_distance_on_ring(const Vec3& p_world, const Vec3& dir, double radius,
                             const mapping::DistanceField& field) {
-  constexpr int kRingPoints = 8;
-  Vec3 e1, e2;
-  complete_frame(dir, &e1, &e2);
   double d = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < kRingPoints; ++i) {
-    const double a = 2.0 * std::numbers::pi * i / kRingPoints;
-    d = std::min(d, field.distance(p_world + radius * (std::cos(a) * e1 + std::sin(a) * e2)));
-  }
+  for (const Vec3& q : ring_points(p_world, dir, radius)) d = std::min(d, field.distance(q));
   return d;
 }
 
