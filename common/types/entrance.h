@@ -13,6 +13,7 @@ struct MarkerObservation {
   Vec3 p_world = Vec3::Zero();  // robust (outlier-rejected) marker centre [m]
   int detections = 0;           // frames in which it was seen and lifted to 3-D
   double spread_m = 0.0;        // robust spread (e.g. 1.4826 * MAD) of its 3-D positions [m]
+  double standard_error_m = 0.0;  // of p_world: spread / sqrt(effective independent samples) [m]
 };
 
 struct EntranceEstimate {
@@ -23,6 +24,7 @@ struct EntranceEstimate {
   std::vector<MarkerObservation> markers;
   int detections = 0;                 // frames used
   double spread_m = 0.0;              // worst marker spread [m]
+  double standard_error_m = 0.0;      // worst marker standard error [m]
   double plane_rms_m = 0.0;           // residual of the marker plane fit [m]
   double confidence = 0.0;            // [0,1]
 };

@@ -137,8 +137,10 @@ void declare_params(ParamSet& params, EntranceLocalizerConfig& config) {
                   "Lifted detections needed per marker; 5 frames (1/6 s at 30 Hz) give the "
                   "median and MAD enough samples to reject one bad frame."});
   params.add_int(&config.max_frames,
-                 {k + "max_frames", 60, 1, 10000, "1",
-                  "Sliding window of frames kept: 2 s at 30 Hz of pre-tunnel hover."});
+                 {k + "max_frames", 150, 1, 10000, "1",
+                  "Sliding window of frames kept: 5 s at 30 Hz of pre-tunnel hover, about ten "
+                  "correlation times of a VIO's position error, so the mean has several "
+                  "independent looks (a 2 s window held two: pose noise x2 never got confident)."});
   params.add(&config.outlier_k_mad,
              {k + "outlier_k_mad", 3.0, 1.0, 20.0, "1",
               "Detections farther than k robust sigmas (1.4826 MAD) from the median are dropped."});
@@ -153,6 +155,12 @@ void declare_params(ParamSet& params, EntranceLocalizerConfig& config) {
              {k + "max_spread", 0.03, 0.0001, 1.0, "m",
               "A marker whose robust spread exceeds this is invalid: the VIO pose drifted while "
               "hovering, 5% of the 0.6 m opening."});
+  params.add(&config.max_standard_error_m,
+             {k + "max_standard_error", 0.03, 0.001, 1.0, "m",
+              "Confidence falls linearly to 0 as the worst marker's standard error (spread over "
+              "the square root of its effective independent samples) reaches this; with the "
+              "mission's 0.7 gate an entrance is offered at a 3-D standard error <= 9 mm, a "
+              "2-sigma error under the 2 cm the approach needs."});
   params.add(&config.min_plane_conditioning,
              {k + "min_plane_conditioning", 0.05, 0.0, 1.0, "1",
               "Ratio of the in-plane singular values of the marker layout; the square layout gives "

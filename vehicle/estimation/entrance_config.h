@@ -43,11 +43,12 @@ struct EntranceLocalizerConfig {
   // mission copies the world's ids here. The order only names markers in reports.
   std::array<int, 4> expected_ids = {0, 1, 2, 3};
   int min_detections_per_marker = 5;     // lifted detections needed per marker
-  int max_frames = 60;                   // sliding window of frames kept
+  int max_frames = 150;                  // sliding window of frames kept
   double outlier_k_mad = 3.0;            // drop detections beyond k robust sigmas of the median
   double outlier_floor_m = 0.005;        // gate never tighter than this [m]
   double max_plane_rms_m = 0.02;         // RMS of the four-centre plane fit [m]
   double max_spread_m = 0.03;            // worst robust marker spread [m]
+  double max_standard_error_m = 0.03;    // standard error at which confidence reaches 0 [m]
   double min_plane_conditioning = 0.05;  // in-plane singular value ratio of the marker layout
   int normal_from_corners = 0;  // 0: plane of the four centres (paper); 1: centres + corners
 };

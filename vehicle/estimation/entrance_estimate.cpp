@@ -1,6 +1,7 @@
 // estimate_entrance(): robust per-marker statistics over the frame window, the entrance centre and
 // normal from the four marker centres, and a status that names every reason for distrust.
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "common/math/plane_fit.h"
@@ -139,6 +140,12 @@ MarkerResult robust_marker(const MarkerSamples& s, const EntranceLocalizerConfig
   r.observation.p_world = center.mean;
   r.observation.detections = center.inliers;
   r.observation.spread_m = center.spread_m;
+  std::vector<Vec3> kept_centers;  // time order: the correlation is between successive frames
+  for (size_t i = 0; i < s.centers.size(); ++i) {
+    if (center.is_inlier[i]) kept_centers.push_back(s.centers[i]);
+  }
+  r.observation.standard_error_m =
+      center.spread_m / std::sqrt(effective_sample_count(kept_centers));
   for (int c = 0; c < 4; ++c) {
     // The corners of the frames whose centre was an inlier: one outlier decision per frame.
     std::vector<Vec3> kept;
@@ -193,13 +200,15 @@ std::vector<std::string> plane_problems(const PlaneFit& plane,
   return problems;
 }
 
-// [0,1]: enough detections (saturating at twice the minimum), small spread, flat layout.
+// [0,1]: enough detections (saturating at twice the minimum), a small standard error of the
+// estimate (not of single frames: more frames make the mean better, see effective_sample_count),
+// flat layout.
 double confidence_of(const EntranceEstimate& e, const EntranceLocalizerConfig& config) {
   double count = 1.0;
   for (const auto& m : e.markers) {
     count = std::min(count, m.detections / (2.0 * config.min_detections_per_marker));
   }
-  const double spread = std::max(0.0, 1.0 - e.spread_m / config.max_spread_m);
+  const double spread = std::max(0.0, 1.0 - e.standard_error_m / config.max_standard_error_m);
   const double rms = std::max(0.0, 1.0 - e.plane_rms_m / config.max_plane_rms_m);
   return std::clamp(count * spread * rms, 0.0, 1.0);
 }
@@ -218,6 +227,8 @@ EntranceEstimate estimate_entrance(const std::deque<FrameDetections>& frames,
     results.push_back(robust_marker(s, config));
     e.markers.push_back(results.back().observation);
     e.spread_m = std::max(e.spread_m, results.back().observation.spread_m);
+    e.standard_error_m =
+        std::max(e.standard_error_m, results.back().observation.standard_error_m);
   }
   if (!problems.empty()) {
     e.status = join(problems, "; ") + ignored_note(w, config);
@@ -241,7 +252,7 @@ EntranceEstimate estimate_entrance(const std::deque<FrameDetections>& frames,
   e.valid = true;
   e.confidence = confidence_of(e, config);
   e.status = "ok: 4 markers, " + std::to_string(e.detections) + " frames, spread " +
-             fmt(e.spread_m) + " m, plane rms " + fmt(e.plane_rms_m) + " m" +
+             fmt(e.spread_m) + " m, standard error " + fmt(e.standard_error_m) + " m, plane rms " + fmt(e.plane_rms_m) + " m" +
              ignored_note(w, config);
   return e;
 }

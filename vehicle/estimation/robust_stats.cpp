@@ -7,6 +7,22 @@ namespace tunnelfly::estimation {
 namespace {
 
 constexpr double kRobustSigmaPerMad = 1.4826;  // MAD -> sigma for Gaussian noise
+constexpr double kMaxAutocorrelation = 0.99;    // keeps n_eff finite for a frozen series
+
+// Pooled lag-1 autocorrelation of the three axes about the series mean; 0 for a constant series.
+double lag1_autocorrelation(const std::vector<Vec3>& series) {
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& x : series) mean += x;
+  mean /= static_cast<double>(series.size());
+  double lagged = 0.0;
+  double variance = 0.0;
+  for (size_t i = 0; i < series.size(); ++i) {
+    const Vec3 d = series[i] - mean;
+    variance += d.squaredNorm();
+    if (i + 1 < series.size()) lagged += d.dot(series[i + 1] - mean);
+  }
+  return variance > 0.0 ? lagged / variance : 0.0;
+}
 
 }  // namespace
 
@@ -41,6 +57,14 @@ RobustPoint robust_mean(const std::vector<Vec3>& samples, double k, double floor
   }
   out.mean = out.inliers > 0 ? Vec3(sum / out.inliers) : out.median;
   return out;
+}
+
+double effective_sample_count(const std::vector<Vec3>& series) {
+  const double n = static_cast<double>(series.size());
+  if (n <= 5.0) return std::min(1.0, n);  // too short to measure a correlation: one look
+  const double rho_hat = lag1_autocorrelation(series);
+  const double rho = std::clamp((n * rho_hat + 1.0) / (n - 4.0), 0.0, kMaxAutocorrelation);
+  return std::clamp(n * (1.0 - rho) / (1.0 + rho), 1.0, n);
 }
 
 }  // namespace tunnelfly::estimation

@@ -217,6 +217,9 @@ class Mission {
   bool retreating_ = false;  // RECOVER is backing off along trail_
   bool retreated_ = false;   // once per recovery
   double recovery_since_s_ = 0.0;
+  // Where the current recovery episode began; a stop within recovery.min_progress of it continues
+  // the episode (and its STUCK timer). Empty until the first stop, and after an operator resume.
+  std::optional<Vec3> recovery_origin_;
   double next_look_s_ = 0.0;
   int look_index_ = 0;
 

@@ -82,6 +82,11 @@ const std::vector<Field>& table() {
        "After a stop on a horizon too short to fly (RECOVER), the mission keeps mapping and "
        "replanning this long before it declares STUCK and hovers for the operator: 20 s is 200 "
        "replans and several looks around, far longer than a map needs to fill in a bend."},
+      {&C::recovery_min_progress_m, nullptr, "recovery.min_progress", 0.05, 10.0, "m",
+       "A stop this close to where the current recovery began continues its STUCK timer instead "
+       "of starting a new one: plans that creep forward and stop again, around a retreat, are no "
+       "progress (measured: a 150 s live-lock at 15 Hz mapping). 0.5 m is more than the retreat "
+       "plus a voxel, less than any real progress through a bend."},
       {&C::recovery_look_angle_rad, nullptr, "recovery.look_angle", 0.0, 1.0, "rad",
        "While recovering the hover yaw faces the last travel direction, then this much left and "
        "right of it in turn, so the camera sees past an occluding bend wall: 0.35 rad (20 deg) "

@@ -31,6 +31,7 @@ struct MissionConfig {
   double recovery_look_angle_rad = 0.35;  // yaw offsets tried to see past what blocks the view
   double recovery_look_period_s = 2.0;    // hover this long at each look direction
   double recovery_retreat_m = 0.35;       // back off along the path flown to see the blind zone
+  double recovery_min_progress_m = 0.5;   // a stop nearer the last recovery keeps its timer
   // Post-tunnel and stops.
   double exit_runout_m = 1.0;      // straight run along the exit direction before braking
   double deceleration_mps2 = 1.5;  // braking of the exit, the safe stop and holds

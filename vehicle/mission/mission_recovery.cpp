@@ -65,10 +65,15 @@ bool Mission::start_retreat(double t_s) {
 void Mission::begin_recovery(double t_s, const std::string& why) {
   ++stats_.recovery_stops;
   retreated_ = retreating_ = false;
-  recovery_since_s_ = t_s;
   look_index_ = 0;
   next_look_s_ = t_s;
   const FlatState s = server_.executing_state(t_s);
+  const bool progressed =
+      !recovery_origin_ || (s.p - *recovery_origin_).norm() > config_.recovery_min_progress_m;
+  if (progressed) {
+    recovery_origin_ = s.p;
+    recovery_since_s_ = t_s;
+  }
   const planning::SpeedGovernorConfig& g = planner_.config().governor;
   std::shared_ptr<const PiecewiseQuintic> stop;
   if (executing_) {
@@ -81,14 +86,16 @@ void Mission::begin_recovery(double t_s, const std::string& why) {
     hold_at(s.p);
   }
   next_replan_s_ = t_s + config_.replan_period_s;
+  const double left_s = config_.recovery_timeout_s - (t_s - recovery_since_s_);
   transition(MissionState::kRecover, t_s,
              "stopping in known free space: " + why +
-                 "; hovering, mapping and replanning to fly on (STUCK after " +
-                 text::num(config_.recovery_timeout_s) + " s)");
+                 "; hovering, mapping and replanning to fly on (STUCK in " + text::num(left_s) +
+                 " s" + (progressed ? std::string() : " unless it gets past this stop") + ")");
 }
 
 void Mission::retry_recovery(double t_s) {
   recovery_since_s_ = t_s;
+  recovery_origin_ = server_.executing_state(t_s).p;
   retreated_ = false;
   look_index_ = 0;
   next_look_s_ = t_s;
@@ -113,15 +120,16 @@ void Mission::step_recover(const MissionInputs& in) {
   if (replan_if_due(in)) {
     ++stats_.recoveries;
     transition(MissionState::kInTunnel, t,
-               "flying on after " + text::num(t - recovery_since_s_) + " s: " +
+               "flying on after " + text::num(t - t_state_entered_s_) + " s: " +
                    text::num(last_plan_->center_line.length_m) + " m of centre line at " +
                    text::num(last_plan_->v_plan_mps) + " m/s");
     return;
   }
   if (t - recovery_since_s_ < config_.recovery_timeout_s) return;
   // The stop's own reason is in its event; the replan that kept failing says why it stays.
-  stats_.stuck_reason = "no flyable plan for " + text::num(t - recovery_since_s_) +
-                        " s after stopping; last replan: " +
+  stats_.stuck_reason = "no progress past " + text::num(config_.recovery_min_progress_m) +
+                        " m for " + text::num(t - recovery_since_s_) + " s after stopping (" +
+                        std::to_string(stats_.recovery_stops) + " stops); last replan: " +
                         (last_failure_.empty() ? std::string("none failed") : last_failure_);
   if (executing_) hold_at(server_.executing_state(t).p);
   transition(MissionState::kStuck, t,

@@ -371,7 +371,10 @@ void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall,
   const PlaneFit fit = fit_plane(on_wall);
   const double conditioning = fit.ok ? cross_section_conditioning(on_wall, dir) : 0.0;
   if (conditioning < config_.min_plane_conditioning) {
-    if (wall_normal_direction(on_wall, center_world, radius, dir, field, r)) return;
+    if (wall_normal_direction(on_wall, center_world, radius, dir, field, r,
+                              "contacts span no cross-section, axis from the wall normals")) {
+      return;
+    }
     collinear_direction(on_wall, dir, fallback_dir, conditioning, r);
     return;
   }
@@ -387,6 +390,12 @@ void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall,
   const Vec3 normal = oriented_like(fit.normal, dir);
   const double turn = angle_between(normal, dir);
   if (turn > config_.max_turn_per_step_rad) {
+    // A plane fit through a bend's partly seen walls can tilt far off the axis; the wall normals
+    // of the same contacts often still agree on it (measured: two contact flights flew clean).
+    if (wall_normal_direction(on_wall, center_world, radius, dir, field, r,
+                              "plane fit turned too sharply, axis from the wall normals")) {
+      return;
+    }
     r->dir = fallback_dir;
     r->fallback = "sharp turn rejected, last step's direction kept";
     r->detail =
@@ -427,7 +436,7 @@ bool CenterLineExtractor::wall_normal_direction(const std::vector<Vec3>& on_wall
                                                 const Vec3& center_world, double radius,
                                                 const Vec3& dir,
                                                 const mapping::DistanceField& field,
-                                                StepResult* r) const {
+                                                StepResult* r, const char* note) const {
   double spread = 0.0;
   const std::optional<Vec3> found =
       axis_from_wall_normals(on_wall, center_world, radius, field, &spread);
@@ -436,7 +445,7 @@ bool CenterLineExtractor::wall_normal_direction(const std::vector<Vec3>& on_wall
   if (angle_between(axis, dir) > config_.max_turn_per_step_rad) return false;
   r->ok = true;
   r->dir = blended(axis, dir);
-  r->note = "contacts span no cross-section, axis from the wall normals";
+  r->note = note;
   r->detail =
       describe("second eigenvalue of the wall normals", spread,
                ">= min_wall_normal_spread " + std::to_string(config_.min_wall_normal_spread));

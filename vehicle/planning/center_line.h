@@ -155,7 +155,7 @@ class CenterLineExtractor {
   // and r filled when it gives one.
   bool wall_normal_direction(const std::vector<Vec3>& on_wall, const Vec3& center_world,
                              double radius, const Vec3& dir, const mapping::DistanceField& field,
-                             StepResult* r) const;
+                             StepResult* r, const char* note) const;
   void collinear_direction(const std::vector<Vec3>& on_wall, const Vec3& dir,
                            const Vec3& fallback_dir, double conditioning, StepResult* r) const;
   // The direction of the step that ended at the last of `waypoints` (its chord, re-centred by the

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -286,6 +287,55 @@ TEST(EntranceLocalizer, TooFewDetectionsAreReported) {
   EXPECT_FALSE(e.valid);
   EXPECT_TRUE(contains(e.status, "id 0: 2 of 5 detections")) << e.status;
   EXPECT_TRUE(contains(e.status, "id 3: 2 of 5 detections")) << e.status;
+}
+
+// Frames in which the four markers are lifted exactly but shifted together by a pose error that
+// follows x_k = rho x_(k-1) + sqrt(1 - rho^2) sigma w_k (rho = 0: white; near 1: a VIO's slowly
+// varying error).
+std::deque<FrameDetections> shifted_frames(int n, double rho, double sigma_m, uint64_t seed) {
+  const EntranceFace face;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> w(0.0, 1.0);
+  std::deque<FrameDetections> frames;
+  Vec3 error = Vec3::Zero();
+  for (int k = 0; k < n; ++k) {
+    error = rho * error + std::sqrt(1.0 - rho * rho) * sigma_m * Vec3(w(rng), w(rng), w(rng));
+    FrameDetections f;
+    f.t_s = k / 30.0;
+    f.p_world_cam = face.p_world_center - 1.5 * face.normal_world + error;
+    for (const auto& fm : face.markers) {
+      FrameMarker m;
+      m.id = fm.id;
+      m.expected = m.lifted = true;
+      m.p_world_center = testing::marker_center_world(face, fm) + error;
+      const auto corners = testing::marker_corners_world(face, fm);
+      for (int c = 0; c < 4; ++c) m.p_world_corners[c] = corners[c] + error;
+      f.markers.push_back(m);
+    }
+    frames.push_back(f);
+  }
+  return frames;
+}
+
+// GIVEN the same per-frame spread WHEN the pose error is white THEN 60 frames average it down and
+// the estimate is confident; WHEN it is correlated over 0.5 s THEN 60 frames are a few independent
+// looks: a standard error several times larger, and more frames make it smaller (the confidence
+// is on the estimate, not on single frames).
+TEST(EntranceLocalizer, ConfidenceFollowsTheStandardErrorOfTheEstimate) {
+  const EntranceLocalizerConfig config;
+  const double rho = std::exp(-1.0 / 15.0);  // 0.5 s correlation at 30 Hz
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const EntranceEstimate white = estimate_entrance(shifted_frames(60, 0.0, 0.01, seed), config);
+    const EntranceEstimate short_window = estimate_entrance(shifted_frames(60, rho, 0.01, seed),
+                                                            config);
+    const EntranceEstimate long_window = estimate_entrance(shifted_frames(600, rho, 0.01, seed),
+                                                           config);
+    ASSERT_TRUE(white.valid && short_window.valid && long_window.valid) << white.status;
+    EXPECT_GT(white.confidence, 0.85) << "seed " << seed;
+    EXPECT_GT(short_window.standard_error_m, 2.0 * white.standard_error_m) << "seed " << seed;
+    EXPECT_LT(long_window.standard_error_m, short_window.standard_error_m) << "seed " << seed;
+    EXPECT_GT(long_window.confidence, short_window.confidence) << "seed " << seed;
+  }
 }
 
 // GIVEN more frames than max_frames THEN only the newest are kept; reset() empties the window.

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace tunnelfly::estimation {
@@ -41,6 +42,40 @@ TEST(RobustStats, FloorKeepsTightlyAgreeingSamples) {
                                      Vec3(0, 0.003, 0)};
   EXPECT_EQ(robust_mean(samples, 3.0, 0.005).inliers, 4);
   EXPECT_EQ(robust_mean(samples, 3.0, 0.0).inliers, 2);
+}
+
+// A first-order Gauss-Markov series: x_k = rho x_(k-1) + sqrt(1 - rho^2) sigma w_k.
+std::vector<Vec3> ar1_series(int n, double rho, double sigma, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> w(0.0, 1.0);
+  std::vector<Vec3> out;
+  Vec3 x = Vec3::Zero();
+  for (int i = 0; i < n; ++i) {
+    x = rho * x + std::sqrt(1.0 - rho * rho) * sigma * Vec3(w(rng), w(rng), w(rng));
+    out.push_back(x);
+  }
+  return out;
+}
+
+// GIVEN white samples THEN nearly every sample counts; GIVEN the pose error of a VIO hovering
+// (correlation time 0.5 s at 30 Hz: rho = exp(-1/15)) THEN 150 frames are worth only a handful,
+// n (1 - rho) / (1 + rho) = 5.0.
+TEST(RobustStats, EffectiveSampleCountSeesCorrelation) {
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const double white = effective_sample_count(ar1_series(150, 0.0, 0.01, seed));
+    EXPECT_GT(white, 100.0) << "seed " << seed;
+    EXPECT_LE(white, 150.0);
+    const double correlated = effective_sample_count(ar1_series(150, std::exp(-1.0 / 15.0), 0.01,
+                                                                seed));
+    EXPECT_GT(correlated, 1.5) << "seed " << seed;
+    EXPECT_LT(correlated, 15.0) << "seed " << seed;
+  }
+}
+
+// GIVEN a series too short to measure its correlation THEN it is one look, never n.
+TEST(RobustStats, ShortSeriesCountOnce) {
+  EXPECT_EQ(effective_sample_count(ar1_series(5, 0.0, 0.01, 3)), 1.0);
+  EXPECT_EQ(effective_sample_count({}), 0.0);
 }
 
 TEST(RobustStats, EmptyInput) {

@@ -169,6 +169,39 @@ TEST(MissionFailure, WhileRecoveringItBacksOffAlongThePathFlownFacingTheWayOn) {
   EXPECT_EQ(rig.mission.state(), MissionState::kRecover);
 }
 
+TEST(MissionFailure, RecoveringOverAndOverWithoutProgressEndsStuck) {
+  // GIVEN a map that stops growing 1 m ahead of the vehicle and, every few seconds of hovering,
+  // flickers 0.8 m further for a moment (a noisy frontier: a plan succeeds, then its space is gone)
+  MissionRig rig(testing::default_mission_config(), 6.0);
+  rig.mission.set_auto_confirm(true);
+  ASSERT_TRUE(rig.run_until([&] { return rig.vehicle.p_world_body.x() > 1.5; }, 40.0));
+  const double frontier = rig.vehicle.p_world_body.x() + 1.0;
+  rig.tube.set_frontier(frontier);
+  ASSERT_TRUE(rig.run_until_state(MissionState::kRecover, rig.t + 10.0));
+  const double t_first_recover = rig.t;
+  double recover_since = rig.t;
+  rig.on_tick = [&](MissionRig& r) {
+    if (r.mission.state() != MissionState::kRecover) {
+      recover_since = r.t;
+      r.tube.set_frontier(frontier);
+    } else if (r.t - recover_since > 3.0 && r.t - recover_since < 3.3) {
+      r.tube.set_frontier(frontier + 0.8);
+    } else {
+      r.tube.set_frontier(frontier);
+    }
+  };
+  // WHEN it keeps stopping, flying a little on a flicker and stopping again
+  const double timeout = rig.mission.config().recovery_timeout_s;
+  const bool stuck = rig.run_until_state(MissionState::kStuck, t_first_recover + timeout + 10.0);
+  // THEN it did fly on at least once, and the recovery timer counted from the first stop as long
+  // as no real progress was made: STUCK with the reason, not a creep until the mission limit
+  EXPECT_GE(rig.mission.stats().recoveries, 1) << rig.events_text();
+  ASSERT_TRUE(stuck) << rig.events_text();
+  EXPECT_LT(rig.vehicle.p_world_body.x(), frontier + rig.mission.config().recovery_min_progress_m);
+  EXPECT_NE(rig.mission.stats().stuck_reason.find("progress"), std::string::npos)
+      << rig.mission.stats().stuck_reason;
+}
+
 TEST(MissionFailure, AMapThatLagsBrieflyCostsFailuresButTheFlightContinues) {
   MissionRig rig(testing::default_mission_config(), 6.0);
   rig.mission.set_auto_confirm(true);
