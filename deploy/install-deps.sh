@@ -9,7 +9,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liboctomap-dev libdynamicedt3d-dev libpcl-dev libceres-dev
   libopencv-dev libopencv-contrib-dev libembree-dev
-  cyclonedds-dev cyclonedds-tools
+  cyclonedds-dev cyclonedds-tools openssl
   libcivetweb-dev civetweb
   chromium
 )

@@ -22,7 +22,11 @@ if [ "${MODE:-demo}" = "reference" ]; then
   exec "$vehicle" --world "$world" --reference --speed "$speed" --seed 1 --log-dir "$log_dir" --no-dds
 fi
 
-export CYCLONEDDS_URI="${CYCLONEDDS_URI:-file://$here/deploy/cyclonedds/loopback.xml}"
+# Secure DDS on loopback by default (deploy/cyclonedds/secure.xml with the identities the build made
+# in $build_dir/dds-security); CYCLONEDDS_URI=file://$here/deploy/cyclonedds/loopback.xml runs
+# without security, for debugging, and both processes say so loudly.
+export CYCLONEDDS_URI="${CYCLONEDDS_URI:-file://$here/deploy/cyclonedds/loopback.xml,file://$here/deploy/cyclonedds/secure.xml}"
+export TUNNELFLY_DDS_SECURITY_DIR="${TUNNELFLY_DDS_SECURITY_DIR:-$build_dir/dds-security}"
 "$build_dir/ground/tunnelfly-ground" --http "$http" --web-root "$build_dir/web/www" \
   > "$log_dir/ground.out" 2> "$log_dir/ground.log" &
 ground_pid=$!

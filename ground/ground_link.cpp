@@ -29,7 +29,7 @@ bool GroundInbox::empty() const {
 }
 
 struct GroundLink::Impl {
-  explicit Impl(int domain_id) : participant(static_cast<uint32_t>(domain_id)) {
+  explicit Impl(int domain_id) : participant(static_cast<uint32_t>(domain_id), messages::DdsIdentity::kGround) {
     for (Topic t : {Topic::kState, Topic::kMap, Topic::kTrajectory, Topic::kMarkers,
                     Topic::kEntrance, Topic::kEvent, Topic::kAck, Topic::kVehicleHeartbeat}) {
       readers[static_cast<int>(t)] = participant.create_reader(t);

@@ -394,6 +394,7 @@ std::optional<messages::CommandSample> StationCore::on_client_text(int client_id
   messages::CommandSample s;
   s.vehicle_id = config_.vehicle_id;
   s.t_s = now_s;
+  s.session_id = session_id_;
   s.command.command_id = ground_id;
   s.command.kind = c.kind;
   s.command.value = c.value;

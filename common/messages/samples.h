@@ -69,6 +69,7 @@ struct EventSample {
 struct CommandSample {
   std::string vehicle_id;  // addressee
   double t_s = 0.0;        // ground send time [s]
+  uint64_t session_id = 0;  // the sending ground's session (its heartbeat's session_id)
   OperatorCommand command;
 };
 

@@ -1,5 +1,6 @@
 #include "common/messages/wire.h"
 
+#include <cstdio>
 #include <stdexcept>
 #include <type_traits>
 
@@ -124,7 +125,9 @@ bool valid_command_result(uint8_t raw) {
   return raw <= static_cast<uint8_t>(CommandResult::kInProgress);
 }
 
-Participant::Participant(uint32_t domain_id) {
+Participant::Participant(uint32_t domain_id, DdsIdentity identity)
+    : profile_(prepare_dds_profile(identity)) {
+  if (!profile_.secure) std::fprintf(stderr, "*** WARNING: %s ***\n", profile_.warning.c_str());
   participant_ = check_entity(dds_create_participant(domain_id, nullptr, nullptr),
                               "dds_create_participant(domain " + std::to_string(domain_id) + ")");
 }
@@ -245,6 +248,7 @@ dds_return_t write_command(dds_entity_t writer, const CommandSample& s) {
   m.kind = static_cast<uint8_t>(s.command.kind);
   m.value = s.command.value;
   m.issuer = c_str(s.command.issuer);
+  m.session_id = s.session_id;
   return dds_write(writer, &m);
 }
 
@@ -389,6 +393,7 @@ std::vector<RawCommand> take_commands(dds_entity_t reader) {
     if (c.kind_valid) c.sample.command.kind = static_cast<CommandKind>(m.kind);
     c.sample.command.value = m.value;
     c.sample.command.issuer = str(m.issuer);
+    c.sample.session_id = m.session_id;
     out.push_back(std::move(c));
   });
   return out;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/messages/samples.h"
+#include "common/messages/dds_profile.h"
 #include "common/messages/topics.h"
 
 namespace tunnelfly::messages {
@@ -20,17 +21,21 @@ std::string retcode_text(dds_return_t rc);
 // Construction failures throw std::runtime_error naming the call and the return code.
 class Participant {
  public:
-  explicit Participant(uint32_t domain_id);
+  // Joins the domain as `identity` with the profile prepare_dds_profile() selects (secure by
+  // default); an insecure profile is announced on stderr.
+  Participant(uint32_t domain_id, DdsIdentity identity);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
   dds_entity_t handle() const { return participant_; }
+  const DdsProfile& profile() const { return profile_; }
   dds_entity_t create_writer(Topic topic);
   dds_entity_t create_reader(Topic topic);
 
  private:
   dds_entity_t topic_entity(Topic topic);
+  DdsProfile profile_;
   dds_entity_t participant_ = 0;
   dds_entity_t topics_[kTopicCount] = {};
 };

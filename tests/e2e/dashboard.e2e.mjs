@@ -70,7 +70,11 @@ const pageErrors = [];
 let currentPage = null;
 
 async function main() {
-  const env = { CYCLONEDDS_URI: `file://${src}/deploy/cyclonedds/loopback.xml` };
+  // Secure DDS, as the product runs by default (deploy/cyclonedds/secure.xml).
+  const env = {
+    CYCLONEDDS_URI: `file://${src}/deploy/cyclonedds/loopback.xml,file://${src}/deploy/cyclonedds/secure.xml`,
+    TUNNELFLY_DDS_SECURITY_DIR: path.join(bin, 'dds-security'),
+  };
   const domain = String(1 + (process.pid % 200));
   const vehicleId = `e2e${process.pid}`;
   const port = await freePort();

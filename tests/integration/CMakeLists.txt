@@ -39,3 +39,15 @@ if(TARGET tunnelfly-vehicle)
     ENV "${tunnelfly_loopback_dds}")
   add_dependencies(vehicle_ground_integration tunnelfly-vehicle tunnelfly-ground)
 endif()
+
+# DDS Security against a third process (test ATTACKER dds_intruder, no security / observer
+# identity / rogue CA) with the real vehicle and ground on the secure profile.
+add_executable(dds_intruder dds_intruder.cpp)
+target_link_libraries(dds_intruder PRIVATE tunnelfly::messages CLI11::CLI11)
+if(TARGET tunnelfly-vehicle)
+  tunnelfly_gtest(dds_security_integration LABELS integration TIMEOUT 300
+    SOURCES dds_security_test.cpp
+    LIBS tunnelfly_test_harness
+    ENV "${tunnelfly_loopback_dds}")
+  add_dependencies(dds_security_integration tunnelfly-vehicle tunnelfly-ground dds_intruder)
+endif()

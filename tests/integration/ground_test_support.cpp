@@ -19,10 +19,13 @@ Isolation::Isolation() {
   vehicle_id = "test" + std::to_string(getpid()) + "_" + std::to_string(rng() % 100000);
 }
 
-std::map<std::string, std::string> dds_env() {
-  const char* src = std::getenv("TUNNELFLY_SOURCE_DIR");
-  return {{"CYCLONEDDS_URI",
-           std::string("file://") + (src ? src : ".") + "/deploy/cyclonedds/loopback.xml"}};
+std::map<std::string, std::string> dds_env(DdsSecurity security) {
+  const char* src_env = std::getenv("TUNNELFLY_SOURCE_DIR");
+  const std::string profiles = std::string(src_env ? src_env : ".") + "/deploy/cyclonedds/";
+  std::string uri = "file://" + profiles + "loopback.xml";
+  if (security == DdsSecurity::kSecure) uri += ",file://" + profiles + "secure.xml";
+  return {{"CYCLONEDDS_URI", uri},
+          {"TUNNELFLY_DDS_SECURITY_DIR", built_program("dds-security")}};
 }
 
 bool has_type(const std::vector<json>& ms, const std::string& type) {

@@ -24,8 +24,10 @@ struct Isolation {
   std::string vehicle_id;
 };
 
-// CYCLONEDDS_URI for loopback-only DDS (deploy/cyclonedds/loopback.xml).
-std::map<std::string, std::string> dds_env();
+// The environment of a tunnelfly process in a test: loopback-only DDS (deploy/cyclonedds/
+// loopback.xml) with DDS Security (secure.xml, the identities the build made) unless kPlain.
+enum class DdsSecurity { kSecure, kPlain };
+std::map<std::string, std::string> dds_env(DdsSecurity security = DdsSecurity::kSecure);
 
 bool has_type(const std::vector<nlohmann::json>& ms, const std::string& type);
 // The latest message of a type satisfying pred, or null.

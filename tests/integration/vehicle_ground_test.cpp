@@ -41,6 +41,14 @@ class VehicleGroundTest : public ::testing::Test {
     ASSERT_TRUE(ground_->started()) << ground_->process().output();
     op_ = std::make_unique<Operator>(ground_->port());
     ASSERT_TRUE(op_->connected()) << op_->ws().connect_error();
+    // The vehicle obeys only the ground it paired with (ground_pairing.h) and echoes only its
+    // heartbeats: a round-trip time on the link means this ground is paired.
+    ASSERT_TRUE(op_->ws().wait_until(
+        [](const std::vector<json>& ms) {
+          const json l = find_last(ms, "link");
+          return !l.is_null() && l.value("rtt_ms", -1.0) >= 0.0;
+        },
+        kToAwaitS));
   }
 
   // The flight ends in HOVER and the vehicle exits 0 with a successful summary.
@@ -137,8 +145,9 @@ TEST_F(VehicleGroundTest, GroundKilledMidFlightGivesTheBrowserTheWholeMapAgain) 
   auto op = std::make_unique<Operator>(restarted->port());
   ASSERT_TRUE(op->connected());
   ASSERT_TRUE(op->wait_state("AWAIT_OPERATOR", kToAwaitS)) << "last state " << op->last_state();
-  EXPECT_EQ(op->command("set_speed", kOperatorSpeedMps).value("result", ""), "accepted");
-  EXPECT_EQ(op->command("confirm_entrance", 0).value("result", ""), "accepted");
+  // The vehicle is paired with A (ground_pairing.h), so A commands and B watches.
+  EXPECT_EQ(watching.command("set_speed", kOperatorSpeedMps).value("result", ""), "accepted");
+  EXPECT_EQ(watching.command("confirm_entrance", 0).value("result", ""), "accepted");
   ASSERT_TRUE(op->wait_state("IN_TUNNEL", kToTunnelS)) << "last state " << op->last_state();
   const std::size_t voxels_before = op->ws().map_voxels().size();
   const uint64_t seq_before = op->ws().map_sequence();
@@ -179,11 +188,12 @@ TEST_F(VehicleGroundTest, GroundKilledMidFlightGivesTheBrowserTheWholeMapAgain) 
         return !l.is_null() && l.value("vehicle_seen", false) && !l.value("map_need_full", true);
       },
       10.0));
-  // Commands work through the new ground: set_speed is accepted in the tunnel and refused after
-  // it, either way the vehicle acks it.
+  // The restarted ground may watch but not command while A, the paired ground, is alive: its
+  // command is answered with the pairing's refusal, never silently obeyed.
   const json a = op->command("set_speed", kOperatorSpeedMps);
   EXPECT_EQ(a.value("type", ""), "ack") << a.dump();
-  EXPECT_NE(a.value("result", ""), "timeout") << a.dump();
+  EXPECT_EQ(a.value("result", ""), "rejected") << a.dump();
+  EXPECT_NE(a.dump().find("paired with session"), std::string::npos) << a.dump();
   expect_flight_ends_in_hover(*op);
   EXPECT_TRUE(watcher.process().running());
   EXPECT_TRUE(find_last(watching.ws().messages(), "event",

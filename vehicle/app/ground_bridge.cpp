@@ -127,6 +127,20 @@ void GroundBridge::publish_plan(const MissionFlight& flight, double t) {
 }
 
 void GroundBridge::publish_events(MissionFlight& flight) {
+  const MissionState state = flight.mission().state();
+  for (const transport::LinkEvent& e : link_.take_events()) {
+    messages::EventSample s;
+    s.t_s = flight.now_s();
+    s.from = s.to = state;
+    s.level = e.warning ? messages::EventLevel::kWarning : messages::EventLevel::kInfo;
+    s.text = e.text;
+    if (e.warning) {
+      log::warn(e.text);
+    } else {
+      log::info(e.text);
+    }
+    link_.publish_event(s);
+  }
   for (const mission::MissionEvent& e : flight.take_events()) {
     messages::EventSample s;
     s.t_s = e.t_s;

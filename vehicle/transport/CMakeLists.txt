@@ -2,6 +2,7 @@
 # (vehicle/mission), not here.
 tunnelfly_module(transport
   SOURCES
+    ground_pairing.cpp
     vehicle_link.cpp
   PUBLIC_LIBS tunnelfly::common
   PRIVATE_LIBS tunnelfly::messages)

@@ -6,9 +6,11 @@
 #include <random>
 #include <stdexcept>
 #include <unordered_set>
+#include <utility>
 
 #include "common/messages/wire.h"
 #include "common/params/param_set.h"
+#include "vehicle/transport/ground_pairing.h"
 
 namespace tunnelfly::transport {
 
@@ -30,7 +32,10 @@ void declare_params(ParamSet& params, VehicleLinkConfig& config) {
 }
 
 struct VehicleLink::Impl {
-  explicit Impl(const VehicleLinkConfig& c) : config(c), participant(c.domain_id) {
+  explicit Impl(const VehicleLinkConfig& c)
+      : config(c),
+        participant(c.domain_id, messages::DdsIdentity::kVehicle),
+        pairing(c.link_loss_timeout_s) {
     for (Topic t : {Topic::kState, Topic::kMap, Topic::kTrajectory, Topic::kMarkers,
                     Topic::kEntrance, Topic::kEvent, Topic::kAck, Topic::kVehicleHeartbeat}) {
       writers[static_cast<int>(t)] = participant.create_writer(t);
@@ -58,9 +63,15 @@ struct VehicleLink::Impl {
     return check(messages::write_map(writer(Topic::kMap), config.vehicle_id, m), Topic::kMap);
   }
 
-  void request_replay(double now_s) {
-    if (replay_next >= 0 || now_s - last_replay_request_s < config.heartbeat_period_s) return;
-    if (!have_full) return;  // regions alone cannot rebuild a map: full_snapshot_wanted() asks
+  // A replay asked for is remembered until it can start: at most one per heartbeat period, none
+  // while one runs, and only with a full snapshot to start from (regions alone cannot rebuild a
+  // map: full_snapshot_wanted() asks for one). A request inside the period is deferred, not lost,
+  // so a second ground that appears right after the first still gets its map.
+  void request_replay() { replay_wanted = true; }
+  void start_replay_if_due(double now_s) {
+    if (!replay_wanted || replay_next >= 0 || !have_full) return;
+    if (now_s - last_replay_request_s < config.heartbeat_period_s) return;
+    replay_wanted = false;
     last_replay_request_s = now_s;
     replay_next = 0;
   }
@@ -86,16 +97,26 @@ struct VehicleLink::Impl {
   void read_ground_heartbeats(double now_s) {
     for (const messages::HeartbeatSample& hb : messages::take_heartbeats(ground_heartbeat_reader)) {
       if (hb.vehicle_id != config.vehicle_id) continue;
+      const PairingVerdict v = pairing.on_heartbeat(hb.session_id, now_s);
+      note(v);
+      // Telemetry is for every authorised ground (a second one may watch): a new session, or one
+      // whose map chain broke, gets the whole map again, rate-limited (start_replay_if_due). Only
+      // the paired ground keeps the link alive and is echoed.
+      constexpr std::size_t kMaxSessions = 256;  // bounds memory against made-up session ids
+      const bool new_session = known_ground_sessions.size() < kMaxSessions &&
+                               known_ground_sessions.insert(hb.session_id).second;
+      if (new_session) ++stats.ground_sessions;
+      if (new_session || hb.map_need_full) request_replay();
+      if (!v.accept) {
+        ++stats.foreign_heartbeats;
+        continue;
+      }
       last_ground_rx_s = now_s;
       have_ground = true;
       echo_seq = hb.seq;
       echo_t_s = hb.t_s;
       echo_rx_s = now_s;
       echo_pending = true;
-      const bool new_session = known_ground_sessions.insert(hb.session_id).second;
-      if (new_session) ++stats.ground_sessions;
-      // A new ground session, or one whose map chain broke: give it the whole map again.
-      if (new_session || hb.map_need_full) request_replay(now_s);
     }
   }
 
@@ -135,12 +156,20 @@ struct VehicleLink::Impl {
   double echo_rx_s = 0.0;
   bool echo_pending = false;
   std::unordered_set<uint64_t> known_ground_sessions;
+  GroundPairing pairing;
+  std::vector<LinkEvent> events;
+
+  void note(const PairingVerdict& v) {
+    constexpr std::size_t kMaxQueued = 32;  // taken every tick; a bound, not a working size
+    if (!v.event.empty() && events.size() < kMaxQueued) events.push_back({v.warning, v.event});
+  }
 
   bool have_full = false;
   MapSample last_full;
   std::vector<MapSample> regions_since_full;
   double region_bytes = 0.0;
   int replay_next = -1;  // -1 none; 0 full first; k>0 region k-1 next
+  bool replay_wanted = false;
   double last_replay_request_s = -std::numeric_limits<double>::infinity();
 };
 
@@ -216,6 +245,14 @@ std::vector<OperatorCommand> VehicleLink::poll_commands() {
   for (messages::RawCommand& raw : messages::take_commands(m.command_reader)) {
     if (raw.sample.vehicle_id != m.config.vehicle_id) continue;
     ++m.stats.commands_received;
+    std::string refused;
+    const PairingVerdict v = m.pairing.on_command(raw.sample.session_id, &refused);
+    m.note(v);
+    if (!v.accept) {
+      ++m.stats.refused_commands;
+      ack({raw.sample.command.command_id, CommandResult::kRejected, refused});
+      continue;
+    }
     if (!raw.kind_valid) {
       ++m.stats.invalid_commands;
       ack({raw.sample.command.command_id, CommandResult::kRejected,
@@ -239,6 +276,7 @@ void VehicleLink::heartbeat(double now_s) {
   if (m.echo_pending || now_s - m.last_heartbeat_tx_s >= m.config.heartbeat_period_s) {
     m.send_heartbeat(now_s);
   }
+  m.start_replay_if_due(now_s);
   m.continue_replay();
 }
 
@@ -256,6 +294,8 @@ bool VehicleLink::full_snapshot_wanted() const {
   if (m.region_bytes > m.config.map_cache_max_bytes) return true;
   return m.have_ground && !m.have_full;
 }
+
+std::vector<LinkEvent> VehicleLink::take_events() { return std::exchange(impl_->events, {}); }
 
 const LinkStats& VehicleLink::stats() const { return impl_->stats; }
 const VehicleLinkConfig& VehicleLink::config() const { return impl_->config; }

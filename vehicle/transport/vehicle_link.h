@@ -50,6 +50,14 @@ struct LinkStats {
   uint64_t commands_received = 0;
   uint64_t invalid_commands = 0;  // unknown kind: rejected by the link itself
   uint64_t ground_sessions = 0;   // distinct ground session ids seen
+  uint64_t foreign_heartbeats = 0;  // from a ground session this vehicle is not paired with
+  uint64_t refused_commands = 0;    // from a ground session this vehicle is not paired with
+};
+
+// Something the link itself wants the operator to know (pairing, a second ground).
+struct LinkEvent {
+  bool warning = false;
+  std::string text;
 };
 
 class VehicleLink {
@@ -73,8 +81,9 @@ class VehicleLink {
 
   // Commands addressed to this vehicle that arrived since the last call, in arrival order. The
   // link applies no command policy (the mission owns it, duplicates included: it re-acks them);
-  // only commands of an unknown kind, which OperatorCommand cannot carry, are rejected here with
-  // an ack and not returned.
+  // only commands of an unknown kind, which OperatorCommand cannot carry, and commands from a
+  // ground session other than the paired one (ground_pairing.h) are rejected here with an ack
+  // and not returned.
   std::vector<OperatorCommand> poll_commands();
   // Stamped with the latest now_s given to heartbeat().
   bool ack(const CommandAck& ack);
@@ -90,6 +99,9 @@ class VehicleLink {
   // True when region updates since the last full snapshot exceed map_cache_max_bytes, or a ground
   // joined and there is no full snapshot yet: the app should publish a full snapshot.
   bool full_snapshot_wanted() const;
+
+  // Link events since the last call (pairing, re-pairing, a second ground); at most a few.
+  std::vector<LinkEvent> take_events();
 
   const LinkStats& stats() const;
   const VehicleLinkConfig& config() const;

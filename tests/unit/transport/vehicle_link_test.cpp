@@ -31,7 +31,7 @@ bool eventually(const std::function<bool()>& pred, double timeout_s = 5.0) {
 
 class VehicleLinkTest : public ::testing::Test {
  protected:
-  VehicleLinkTest() : ground_(static_cast<uint32_t>(test_domain())) {
+  VehicleLinkTest() : ground_(static_cast<uint32_t>(test_domain()), messages::DdsIdentity::kGround) {
     config_.vehicle_id = "unit" + std::to_string(getpid());
     config_.domain_id = test_domain();
   }
@@ -63,8 +63,10 @@ TEST_F(VehicleLinkTest, StateArrivesKeyedByVehicleId) {
 
 // The link passes a repeated command id through: the mission owns the duplicate policy (it re-acks
 // with the first answer), so a ground that resends after a lost ack still gets its ack.
-TEST_F(VehicleLinkTest, CommandsAreFilteredByVehicleAndUnknownKindsRejected) {
+TEST_F(VehicleLinkTest, CommandsAreFilteredByVehicleSessionAndKind) {
+  constexpr uint64_t kSession = 0x1234, kOtherGround = 0x9999;
   const dds_entity_t writer = ground_.create_writer(Topic::kCommand);
+  const dds_entity_t hb_writer = ground_.create_writer(Topic::kGroundHeartbeat);
   const dds_entity_t acks = ground_.create_reader(Topic::kAck);
   VehicleLink link(config_);
   ASSERT_TRUE(eventually([&] {
@@ -72,38 +74,60 @@ TEST_F(VehicleLinkTest, CommandsAreFilteredByVehicleAndUnknownKindsRejected) {
     dds_get_publication_matched_status(writer, &st);
     return st.current_count > 0;
   }));
-  auto send = [&](const std::string& vid, uint64_t id, uint8_t kind) {
+  // The ground's heartbeat pairs the vehicle with its session.
+  messages::HeartbeatSample hb;
+  hb.vehicle_id = config_.vehicle_id;
+  hb.session_id = kSession;
+  hb.seq = 1;
+  ASSERT_EQ(messages::write_heartbeat(hb_writer, hb), DDS_RETCODE_OK);
+  ASSERT_TRUE(eventually([&] {
+    link.heartbeat(0.0);
+    return link.stats().ground_sessions == 1;
+  }));
+  auto send = [&](const std::string& vid, uint64_t id, uint8_t kind, uint64_t session) {
     tunnelfly_msg_OperatorCommand m{};
     m.vehicle_id = const_cast<char*>(vid.c_str());
     m.command_id = id;
     m.kind = kind;
     m.value = 1.0;
     m.issuer = const_cast<char*>("test");
+    m.session_id = session;
     ASSERT_EQ(dds_write(writer, &m), DDS_RETCODE_OK);
   };
-  send(config_.vehicle_id, 1, static_cast<uint8_t>(CommandKind::kHold));
-  send(config_.vehicle_id, 1, static_cast<uint8_t>(CommandKind::kHold));
-  send("someone_else", 2, static_cast<uint8_t>(CommandKind::kAbort));
-  send(config_.vehicle_id, 3, 99);
+  send(config_.vehicle_id, 1, static_cast<uint8_t>(CommandKind::kHold), kSession);
+  send(config_.vehicle_id, 1, static_cast<uint8_t>(CommandKind::kHold), kSession);
+  send("someone_else", 2, static_cast<uint8_t>(CommandKind::kAbort), kSession);
+  send(config_.vehicle_id, 3, 99, kSession);
+  send(config_.vehicle_id, 4, static_cast<uint8_t>(CommandKind::kAbort), kOtherGround);
   std::vector<OperatorCommand> got;
   ASSERT_TRUE(eventually([&] {
     for (auto& c : link.poll_commands()) got.push_back(c);
-    return link.stats().invalid_commands == 1 && got.size() == 2;
+    return link.stats().invalid_commands == 1 && link.stats().refused_commands == 1 &&
+           got.size() == 2;
   }));
   ASSERT_EQ(got.size(), 2u);
   for (const OperatorCommand& c : got) {
     EXPECT_EQ(c.command_id, 1u);
     EXPECT_EQ(c.kind, CommandKind::kHold);
   }
-  EXPECT_EQ(link.stats().commands_received, 3u);  // not the one for someone_else
+  EXPECT_EQ(link.stats().commands_received, 4u);  // not the one for someone_else
   std::vector<messages::AckSample> a;
   ASSERT_TRUE(eventually([&] {
     for (auto& x : messages::take_acks(acks)) a.push_back(x);
-    return !a.empty();
+    return a.size() >= 2;
   }));
   EXPECT_EQ(a[0].ack.command_id, 3u);
   EXPECT_EQ(a[0].ack.result, CommandResult::kRejected);
   EXPECT_EQ(a[0].ack.reason, "unknown command kind 99");
+  EXPECT_EQ(a[1].ack.command_id, 4u);
+  EXPECT_EQ(a[1].ack.result, CommandResult::kRejected);
+  EXPECT_NE(a[1].ack.reason.find("paired with session 0000000000001234"), std::string::npos)
+      << a[1].ack.reason;
+  // The refusal is an event for the operator, once.
+  const std::vector<LinkEvent> events = link.take_events();
+  bool reported = false;
+  for (const LinkEvent& e : events) reported |= e.warning && e.text.find("9999") != std::string::npos;
+  EXPECT_TRUE(reported);
 }
 
 TEST_F(VehicleLinkTest, GroundHeartbeatsDriveLinkLossAndMapReplay) {
@@ -167,6 +191,19 @@ TEST_F(VehicleLinkTest, GroundHeartbeatsDriveLinkLossAndMapReplay) {
   }));
   EXPECT_DOUBLE_EQ(echoes.back().echo_t_s, 50.0);
   EXPECT_DOUBLE_EQ(echoes.back().speed_max_mps, config_.speed_max_mps);
+
+  // A second ground's heartbeats do not keep the link alive (only the paired ground's do), but
+  // it may watch: the map is replayed to it.
+  hb.session_id = 888;
+  const double t_paired = now;
+  ASSERT_TRUE(eventually([&] {
+    messages::write_heartbeat(hb_writer, hb);
+    now += 0.01;
+    link.heartbeat(now);
+    return link.stats().foreign_heartbeats >= 1 && link.stats().map_replays == 2;
+  }));
+  EXPECT_TRUE(link.link_lost(t_paired + 5.1));
+  EXPECT_EQ(link.stats().ground_sessions, 2u);
 }
 
 TEST(VehicleLinkConfigTest, BadConfigurationIsRefused) {
