@@ -7,6 +7,8 @@ tunnelfly_module(common
     math/min_jerk.cpp
     math/plane_fit.cpp
     params/param_set.cpp
+    yaml/yaml_guard.cpp
+    cli/strict_number.cpp
     log/log.cpp
   PUBLIC_LIBS Eigen3::Eigen
   PRIVATE_LIBS yaml-cpp spdlog::spdlog)

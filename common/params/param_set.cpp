@@ -2,10 +2,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include "common/yaml/yaml_guard.h"
 
 namespace tunnelfly {
 namespace {
@@ -16,6 +20,26 @@ std::string format_number(double v) {
   return buf;
 }
 
+// A parameter file is small (a few hundred keys at most); the scan refuses aliases, merge keys,
+// duplicate keys and oversized input before a node tree is built.
+const yaml::YamlLimits kParamYamlLimits{yaml::kMaxFileBytes, 10000, 16};
+const char* const kNotParams = ": not a YAML parameter file";
+
+// Parameter names are letters, digits, '_' and '.': any other key (a line of /etc/shadow parses
+// as one) means another kind of file, refused without quoting it.
+void check_key_text(const YAML::Node& key, const std::string& source) {
+  const std::string& text = key.Scalar();
+  const bool name = !text.empty() && text.find_first_not_of(
+                                         "abcdefghijklmnopqrstuvwxyz"
+                                         "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                         "0123456789_.") == std::string::npos;
+  if (!name) {
+    throw std::invalid_argument(source + kNotParams + " (line " +
+                                std::to_string(key.Mark().line + 1) +
+                                ": a key that is not a parameter name)");
+  }
+}
+
 // Flattens nested YAML maps into dotted keys; leaves must be scalars.
 void flatten(const YAML::Node& node, const std::string& prefix, const std::string& source,
              std::vector<std::pair<std::string, YAML::Node>>* out) {
@@ -24,8 +48,8 @@ void flatten(const YAML::Node& node, const std::string& prefix, const std::strin
                                 (prefix.empty() ? "" : " under '" + prefix + "'"));
   }
   for (const auto& kv : node) {
-    const std::string key = prefix.empty() ? kv.first.as<std::string>()
-                                           : prefix + "." + kv.first.as<std::string>();
+    check_key_text(kv.first, source);
+    const std::string key = prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar();
     if (kv.second.IsMap()) {
       flatten(kv.second, key, source, out);
     } else if (kv.second.IsScalar()) {
@@ -36,16 +60,14 @@ void flatten(const YAML::Node& node, const std::string& prefix, const std::strin
   }
 }
 
+// Decimal only, whole text: std::stod would take " 2", "0x2" and "2kg" (as 2). Non-finite values
+// pass here and are refused by check() with the range.
 double parse_number(const std::string& text, const std::string& key, const std::string& source) {
-  std::size_t used = 0;
   double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) {
-    throw std::invalid_argument(source + ": parameter '" + key + "' = '" + text +
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ec != std::errc() || ptr != end) {
+    throw std::invalid_argument(source + ": parameter '" + key + "' = '" + yaml::echo_safe(text) +
                                 "' is not a number");
   }
   return v;
@@ -80,14 +102,13 @@ int ParamSet::index_of(const std::string& key) const {
 
 void ParamSet::check(const ParamSpec& spec, double value, const std::string& source) const {
   if (!std::isfinite(value) || value < spec.min_value || value > spec.max_value) {
-    throw std::invalid_argument(source + ": parameter '" + spec.key + "' = " +
-                                format_number(value) + " is outside [" +
-                                format_number(spec.min_value) + ", " +
-                                format_number(spec.max_value) + "] " + spec.unit);
+    throw std::invalid_argument(
+        source + ": parameter '" + spec.key + "' = " + format_number(value) + " is outside [" +
+        format_number(spec.min_value) + ", " + format_number(spec.max_value) + "] " + spec.unit);
   }
   if (spec.integer && std::floor(value) != value) {
-    throw std::invalid_argument(source + ": parameter '" + spec.key + "' = " +
-                                format_number(value) + " must be a whole number");
+    throw std::invalid_argument(source + ": parameter '" + spec.key +
+                                "' = " + format_number(value) + " must be a whole number");
   }
 }
 
@@ -115,22 +136,28 @@ double ParamSet::get(const std::string& key) const {
 }
 
 void ParamSet::apply_yaml_text(const std::string& yaml_text, const std::string& source_name) {
+  yaml::check_plain_yaml(yaml_text, source_name, "parameter file", kParamYamlLimits);
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(source_name + ": not valid YAML: " + e.what());
+  } catch (const YAML::Exception& e) {  // the scan above has parsed the same text already
+    throw std::invalid_argument(source_name + kNotParams + " (line " +
+                                std::to_string(e.mark.line + 1) + ")");
   }
   if (root.IsNull()) return;  // an empty file changes nothing
   std::vector<std::pair<std::string, YAML::Node>> leaves;
   flatten(root, "", source_name, &leaves);
   // Validate everything first so a bad file changes nothing.
   std::vector<std::pair<int, double>> staged;
+  std::set<std::string> seen;  // "a: {b: 1}" and "a.b: 2" are one parameter given twice
   for (const auto& [key, node] : leaves) {
     const int i = index_of(key);
     if (i < 0) {
       throw std::invalid_argument(source_name + ": unknown parameter '" + key +
                                   "' (see --help-params)");
+    }
+    if (!seen.insert(key).second) {
+      throw std::invalid_argument(source_name + ": parameter '" + key + "' is given twice");
     }
     const double v = parse_number(node.Scalar(), key, source_name);
     check(specs_[static_cast<std::size_t>(i)], v, source_name);
@@ -140,15 +167,9 @@ void ParamSet::apply_yaml_text(const std::string& yaml_text, const std::string& 
 }
 
 void ParamSet::apply_yaml_file(const std::string& path) {
-  std::ostringstream text;
-  try {
-    text << YAML::Dump(YAML::LoadFile(path));
-  } catch (const YAML::BadFile&) {
-    throw std::invalid_argument("cannot read parameter file '" + path + "'");
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(path + ": not valid YAML: " + e.what());
-  }
-  apply_yaml_text(text.str(), path);
+  // Read as text (size-capped before reading) and scanned there: YAML::LoadFile + Dump used to
+  // build the whole node tree of whatever the file was first.
+  apply_yaml_text(yaml::read_bounded_file(path, yaml::kMaxFileBytes, "parameter file"), path);
 }
 
 void ParamSet::apply_override(const std::string& key_equals_value) {
@@ -171,8 +192,8 @@ std::string ParamSet::help_table() const {
     char range[64];
     std::snprintf(range, sizeof(range), "[%.6g, %.6g]", s.min_value, s.max_value);
     std::snprintf(line, sizeof(line), "%-44s %12s %12s %25s %-8s ", s.key.c_str(),
-                  format_number(s.default_value).c_str(), format_number(get(s.key)).c_str(),
-                  range, s.unit.c_str());
+                  format_number(s.default_value).c_str(), format_number(get(s.key)).c_str(), range,
+                  s.unit.c_str());
     out << line << s.description << "\n";
   }
   return out.str();

@@ -1,0 +1,54 @@
+#include "common/cli/strict_number.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "common/yaml/yaml_guard.h"
+
+namespace tunnelfly::cli {
+namespace {
+
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g", v);
+  return buf;
+}
+
+// The option and what was typed (cut and made printable: it is echoed to a terminal).
+std::string quoted(const std::string& option, const std::string& text) {
+  return option + " '" + yaml::echo_safe(text) + "'";
+}
+
+}  // namespace
+
+std::uint64_t parse_whole_number(const std::string& text, const std::string& option,
+                                 std::uint64_t min, std::uint64_t max) {
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (!digits || ec != std::errc() || ptr != end || value < min || value > max) {
+    throw std::invalid_argument(quoted(option, text) + ": must be a whole number in " +
+                                std::to_string(min) + ".." + std::to_string(max));
+  }
+  return value;
+}
+
+double parse_real_number(const std::string& text, const std::string& option, double min, double max,
+                         const std::string& unit) {
+  double value = 0.0;
+  const char* end = text.data() + text.size();
+  // from_chars takes no leading blanks or '+' and no hex in the general format; it does take
+  // "nan" and "inf", refused by the finiteness test.
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(value) || value < min ||
+      value > max) {
+    throw std::invalid_argument(quoted(option, text) + ": must be a finite number in [" +
+                                format_number(min) + ", " + format_number(max) + "] " + unit);
+  }
+  return value;
+}
+
+}  // namespace tunnelfly::cli
