@@ -6,6 +6,7 @@ tunnelfly_gtest(sim_world_test LABELS unit
     mesh_test.cpp
     markers_test.cpp
     validation_test.cpp
+    input_limits_test.cpp
     texture_test.cpp
   LIBS tunnelfly::sim_world)
 target_compile_definitions(sim_world_test PRIVATE

@@ -99,7 +99,7 @@ TEST(WorldSpec, RejectsBadCentrelines) {
 }
 
 TEST(WorldSpec, RejectsBadNumbersAndNames) {
-  expect_rejected(replaced("size: 0.60", "size: 0"), {"'size'", "> 0"});
+  expect_rejected(replaced("size: 0.60", "size: 0"), {"'size'", "0 m is outside [0.3, 5] m"});
   expect_rejected(replaced("size: 0.60", "size: -0.6"), {"'size'"});
   expect_rejected(replaced("size: 0.60", "size: .nan"), {"'size'", "finite"});
   expect_rejected(replaced("size: 0.60", "size: wide"), {"'size'", "number"});
@@ -118,8 +118,10 @@ TEST(WorldSpec, RejectsBadMarkers) {
                   {"'markers.ids'", "duplicate"});
   expect_rejected(replaced("ids: [0, 1, 2, 3]", "ids: [0, 1, 2, 50]"), {"'markers.ids'", "0..49"});
   expect_rejected(replaced("side: 0.10", "side: 0"), {"'markers.side'"});
-  // Too big for the 1.6 m plate above the axis, or too low above the ground.
-  expect_rejected(replaced("side: 0.10", "side: 0.60"), {"'markers.side'", "do not fit"});
+  expect_rejected(replaced("side: 0.10", "side: 0.60"),
+                  {"'markers.side'", "0.6 m is outside [0.02, 0.5] m"});
+  // Inside the limits but cut by the ground (the axis is 0.5 m up), or too low above the ground.
+  expect_rejected(replaced("side: 0.10", "side: 0.45"), {"'markers.side'", "do not fit"});
   std::string low = kValid;
   for (size_t at; (at = low.find("0.50]")) != std::string::npos;) low.replace(at, 5, "0.36]");
   expect_rejected(low, {"'markers.side'", "do not fit"});

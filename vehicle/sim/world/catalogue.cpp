@@ -1,9 +1,8 @@
 // Built-in world names and name-or-path resolution.
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
+#include "common/yaml/yaml_guard.h"
 #include "vehicle/sim/world/catalogue_data.h"
 #include "vehicle/sim/world/world.h"
 #include "vehicle/sim/world/world_text.h"
@@ -47,11 +46,8 @@ std::string resolve_world_text(const std::string& name_or_path) {
   if (const detail::BuiltinWorld* world = find_builtin(name_or_path)) {
     return std::string(world->yaml_text);
   }
-  std::ifstream in(name_or_path);
-  if (!std::filesystem::is_regular_file(name_or_path) || !in) fail_unresolved(name_or_path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  if (!std::filesystem::is_regular_file(name_or_path)) fail_unresolved(name_or_path);
+  return yaml::read_bounded_file(name_or_path, yaml::kMaxFileBytes, "world file");
 }
 
 }  // namespace tunnelfly::sim

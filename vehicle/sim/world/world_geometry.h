@@ -81,5 +81,8 @@ double albedo_at(uint32_t seed, const Vec3& p_world);
 void validate_spec_values(const WorldSpec& spec, const std::string& source);
 void validate_geometry(const WorldSpec& spec, const WorldGeometry& g, const std::string& source);
 [[noreturn]] void fail(const std::string& source, const std::string& key, const std::string& what);
+// A marker id against its dictionary, on the id as written (the reader calls it before narrowing
+// to int, so 4294967299 is not read as 3); an unknown dictionary is refused first.
+void check_marker_id(long long id, const std::string& dictionary, const std::string& source);
 
 }  // namespace tunnelfly::sim::detail

@@ -10,12 +10,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
+#include "common/yaml/yaml_guard.h"
 #include "vehicle/sim/world/world_geometry.h"
+#include "vehicle/sim/world/world_limits.h"
 
 namespace tunnelfly::sim {
 namespace {
@@ -26,16 +26,34 @@ std::string at_line(const YAML::Node& node) {
   return node.Mark().is_null() ? "" : " (line " + std::to_string(node.Mark().line + 1) + ")";
 }
 
+std::string joined(const std::set<std::string>& words) {
+  std::string list;
+  for (const std::string& w : words) list += (list.empty() ? "" : ", ") + w;
+  return list;
+}
+
 void check_keys(const YAML::Node& map, const std::set<std::string>& allowed,
                 const std::string& prefix, const std::string& source) {
   for (const auto& entry : map) {
     const std::string key = entry.first.as<std::string>();
     if (allowed.count(key) == 0) {
-      std::string list;
-      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(source, prefix + key, "unknown key" + at_line(entry.first) + " (allowed: " + list + ")");
+      fail(source, prefix + yaml::echo_safe(key),
+           "unknown key" + at_line(entry.first) + " (allowed: " + joined(allowed) + ")");
     }
   }
+}
+
+// A map none of whose keys is a world key is some other file (/etc/shadow parses as a map of its
+// lines): refused without quoting any of it, where an unknown-key error would quote a line.
+void check_is_world(const YAML::Node& root, const std::set<std::string>& allowed,
+                    const std::string& source) {
+  const char* const what = "not a YAML world file";
+  if (!root.IsMap()) fail(source, "(document)", std::string(what) + " (not a map of keys)");
+  for (const auto& entry : root) {
+    if (allowed.count(entry.first.as<std::string>()) > 0) return;
+  }
+  fail(source, "(document)",
+       std::string(what) + " (none of its keys is a world key: " + joined(allowed) + ")");
 }
 
 YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& path,
@@ -53,7 +71,9 @@ double read_number(const YAML::Node& node, const std::string& path, const std::s
   } catch (const YAML::Exception&) {
     fail(source, path, "must be a number" + at_line(node));
   }
-  if (!std::isfinite(value)) fail(source, path, "must be finite (got " + node.Scalar() + ")");
+  if (!std::isfinite(value)) {
+    fail(source, path, "must be finite (got " + yaml::echo_safe(node.Scalar()) + ")");
+  }
   return value;
 }
 
@@ -83,7 +103,8 @@ CrossSection read_cross_section(const YAML::Node& node, const std::string& sourc
   if (text == "square") return CrossSection::kSquare;
   if (text == "circle") return CrossSection::kCircle;
   if (text == "none") return CrossSection::kNone;
-  fail(source, "cross_section", "unknown value '" + text + "' (expected square, circle or none)");
+  fail(source, "cross_section",
+       "unknown value '" + yaml::echo_safe(text) + "' (expected square, circle or none)");
 }
 
 std::vector<Vec3> read_centerline(const YAML::Node& node, const std::string& source) {
@@ -103,8 +124,11 @@ MarkerSpec read_markers(const YAML::Node& node, const std::string& source) {
                            "markers.dictionary", source);
   const YAML::Node ids = require(node, "ids", "markers.ids", source);
   if (!ids.IsSequence()) fail(source, "markers.ids", "must be a list of integers" + at_line(ids));
-  for (const auto& id : ids)
-    m.ids.push_back(static_cast<int>(read_integer(id, "markers.ids", source)));
+  for (const auto& id : ids) {
+    const long long value = read_integer(id, "markers.ids", source);
+    detail::check_marker_id(value, m.dictionary, source);  // before the narrowing to int
+    m.ids.push_back(static_cast<int>(value));
+  }
   m.side_m = read_number(require(node, "side", "markers.side", source), "markers.side", source);
   return m;
 }
@@ -119,20 +143,29 @@ void read_start(const YAML::Node& node, const std::string& source, WorldSpec* sp
   }
 }
 
+// The event scan refuses aliases, merge keys, duplicate keys and oversized input before a node
+// tree is built; a centre line of kMaxCenterlinePoints points is 4 nodes a point.
+const yaml::YamlLimits& world_yaml_limits() {
+  static const yaml::YamlLimits bounds{yaml::kMaxFileBytes, 4 * limits::kMaxCenterlinePoints + 100,
+                                       8};
+  return bounds;
+}
+
 }  // namespace
 
 WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& source_name) {
+  yaml::check_plain_yaml(yaml_text, source_name, "world file", world_yaml_limits());
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    fail(source_name, "(document)", std::string("YAML syntax error: ") + e.what());
+  } catch (const YAML::Exception& e) {  // the scan above has parsed the same text already
+    fail(source_name, "(document)",
+         "not a YAML world file (line " + std::to_string(e.mark.line + 1) + ")");
   }
-  if (!root.IsMap()) fail(source_name, "(document)", "a world file must be a map of keys");
-  check_keys(root,
-             {"name", "cross_section", "size", "wall_thickness", "centerline", "markers", "start",
-              "texture_seed"},
-             "", source_name);
+  const std::set<std::string> keys = {"name",       "cross_section", "size",  "wall_thickness",
+                                      "centerline", "markers",       "start", "texture_seed"};
+  check_is_world(root, keys, source_name);
+  check_keys(root, keys, "", source_name);
   WorldSpec spec;
   spec.name = read_text(require(root, "name", "name", source_name), "name", source_name);
   spec.cross_section =
@@ -162,11 +195,7 @@ WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& sour
 }
 
 WorldSpec load_world_spec_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("world file '" + path + "': cannot be opened");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_world_spec(text.str(), path);
+  return parse_world_spec(yaml::read_bounded_file(path, yaml::kMaxFileBytes, "world file"), path);
 }
 
 }  // namespace tunnelfly::sim

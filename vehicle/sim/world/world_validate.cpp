@@ -7,7 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/yaml/yaml_guard.h"
 #include "vehicle/sim/world/world_geometry.h"
+#include "vehicle/sim/world/world_limits.h"
 
 namespace tunnelfly::sim::detail {
 namespace {
@@ -41,20 +43,28 @@ const std::map<std::string, int>& dictionary_sizes() {
   return sizes;
 }
 
-void check_positive(double value, const std::string& source, const std::string& key) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    fail(source, key, "must be a finite number > 0 [m] (got " + num(value) + ")");
+// "<key>: 5e+07 m is outside [0.3, 5] m": the limits of world_limits.h, named in the error.
+void check_range(double value, double min, double max, const std::string& source,
+                 const std::string& key, const std::string& unit) {
+  if (!std::isfinite(value) || value < min || value > max) {
+    fail(source, key,
+         num(value) + " " + unit + " is outside [" + num(min) + ", " + num(max) + "] " + unit);
   }
 }
 
-void validate_markers(const MarkerSpec& m, const std::string& source) {
-  const auto dict = dictionary_sizes().find(m.dictionary);
+// The number of markers in the dictionary, or the error naming it.
+int dictionary_size(const std::string& dictionary, const std::string& source) {
+  const auto dict = dictionary_sizes().find(dictionary);
   if (dict == dictionary_sizes().end()) {
     fail(source, "markers.dictionary",
-         "unknown ArUco dictionary '" + m.dictionary +
-             "' (expected an OpenCV predefined name such "
-             "as DICT_4X4_50)");
+         "unknown ArUco dictionary '" + yaml::echo_safe(dictionary) +
+             "' (expected an OpenCV predefined name such as DICT_4X4_50)");
   }
+  return dict->second;
+}
+
+void validate_markers(const MarkerSpec& m, const std::string& source) {
+  dictionary_size(m.dictionary, source);
   if (m.ids.size() != 4) {
     fail(source, "markers.ids",
          "needs exactly 4 ids (top-left, top-right, bottom-right, bottom-left), got " +
@@ -62,14 +72,11 @@ void validate_markers(const MarkerSpec& m, const std::string& source) {
   }
   std::set<int> seen;
   for (int id : m.ids) {
-    if (id < 0 || id >= dict->second) {
-      fail(source, "markers.ids",
-           "id " + std::to_string(id) + " is outside " + m.dictionary + " (0.." +
-               std::to_string(dict->second - 1) + ")");
-    }
+    check_marker_id(id, m.dictionary, source);
     if (!seen.insert(id).second) fail(source, "markers.ids", "duplicate id " + std::to_string(id));
   }
-  check_positive(m.side_m, source, "markers.side");
+  check_range(m.side_m, limits::kMinMarkerSideM, limits::kMaxMarkerSideM, source, "markers.side",
+              "m");
 }
 
 void check_steepness(const WorldGeometry& g, const std::string& source) {
@@ -105,7 +112,11 @@ void check_self_intersection(const WorldSpec& spec, const WorldGeometry& g,
   std::vector<Vec3> p(n + 1);
   for (int i = 0; i <= n; ++i) p[i] = g.axis.point(g.axis.length() * i / n);
   const double ds = g.axis.length() / n;
-  const int skip = static_cast<int>(std::ceil(window / ds));
+  // In double: the limits keep window / ds small, but a cast of a huge ratio to int is undefined
+  // (it was the SIGSEGV of issue 10 before the limits existed).
+  const double skip_steps = std::ceil(window / ds);
+  if (skip_steps >= n) return;  // nothing is farther apart along the axis than the window
+  const int skip = static_cast<int>(skip_steps);
   for (int i = 0; i <= n; ++i) {
     for (int j = i + skip + 1; j <= n; ++j) {
       const double d = (p[i] - p[j]).norm();
@@ -156,7 +167,8 @@ void check_markers_fit(const WorldSpec& spec, const WorldGeometry& g, const std:
 // The vehicle starts facing the entrance and must see its markers and fly to it: the straight
 // line from the start to the entrance centre must not pass through a solid (a tube that loops back
 // in front of its own entrance hides it).
-void check_approach_clear(const WorldSpec& spec, const WorldGeometry& g, const std::string& source) {
+void check_approach_clear(const WorldSpec& spec, const WorldGeometry& g,
+                          const std::string& source) {
   constexpr double kStepM = 0.02;
   const Vec3 a = spec.start_position, b = g.axis.point(0.0);
   const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kStepM)));
@@ -178,34 +190,91 @@ void fail(const std::string& source, const std::string& key, const std::string& 
   throw std::invalid_argument(source + ": key '" + key + "': " + what);
 }
 
+void check_marker_id(long long id, const std::string& dictionary, const std::string& source) {
+  const int size = dictionary_size(dictionary, source);
+  if (id < 0 || id >= size) {
+    fail(source, "markers.ids",
+         "id " + std::to_string(id) + " is outside " + dictionary + " (0.." +
+             std::to_string(size - 1) + ")");
+  }
+}
+
+namespace {
+
+void check_point(const Vec3& p, const std::string& source, const std::string& key) {
+  if (!p.allFinite()) fail(source, key, "non-finite point " + vec(p));
+  for (int k = 0; k < 3; ++k) {
+    check_range(p[k], -limits::kMaxCoordinateM, limits::kMaxCoordinateM, source, key, "m");
+  }
+}
+
+// Count first (it bounds the loop), then each point, then the polyline length: the spline, its
+// 1 cm resampling and the self-intersection test scale with it.
+void validate_centerline(const std::vector<Vec3>& c, const std::string& source) {
+  if (c.size() < 2)
+    fail(source, "centerline", "needs at least 2 points, got " + std::to_string(c.size()));
+  if (c.size() > limits::kMaxCenterlinePoints) {
+    fail(source, "centerline",
+         std::to_string(c.size()) + " points, over the limit of " +
+             std::to_string(limits::kMaxCenterlinePoints));
+  }
+  double length = 0.0;
+  for (size_t i = 0; i < c.size(); ++i) {
+    const std::string key = "centerline[" + std::to_string(i) + "]";
+    check_point(c[i], source, key);
+    if (i == 0) continue;
+    const double step = (c[i] - c[i - 1]).norm();
+    if (step < kDuplicatePointDistance)
+      fail(source, key, "duplicates the previous point " + vec(c[i]));
+    length += step;
+  }
+  if (length > limits::kMaxLengthM) {
+    fail(source, "centerline",
+         "polyline length " + num(length) + " m is over the limit of " + num(limits::kMaxLengthM) +
+             " m");
+  }
+}
+
+void validate_start(const WorldSpec& spec, const std::string& source) {
+  check_point(spec.start_position, source, "start.position");
+  const double distance = (spec.start_position - spec.centerline.front()).norm();
+  if (distance > limits::kMaxStartDistanceM) {
+    fail(source, "start.position",
+         "the start is " + num(distance) + " m from the entrance, over the limit of " +
+             num(limits::kMaxStartDistanceM) + " m");
+  }
+  // Compared in radians as stored (yaw_deg * M_PI / 180, the reader's arithmetic), so 360 passes.
+  const double max_rad = limits::kMaxAbsYawDeg * M_PI / 180.0;
+  if (!(std::abs(spec.start_yaw_rad) <= max_rad)) {
+    fail(source, "start.yaw_deg",
+         num(spec.start_yaw_rad * 180.0 / M_PI) + " deg is outside [" +
+             num(-limits::kMaxAbsYawDeg) + ", " + num(limits::kMaxAbsYawDeg) + "] deg");
+  }
+}
+
+}  // namespace
+
+// Every number inside its physical limit (world_limits.h) before any geometry is built.
 void validate_spec_values(const WorldSpec& spec, const std::string& source) {
   if (spec.name.empty()) fail(source, "name", "must not be empty");
+  if (spec.name.size() > limits::kMaxNameChars) {
+    fail(source, "name",
+         std::to_string(spec.name.size()) + " characters, over the limit of " +
+             std::to_string(limits::kMaxNameChars));
+  }
   if (spec.cross_section != CrossSection::kNone) {
-    check_positive(spec.size_m, source, "size");
-    check_positive(spec.wall_thickness_m, source, "wall_thickness");
+    check_range(spec.size_m, limits::kMinSizeM, limits::kMaxSizeM, source, "size", "m");
+    check_range(spec.wall_thickness_m, limits::kMinWallM, limits::kMaxWallM, source,
+                "wall_thickness", "m");
   }
-  if (spec.centerline.size() < 2) {
-    fail(source, "centerline",
-         "needs at least 2 points, got " + std::to_string(spec.centerline.size()));
-  }
-  for (size_t i = 0; i < spec.centerline.size(); ++i) {
-    const std::string key = "centerline[" + std::to_string(i) + "]";
-    if (!spec.centerline[i].allFinite())
-      fail(source, key, "non-finite point " + vec(spec.centerline[i]));
-    if (i > 0 && (spec.centerline[i] - spec.centerline[i - 1]).norm() < kDuplicatePointDistance) {
-      fail(source, key, "duplicates the previous point " + vec(spec.centerline[i]));
-    }
-  }
+  validate_centerline(spec.centerline, source);
   if (spec.markers) {
     if (spec.cross_section == CrossSection::kNone) {
       fail(source, "markers", "not allowed with cross_section none (there is no entrance face)");
     }
     validate_markers(*spec.markers, source);
   }
-  if (!spec.start_position.allFinite()) {
-    fail(source, "start.position", "non-finite position " + vec(spec.start_position));
-  }
-  if (!std::isfinite(spec.start_yaw_rad)) fail(source, "start.yaw_deg", "must be finite");
+  validate_start(spec, source);
 }
 
 void validate_geometry(const WorldSpec& spec, const WorldGeometry& g, const std::string& source) {
