@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "common/cli/cli_number_option.h"
 #include "common/params/param_set.h"
 #include "ground/ground_station.h"
 
@@ -22,6 +23,8 @@ namespace {
 using tunnelfly::ground::GroundStation;
 using tunnelfly::ground::GroundStationConfig;
 
+constexpr int kExitBadInput = 2;
+
 // "host:port" -> (host, port); throws std::invalid_argument naming the input.
 void parse_http(const std::string& text, GroundStationConfig* config) {
   const std::size_t colon = text.rfind(':');
@@ -29,13 +32,8 @@ void parse_http(const std::string& text, GroundStationConfig* config) {
     throw std::invalid_argument("--http '" + text + "' must be host:port, e.g. 127.0.0.1:8080");
   }
   config->web.host = text.substr(0, colon);
-  try {
-    std::size_t used = 0;
-    config->web.port = std::stoi(text.substr(colon + 1), &used);
-    if (used != text.size() - colon - 1) throw std::invalid_argument("trailing characters");
-  } catch (const std::exception&) {
-    throw std::invalid_argument("--http '" + text + "': port is not a number");
-  }
+  config->web.port = static_cast<int>(
+      tunnelfly::cli::parse_whole_number(text.substr(colon + 1), "--http port", 1, 65535));
 }
 
 std::string read_token_file(const std::string& path) {
@@ -68,11 +66,16 @@ int run(int argc, char** argv) {
   app.add_option("--token-file", token_file, "Read the command token from this file");
   app.add_flag("--bind-any", config.web.bind_any, "Allow a non-loopback --http host");
   app.add_option("--web-root", config.web.document_root, "Dashboard files (default: build tree)");
-  app.add_option("--domain", config.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
+  tunnelfly::cli::add_whole_option(app, "--domain", config.domain_id, "DDS domain id", 0, 230);
   app.add_option("--params", params_file, "YAML file of ground.* parameters");
   app.add_option("--param", overrides, "Override one parameter: key=value");
   app.add_flag("--help-params", help_params, "List the parameters and exit");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;  // bad input is exit status 2, as in the other tools
+  }
 
   if (help_params) {
     std::cout << params.help_table();
@@ -114,6 +117,6 @@ int main(int argc, char** argv) {
     return run(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tunnelfly-ground: %s\n", e.what());
-    return 2;
+    return kExitBadInput;
   }
 }

@@ -6,9 +6,15 @@
 //   --seed '-1': must be a whole number in 0..18446744073709551615
 //   --speed 'nan': must be a finite number in [0.05, 3] m/s
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace tunnelfly::cli {
+
+// The conversions themselves, for callers with their own messages (parameter values, --speeds):
+// the whole text must be a decimal number; nothing else is taken.
+std::optional<std::uint64_t> to_whole_number(const std::string& text);  // digits only
+std::optional<double> to_finite_number(const std::string& text);        // finite decimal
 
 // Decimal digits only (no sign, blanks, exponent or hex), within [min, max].
 std::uint64_t parse_whole_number(const std::string& text, const std::string& option,

@@ -2,13 +2,14 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "common/cli/strict_number.h"
 #include "common/yaml/yaml_guard.h"
 
 namespace tunnelfly {
@@ -60,17 +61,15 @@ void flatten(const YAML::Node& node, const std::string& prefix, const std::strin
   }
 }
 
-// Decimal only, whole text: std::stod would take " 2", "0x2" and "2kg" (as 2). Non-finite values
-// pass here and are refused by check() with the range.
+// Decimal only, whole text (the shared strict conversion): std::stod would take " 2", "0x2" and
+// "2kg" (as 2).
 double parse_number(const std::string& text, const std::string& key, const std::string& source) {
-  double v = 0.0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-  if (text.empty() || ec != std::errc() || ptr != end) {
+  const std::optional<double> v = cli::to_finite_number(text);
+  if (!v) {
     throw std::invalid_argument(source + ": parameter '" + key + "' = '" + yaml::echo_safe(text) +
                                 "' is not a number");
   }
-  return v;
+  return *v;
 }
 
 }  // namespace

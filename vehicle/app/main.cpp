@@ -2,6 +2,7 @@
 // simulated quadrotor. Exit status: 0 flight succeeded, 1 flight failed, 2 bad input.
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "common/cli/cli_number_option.h"
 #include "common/log/log.h"
 #include "vehicle/app/ground_bridge.h"
 #include "vehicle/app/mission_flight.h"
@@ -55,9 +57,10 @@ int main(int argc, char** argv) {
                "confirm the entrance automatically (stands in for the operator)");
   app.add_flag("--no-dds", cli.no_dds, "standalone: no link to a ground station");
   app.add_option("--vehicle-id", cli.vehicle_id, "DDS key of this vehicle's samples");
-  app.add_option("--speed", cli.flight.speed_mps, "desired speed in the tunnel [m/s]")
-      ->check(CLI::Range(0.05, 3.0));
-  app.add_option("--seed", cli.flight.seed, "simulation seed (same seed, same flight)");
+  cli::add_real_option(app, "--speed", cli.flight.speed_mps, "desired speed in the tunnel", 0.05,
+                       3.0, "m/s");
+  cli::add_whole_option(app, "--seed", cli.flight.seed, "simulation seed (same seed, same flight)",
+                        0, UINT64_MAX);
   app.add_option("--log-dir", cli.flight.log_dir,
                  "write summary.json and flight.csv here, and map.bt for a mission");
   app.add_flag("--realtime", cli.flight.realtime, "pace simulated time to the wall clock");

@@ -5,5 +5,9 @@ tunnelfly_gtest(reference_flight_test LABELS integration TIMEOUT 900
 tunnelfly_gtest(vehicle_cli_test LABELS integration TIMEOUT 300
   SOURCES vehicle_cli_test.cpp
   LIBS tunnelfly::common
-  ENV "TUNNELFLY_VEHICLE_BIN=$<TARGET_FILE:tunnelfly-vehicle>")
-add_dependencies(vehicle_cli_test tunnelfly-vehicle)
+  ENV "TUNNELFLY_VEHICLE_BIN=$<TARGET_FILE:tunnelfly-vehicle>"
+      "TUNNELFLY_SWEEP_BIN=$<TARGET_FILE:tunnelfly-sweep>"
+      "TUNNELFLY_WORLDGEN_BIN=$<TARGET_FILE:tunnelfly-worldgen>"
+      "TUNNELFLY_GROUND_BIN=$<TARGET_FILE:tunnelfly-ground>")
+add_dependencies(vehicle_cli_test tunnelfly-vehicle tunnelfly-sweep tunnelfly-worldgen
+  tunnelfly-ground)

@@ -1,5 +1,7 @@
 // The vehicle executable's contract as a separate process: the JSON summary line, the log files and
-// the exit status (0 success, 1 failed flight, 2 bad input).
+// the exit status (0 success, 1 failed flight, 2 bad input); and the bad-input contract of every
+// tool's number options and input files (issue 10): exit status 2, a message naming the option and
+// the range, nothing crashes.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -16,9 +18,10 @@ struct ProcessResult {
   std::string out;  // stdout + stderr
 };
 
-ProcessResult run(const std::string& args) {
-  const char* bin = std::getenv("TUNNELFLY_VEHICLE_BIN");
-  EXPECT_NE(bin, nullptr) << "TUNNELFLY_VEHICLE_BIN is set by ctest";
+// `tool_env` names the environment variable ctest sets to the tool's path.
+ProcessResult run_tool(const char* tool_env, const std::string& args) {
+  const char* bin = std::getenv(tool_env);
+  EXPECT_NE(bin, nullptr) << tool_env << " is set by ctest";
   const std::string cmd = std::string(bin) + " " + args + " 2>&1";
   ProcessResult r;
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -27,6 +30,23 @@ ProcessResult run(const std::string& args) {
   const int raw = pclose(pipe);
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return r;
+}
+
+ProcessResult run(const std::string& args) { return run_tool("TUNNELFLY_VEHICLE_BIN", args); }
+
+std::string source_file(const std::string& relative) {
+  const char* root = std::getenv("TUNNELFLY_SOURCE_DIR");
+  EXPECT_NE(root, nullptr) << "TUNNELFLY_SOURCE_DIR is set by ctest";
+  return std::string(root) + "/" + relative;
+}
+
+// Exit status 2 and `expected` in the output.
+void expect_bad_input(const char* tool_env, const std::string& args, const std::string& expected) {
+  const ProcessResult r = run_tool(tool_env, args);
+  EXPECT_EQ(r.status, 2) << tool_env << " " << args << ":\n" << r.out;
+  EXPECT_NE(r.out.find(expected), std::string::npos)
+      << args << ": '" << expected << "' missing in\n"
+      << r.out;
 }
 
 std::filesystem::path scratch(const std::string& name) {
@@ -111,6 +131,83 @@ TEST(VehicleCli, HelpParamsListsEveryModule) {
                              "run.", "reference."}) {
     EXPECT_NE(r.out.find(prefix), std::string::npos) << prefix;
   }
+}
+
+constexpr const char* kVehicle = "TUNNELFLY_VEHICLE_BIN";
+const std::string kSeedRange = "': must be a whole number in 0..18446744073709551615";
+
+TEST(VehicleCli, NumberOptionsAreStrict) {
+  // --seed -1 used to fly with seed 18446744073709551615, --speed nan to reach the flight.
+  for (const char* seed : {"-1", "1e3", "abc", "18446744073709551616"}) {
+    expect_bad_input(kVehicle, std::string("--reference --seed ") + seed,
+                     std::string("--seed '") + seed + kSeedRange);
+  }
+  for (const char* speed : {"nan", "inf", "-1", "0x1", "3.5"}) {
+    expect_bad_input(
+        kVehicle, std::string("--reference --speed ") + speed,
+        std::string("--speed '") + speed + "': must be a finite number in [0.05, 3] m/s");
+  }
+}
+
+TEST(VehicleCli, AttackWorldFilesAreBadInputNotCrashes) {
+  const std::string dir = source_file("tests/unit/sim_world/worlds/attacks/");
+  // size 5e7 and wall_thickness 1e8 used to end in SIGSEGV (exit status 139).
+  expect_bad_input(kVehicle, "--reference --world " + dir + "size_5e7.yaml",
+                   "key 'size': 5e+07 m is outside [0.3, 5] m");
+  expect_bad_input(kVehicle, "--reference --world " + dir + "wall_thickness_1e8.yaml",
+                   "key 'wall_thickness': 1e+08 m is outside [0.001, 1] m");
+  expect_bad_input(kVehicle, "--reference --world " + dir + "duplicate_key.yaml",
+                   "key 'size': duplicate key");
+  expect_bad_input(kVehicle, "--reference --world " + dir + "marker_id_4294967299.yaml",
+                   "id 4294967299 is outside DICT_4X4_50 (0..49)");
+  const ProcessResult shadow = run("--reference --world " + dir + "shadow_like.txt");
+  EXPECT_EQ(shadow.status, 2) << shadow.out;
+  EXPECT_NE(shadow.out.find("not a YAML world file"), std::string::npos) << shadow.out;
+  EXPECT_EQ(shadow.out.find("root"), std::string::npos) << shadow.out;
+}
+
+TEST(VehicleCli, ParamsAliasBombIsRefusedBeforeExpansion) {
+  // It used to take ~2 GB and end in std::bad_alloc.
+  expect_bad_input(
+      kVehicle, "--reference --params " + source_file("tests/unit/common/attacks/alias_bomb.yaml"),
+      "anchors (&name) are not allowed");
+}
+
+TEST(ToolsCli, SweepNumberOptionsAreStrict) {
+  constexpr const char* kSweep = "TUNNELFLY_SWEEP_BIN";
+  expect_bad_input(kSweep, "--seeds 0", "--seeds '0': must be a whole number in 1..1000000");
+  expect_bad_input(kSweep, "--seeds 1e3", "--seeds '1e3': must be a whole number in 1..1000000");
+  expect_bad_input(kSweep, "--jobs -1", "--jobs '-1': must be a whole number in 1..256");
+  expect_bad_input(kSweep, "--seed-offset 4294967296",
+                   "--seed-offset '4294967296': must be a whole number in 0..1000000000");
+  expect_bad_input(kSweep, "--open-seeds x", "--open-seeds 'x': must be a whole number");
+  expect_bad_input(kSweep, "--mode mission --open-world none --generate 0",
+                   "--generate '0': must be a whole number in 1..10000");
+  expect_bad_input(kSweep, "--mode mission --open-world none --generate 1 --gen-seed -1",
+                   "--gen-seed '-1" + kSeedRange);
+  expect_bad_input(kSweep, "--speeds nan", "--speeds 'nan'");
+}
+
+TEST(ToolsCli, WorldgenNumberOptionsAreStrict) {
+  constexpr const char* kWorldgen = "TUNNELFLY_WORLDGEN_BIN";
+  const auto out = scratch("worldgen_bad");
+  expect_bad_input(kWorldgen, "--seed -1 --out " + out.string(), "--seed '-1" + kSeedRange);
+  expect_bad_input(kWorldgen, "--seed 1.5 --out " + out.string(), "--seed '1.5" + kSeedRange);
+  expect_bad_input(kWorldgen, "--count 0 --out " + out.string(),
+                   "--count '0': must be a whole number in 1..10000");
+  EXPECT_TRUE(std::filesystem::is_empty(out)) << "nothing is written on bad input";
+}
+
+TEST(ToolsCli, GroundNumberOptionsAreStrict) {
+  constexpr const char* kGround = "TUNNELFLY_GROUND_BIN";
+  expect_bad_input(kGround, "--domain -1", "--domain '-1': must be a whole number in 0..230");
+  expect_bad_input(kGround, "--domain 231", "--domain '231': must be a whole number in 0..230");
+  expect_bad_input(kGround, "--http 127.0.0.1:99999",
+                   "--http port '99999': must be a whole number in 1..65535");
+  expect_bad_input(kGround, "--http 127.0.0.1:-80",
+                   "--http port '-80': must be a whole number in 1..65535");
+  expect_bad_input(kGround, "--params " + source_file("tests/unit/common/attacks/alias_bomb.yaml"),
+                   "anchors (&name) are not allowed");
 }
 
 }  // namespace

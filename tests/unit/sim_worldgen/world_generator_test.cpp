@@ -95,18 +95,10 @@ TEST(WorldGenerator, RefusalsAreCountedByReason) {
   EXPECT_NE(md.find(std::to_string(r.refused.total()) + " refused"), std::string::npos) << md;
 }
 
-TEST(WorldGenerator, RefusesBadCountsAndSeeds) {
+TEST(WorldGenerator, RefusesBadCounts) {
   EXPECT_THROW(generate_worlds(1, 0), std::invalid_argument);
   EXPECT_THROW(generate_worlds(1, kMaxGeneratedWorlds + 1), std::invalid_argument);
-  EXPECT_EQ(parse_generator_seed("18446744073709551615", "--seed"), 18446744073709551615ull);
-  for (const char* bad : {"", "-1", "1.5", "x", "18446744073709551616"}) {
-    try {
-      parse_generator_seed(bad, "--seed");
-      ADD_FAILURE() << "accepted '" << bad << "'";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("--seed"), std::string::npos) << e.what();
-    }
-  }
+  // Seeds from the command line: common/cli/strict_number.h (StrictNumber tests).
 }
 
 TEST(WorldGenerator, CentrelineIsDense) {

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "common/cli/cli_number_option.h"
 #include "common/log/log.h"
 #include "vehicle/app/sweep/flight_artefacts.h"
 #include "vehicle/app/sweep/robustness_report.h"
@@ -40,7 +42,7 @@ struct CliOptions {
   std::string worlds_dir;
   int generate = 0;
   bool generate_given = false;
-  std::string gen_seed = "1";
+  std::uint64_t gen_seed = 1;
   std::string open_world = "open";
   std::string speeds = "0.1:2.5:0.1";
   int seeds = 10;
@@ -57,6 +59,7 @@ struct CliOptions {
 
 constexpr int kExitFlightFailed = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kMaxSeeds = 1000000, kMaxSeedOffset = 1000000000, kMaxJobs = 256;
 
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream out(path);
@@ -88,17 +91,25 @@ void add_options(CLI::App& app, CliOptions& cli) {
   app.add_option("--world", cli.world, "tunnel world (built-in name or YAML path)");
   app.add_option("--worlds", cli.worlds_dir,
                  "mission mode: every *.yaml world in this folder, sorted by file name");
-  app.add_option("--generate", cli.generate,
-                 "mission mode: N worlds from the world generator (also written to OUT/worlds/)");
-  app.add_option("--gen-seed", cli.gen_seed, "seed of --generate (same seed, same worlds)");
+  cli::add_whole_option(
+      app, "--generate", cli.generate,
+      "mission mode: N worlds from the world generator (also written to OUT/worlds/)", 1,
+      sim::kMaxGeneratedWorlds);
+  cli::add_whole_option(app, "--gen-seed", cli.gen_seed,
+                        "seed of --generate (same seed, same worlds)", 0, UINT64_MAX);
   app.add_option("--open-world", cli.open_world,
                  "broad-area comparison world at the same speeds; 'none' skips it");
   app.add_option("--speeds", cli.speeds, "first:last:step or a comma list [m/s]");
-  app.add_option("--seeds", cli.seeds, "tunnel flights per speed (seeds K+1..K+N)");
-  app.add_option("--seed-offset", cli.seed_offset, "K of --seeds: fly seeds K+1..K+N (default 0)");
-  app.add_option("--open-seeds", cli.open_seeds, "open-air flights per speed (default: --seeds)");
-  app.add_option("--jobs", cli.jobs,
-                 "flights run in parallel threads (results do not depend on it)");
+  // Bounded so seed_offset + seeds stays well inside an int (the flights' seeds K+1..K+N).
+  cli::add_whole_option(app, "--seeds", cli.seeds, "tunnel flights per speed (seeds K+1..K+N)", 1,
+                        kMaxSeeds);
+  cli::add_whole_option(app, "--seed-offset", cli.seed_offset,
+                        "K of --seeds: fly seeds K+1..K+N (default 0)", 0, kMaxSeedOffset);
+  cli::add_whole_option(app, "--open-seeds", cli.open_seeds,
+                        "open-air flights per speed (default: --seeds)", 0, kMaxSeeds);
+  cli::add_whole_option(app, "--jobs", cli.jobs,
+                        "flights run in parallel threads (results do not depend on it)", 1,
+                        kMaxJobs);
   app.add_option("--mode", cli.mode,
                  "reference (true state on the true centre line) or mission (the whole "
                  "autonomous mission with --auto-confirm; needs --open-world none)");
@@ -120,14 +131,7 @@ std::vector<app::SweepWorld> mission_worlds(const CliOptions& cli) {
     throw std::invalid_argument("give one of --world, --worlds and --generate, not several");
   }
   if (!cli.worlds_dir.empty()) return app::folder_worlds(cli.worlds_dir);
-  if (cli.generate_given) {
-    if (cli.generate < 1 || cli.generate > sim::kMaxGeneratedWorlds) {
-      throw std::invalid_argument("--generate " + std::to_string(cli.generate) +
-                                  ": must be in 1.." + std::to_string(sim::kMaxGeneratedWorlds));
-    }
-    return app::generated_worlds(cli.generate,
-                                 sim::parse_generator_seed(cli.gen_seed, "--gen-seed"));
-  }
+  if (cli.generate_given) return app::generated_worlds(cli.generate, cli.gen_seed);
   return {app::named_world(cli.world)};
 }
 

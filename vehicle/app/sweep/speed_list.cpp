@@ -2,24 +2,20 @@
 
 #include <charconv>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+
+#include "common/cli/strict_number.h"
 
 namespace tunnelfly::app {
 namespace {
 
+// The shared strict conversion (std::stod took " 1", "0x1" and "1m/s" as numbers).
 double parse_number(const std::string& text, const std::string& spec) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v)) {
-    throw std::invalid_argument("--speeds '" + spec + "': '" + text + "' is not a number");
-  }
-  return v;
+  const std::optional<double> v = cli::to_finite_number(text);
+  if (!v) throw std::invalid_argument("--speeds '" + spec + "': '" + text + "' is not a number");
+  return *v;
 }
 
 std::vector<std::string> split(const std::string& text, char sep) {

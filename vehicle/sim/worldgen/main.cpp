@@ -3,12 +3,14 @@
 // candidates the validator refused and why. Exit status: 0 written, 2 bad input.
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
 #include <string>
 
+#include "common/cli/cli_number_option.h"
 #include "vehicle/sim/worldgen/world_generator.h"
 
 namespace {
@@ -30,12 +32,13 @@ std::string command_line(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace tunnelfly;
-  std::string seed_text = "1", out_dir;
+  std::uint64_t seed = 1;
+  std::string out_dir;
   int count = 10;
   CLI::App app{"tunnelfly-worldgen: random tunnel worlds, validated, as world YAML files"};
-  app.add_option("--seed", seed_text, "generator seed (same seed, same files)");
-  app.add_option("--count", count,
-                 "worlds to write (1.." + std::to_string(sim::kMaxGeneratedWorlds) + ")");
+  cli::add_whole_option(app, "--seed", seed, "generator seed (same seed, same files)", 0,
+                        UINT64_MAX);
+  cli::add_whole_option(app, "--count", count, "worlds to write", 1, sim::kMaxGeneratedWorlds);
   app.add_option("--out", out_dir, "folder for the world files and worldgen_report.md")->required();
   try {
     app.parse(argc, argv);
@@ -44,8 +47,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
   try {
-    const sim::GenerationResult result =
-        sim::generate_worlds(sim::parse_generator_seed(seed_text, "--seed"), count);
+    const sim::GenerationResult result = sim::generate_worlds(seed, count);
     std::filesystem::create_directories(out_dir);
     for (const sim::GeneratedWorld& w : result.worlds) {
       write_file(std::filesystem::path(out_dir) / (w.name + ".yaml"), w.yaml);

@@ -201,18 +201,6 @@ std::vector<Vec3> centerline_points(const WorldParams& params) {
   return points;
 }
 
-uint64_t parse_generator_seed(const std::string& text, const std::string& option) {
-  const std::string limit = "': must be an integer in 0..18446744073709551615";
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
-    throw std::invalid_argument(option + " '" + text + limit);
-  }
-  try {
-    return std::stoull(text);
-  } catch (const std::out_of_range&) {
-    throw std::invalid_argument(option + " '" + text + limit);
-  }
-}
-
 GenerationResult generate_worlds(uint64_t seed, int count) {
   if (count < 1 || count > kMaxGeneratedWorlds) {
     throw std::invalid_argument("--count " + std::to_string(count) + ": must be in 1.." +

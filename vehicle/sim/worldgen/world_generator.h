@@ -63,10 +63,6 @@ constexpr double kGenMinLengthM = 4.0, kGenMaxLengthM = 15.0;
 // std::runtime_error if the validator refuses too many candidates in a row (a generator bug).
 GenerationResult generate_worlds(uint64_t seed, int count);
 
-// A generator seed from the command line: digits only, within 64 bits (std::stoull would take
-// "-1" as 2^64 - 1). Throws std::invalid_argument naming `option` and the limit.
-uint64_t parse_generator_seed(const std::string& text, const std::string& option);
-
 // The candidate's world YAML (header comment + schema keys), named `name`.
 std::string world_yaml(const std::string& name, const WorldParams& params, uint64_t seed);
 // The dense centre line of the params: points every <= 0.15 m along straights and arcs.
