@@ -21,6 +21,7 @@ endif()
 option(TUNNELFLY_BUILD_TESTS "Build unit, integration and e2e tests" ON)
 option(TUNNELFLY_BUILD_BENCH "Build benchmarks (never part of ctest)" ON)
 option(TUNNELFLY_WERROR "Treat warnings as errors" OFF)
+option(TUNNELFLY_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; instruments everything)" OFF)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(TUNNELFLY_WERROR)
@@ -29,12 +30,27 @@ endif()
 
 include(cmake/TunnelflyTargets.cmake)
 
+# Fuzzing (deploy/run-fuzz.sh): every target gets coverage instrumentation and ASan + UBSan (UB
+# aborts, so libFuzzer records it as a crash); only tests/fuzz executables link libFuzzer's main.
+if(TUNNELFLY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TUNNELFLY_FUZZ needs clang (libFuzzer): configure with "
+                        "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(common)
 add_subdirectory(vehicle)
 add_subdirectory(ground)
 add_subdirectory(web)
+if(TUNNELFLY_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(TUNNELFLY_BUILD_TESTS)
   enable_testing()

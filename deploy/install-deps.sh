@@ -14,6 +14,10 @@ PACKAGES=(
   chromium
 )
 
+# Optional: clang and its sanitizer/libFuzzer runtime for deploy/run-fuzz.sh (not needed to build
+# or test tunnelfly): TUNNELFLY_FUZZ_DEPS=1 deploy/install-deps.sh
+if [ "${TUNNELFLY_FUZZ_DEPS:-0}" = 1 ]; then PACKAGES+=(clang libclang-rt-dev); fi
+
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 

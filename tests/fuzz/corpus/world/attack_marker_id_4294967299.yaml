@@ -1,0 +1,16 @@
+# Attack (issue 10): 4294967299 wrapped to 3 in an int and was accepted.
+name: straight
+cross_section: square
+size: 0.60
+wall_thickness: 0.05
+centerline:
+  - [0.0, 0.0, 0.50]
+  - [6.0, 0.0, 0.50]
+markers:
+  dictionary: DICT_4X4_50
+  ids: [0, 1, 2, 4294967299]
+  side: 0.10
+start:                       # 2.5 m before the entrance on the axis line, facing it
+  position: [-2.5, 0.0, 0.50]
+  yaw_deg: 0
+texture_seed: 1
