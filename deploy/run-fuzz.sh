@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Fuzzes the world YAML loader and the parameter YAML loader (tests/fuzz, libFuzzer + ASan + UBSan):
+# Fuzzes the world YAML loader, the parameter YAML loader and the strict command-line number parser
+# (tests/fuzz, libFuzzer + ASan + UBSan):
 # builds them with clang into build-fuzz, runs each for a bounded time over a working copy of the
 # committed seeds (tests/fuzz/corpus/<target>), and reports executions and crashes per target.
 # Crash inputs are kept in build-fuzz/fuzz/<target>/artifacts/. Exit status 1 if any target found one.
@@ -18,12 +19,14 @@ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DTUNNELFLY_FUZZ=ON \
   -DTUNNELFLY_BUILD_TESTS=OFF -DTUNNELFLY_BUILD_BENCH=OFF >"$build/configure.log" 2>&1 \
   || { cat "$build/configure.log"; exit 2; }
-cmake --build "$build" -j"$jobs" --target fuzz_world_yaml fuzz_param_yaml || exit 2
+# corpus folder (tests/fuzz/corpus/<name>) -> fuzz target
+declare -A targets=([world]=fuzz_world_yaml [params]=fuzz_param_yaml [cli]=fuzz_cli_number)
+cmake --build "$build" -j"$jobs" --target "${targets[@]}" || exit 2
 
 status=0
 summary=""
-for target in world params; do
-  bin="$build/tests/fuzz/fuzz_${target/params/param}_yaml"
+for target in world params cli; do
+  bin="$build/tests/fuzz/${targets[$target]}"
   work="$build/fuzz/$target"
   mkdir -p "$work/corpus" "$work/artifacts"
   rm -f "$work/artifacts"/*

@@ -1,6 +1,6 @@
-# libFuzzer targets (issue 10 item 6): the world YAML loader and the parameter YAML loader. Built
-# only with -DTUNNELFLY_FUZZ=ON (clang; the top-level CMakeLists.txt instruments every target with
-# ASan + UBSan and fuzzer coverage); never part of ctest. deploy/run-fuzz.sh builds them into
+# libFuzzer targets (issue 10 item 6): the world YAML loader, the parameter YAML loader and the
+# strict command-line number parser. Built only with -DTUNNELFLY_FUZZ=ON (clang; the top-level
+# CMakeLists.txt instruments every target with ASan + UBSan and fuzzer coverage); never in ctest. deploy/run-fuzz.sh builds them into
 # build-fuzz and runs each for a bounded time over the seeds in corpus/.
 add_executable(fuzz_world_yaml world_yaml_fuzz.cpp)
 target_link_libraries(fuzz_world_yaml PRIVATE tunnelfly::sim_world)
@@ -9,3 +9,7 @@ target_link_options(fuzz_world_yaml PRIVATE -fsanitize=fuzzer)
 add_executable(fuzz_param_yaml param_yaml_fuzz.cpp)
 target_link_libraries(fuzz_param_yaml PRIVATE tunnelfly::common)
 target_link_options(fuzz_param_yaml PRIVATE -fsanitize=fuzzer)
+
+add_executable(fuzz_cli_number cli_number_fuzz.cpp)
+target_link_libraries(fuzz_cli_number PRIVATE tunnelfly::common)
+target_link_options(fuzz_cli_number PRIVATE -fsanitize=fuzzer)

@@ -3,6 +3,7 @@
 // to crash check_self_intersection), and no error quotes the content of a file that is not a world.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -94,10 +95,11 @@ TEST(WorldInputLimits, PointCountIsBounded) {
             std::string::npos)
       << message;
   // 10^6 points (12 MB of text; 2.3 GB once built as YAML nodes) stop at the size cap.
-  const std::string huge = error_parsing(points_world(1000000));
+  const std::string million = points_world(1000000);
+  const std::string huge = error_parsing(million);
   EXPECT_NE(huge.find("over the limit of 1048576 bytes"), std::string::npos) << huge;
   const std::string path = ::testing::TempDir() + "sim_world_million_points.yaml";
-  std::ofstream(path) << points_world(1000000);
+  std::ofstream(path) << million;
   const std::string file_error = error_loading(path);
   EXPECT_NE(file_error.find(path), std::string::npos) << file_error;
   EXPECT_NE(file_error.find("over the limit of 1048576 bytes"), std::string::npos) << file_error;
@@ -145,6 +147,21 @@ TEST(WorldInputLimits, AWorldWithATypoStillNamesTheUnknownKey) {
   // Unknown keys are named when the file is recognisably a world (it has world keys).
   const std::string message = error_parsing(points_world(3) + "colour: red\n");
   EXPECT_NE(message.find("'colour'"), std::string::npos) << message;
+}
+
+TEST(WorldInputLimits, AWorldAtTheLimitsIsAccepted) {
+  // 2000 points over 99 m (a gentle weave), the widest section and thickest wall, the start 19 m
+  // before the entrance: every bound reached, none crossed (0.3 s in a Release build).
+  std::string text = "name: " + std::string(limits::kMaxNameChars, 'w') +
+                     "\ncross_section: circle\nsize: 5\nwall_thickness: 1\ncenterline:\n";
+  for (std::size_t i = 0; i < limits::kMaxCenterlinePoints; ++i) {
+    const double x = 0.048 * static_cast<double>(i);
+    text += "  - [" + std::to_string(x) + ", " + std::to_string(3.0 * std::sin(x / 8.0)) + ", 8]\n";
+  }
+  text += "start:\n  position: [-19, 0, 8]\n  yaw_deg: 360\n";
+  const WorldSpec spec = parse_world_spec(text, "at_the_limits.yaml");
+  EXPECT_EQ(spec.centerline.size(), limits::kMaxCenterlinePoints);
+  EXPECT_GT(World(spec).length(), 95.0);
 }
 
 TEST(WorldInputLimits, CatalogueWorldsAreInsideTheLimits) {
