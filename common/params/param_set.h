@@ -25,8 +25,11 @@ class ParamSet {
 
   // Applies a YAML document of nested maps (physics: {mass: 1.2}); unknown keys, non-numbers and
   // out-of-range values throw, naming the key and the limit. Nothing is changed if anything is bad.
+  // Also refused (common/yaml/yaml_guard.h), before a node tree is built: a key given twice,
+  // anchors, aliases and merge keys, more than 10000 nodes or 1 MiB; a file that is not a
+  // parameter file is refused without quoting it.
   void apply_yaml_text(const std::string& yaml_text, const std::string& source_name);
-  void apply_yaml_file(const std::string& path);
+  void apply_yaml_file(const std::string& path);  // regular files of at most 1 MiB
   // "key=value" from the command line.
   void apply_override(const std::string& key_equals_value);
   void set(const std::string& key, double value);

@@ -7,6 +7,8 @@
 //   markers: {dictionary, ids: [4 ids], side [m]}   optional, not with none
 //   start: {position: [x, y, z] [m], yaw_deg: [deg] optional (0)}
 //   texture_seed: integer >= 0, optional (1)
+// Every number has a physical limit (world_limits.h, checked before any geometry is built); the
+// text is scanned first (common/yaml/yaml_guard.h: size cap, no aliases or duplicate keys).
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
