@@ -186,6 +186,8 @@ TEST(ToolsCli, SweepNumberOptionsAreStrict) {
   expect_bad_input(kSweep, "--mode mission --open-world none --generate 1 --gen-seed -1",
                    "--gen-seed '-1" + kSeedRange);
   expect_bad_input(kSweep, "--speeds nan", "--speeds 'nan'");
+  // It used to build 3e9 speeds (24 GB) before any check.
+  expect_bad_input(kSweep, "--speeds 0.05:3:1e-9", "speeds, over the limit of 1000");
 }
 
 TEST(ToolsCli, WorldgenNumberOptionsAreStrict) {

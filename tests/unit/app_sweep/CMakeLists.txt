@@ -3,4 +3,5 @@ tunnelfly_gtest(app_sweep_test LABELS unit
   SOURCES
     robustness_report_test.cpp
     sweep_worlds_test.cpp
+    speed_list_test.cpp
   LIBS tunnelfly::app_sweep)

@@ -27,6 +27,24 @@ std::vector<std::string> split(const std::string& text, char sep) {
   return parts;
 }
 
+void check_speed(double v, const std::string& spec) {
+  if (v < kMinSweepSpeedMps || v > kMaxSweepSpeedMps) {
+    std::ostringstream msg;
+    msg << "--speeds '" << spec << "': speed " << v << " m/s outside [" << kMinSweepSpeedMps << ", "
+        << kMaxSweepSpeedMps << "]";
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+void check_count(double count, const std::string& spec) {
+  if (count > kMaxSweepSpeeds) {
+    std::ostringstream msg;
+    msg << "--speeds '" << spec << "': " << count << " speeds, over the limit of "
+        << kMaxSweepSpeeds;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
 std::vector<double> parse_range(const std::vector<std::string>& parts, const std::string& spec) {
   const double first = parse_number(parts[0], spec);
   const double last = parse_number(parts[1], spec);
@@ -38,6 +56,10 @@ std::vector<double> parse_range(const std::vector<std::string>& parts, const std
     throw std::invalid_argument("--speeds '" + spec + "': last " + parts[1] + " is below first " +
                                 parts[0]);
   }
+  // Bounds and count before the loop: they keep the count finite and small.
+  check_speed(first, spec);
+  check_speed(last, spec);
+  check_count(std::floor((last - first) / step + 1e-6) + 1.0, spec);
   // Index-based so 0.1:2.5:0.1 gives exactly 25 values without accumulated rounding; each value
   // is rounded to 1e-9 m/s so the printed speeds are the intended decimals.
   const long n = std::lround(std::floor((last - first) / step + 1e-6));
@@ -54,20 +76,15 @@ std::vector<double> parse_speed_list(const std::string& spec) {
   if (range.size() == 3) {
     speeds = parse_range(range, spec);
   } else if (range.size() == 1) {
-    for (const std::string& item : split(spec, ',')) speeds.push_back(parse_number(item, spec));
+    const std::vector<std::string> items = split(spec, ',');
+    check_count(static_cast<double>(items.size()), spec);
+    for (const std::string& item : items) speeds.push_back(parse_number(item, spec));
   } else {
     throw std::invalid_argument("--speeds '" + spec +
                                 "': expected first:last:step or a comma list");
   }
   if (speeds.empty()) throw std::invalid_argument("--speeds '" + spec + "': no speeds");
-  for (double v : speeds) {
-    if (v < kMinSweepSpeedMps || v > kMaxSweepSpeedMps) {
-      std::ostringstream msg;
-      msg << "--speeds '" << spec << "': speed " << v << " m/s outside [" << kMinSweepSpeedMps
-          << ", " << kMaxSweepSpeedMps << "]";
-      throw std::invalid_argument(msg.str());
-    }
-  }
+  for (double v : speeds) check_speed(v, spec);
   return speeds;
 }
 

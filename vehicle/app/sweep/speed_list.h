@@ -8,6 +8,8 @@ namespace tunnelfly::app {
 
 constexpr double kMinSweepSpeedMps = 0.05;  // the reference flight's lower speed limit
 constexpr double kMaxSweepSpeedMps = 3.0;   // and its upper one (tunnelfly-vehicle --speed)
+// 1000 speeds x 10 seeds is already 10^4 flights; "0.05:3:1e-9" would be 3e9 values (24 GB).
+constexpr int kMaxSweepSpeeds = 1000;
 
 // Throws std::invalid_argument naming the spec and the limit it breaks.
 std::vector<double> parse_speed_list(const std::string& spec);
