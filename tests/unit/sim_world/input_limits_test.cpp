@@ -136,7 +136,7 @@ TEST(WorldInputLimits, NonWorldFilesAreNotEchoed) {
   EXPECT_NE(scalar.find("not a YAML world file"), std::string::npos) << scalar;
   EXPECT_EQ(scalar.find("some text"), std::string::npos) << scalar;
   // Not a regular file, or missing: "cannot read" with the path.
-  for (const std::string path : {std::string("/nonexistent/world.yaml"), ::testing::TempDir()}) {
+  for (const std::string& path : {std::string("/nonexistent/world.yaml"), ::testing::TempDir()}) {
     const std::string message = error_loading(path);
     EXPECT_NE(message.find("cannot read"), std::string::npos) << message;
     EXPECT_NE(message.find(path), std::string::npos) << message;
