@@ -12,6 +12,8 @@ tunnelfly_module(ground
     voxel_map.cpp
     station_core.cpp
     ground_link.cpp
+    client_sender.cpp
+    ws_frame_rules.cpp
     web_server.cpp
     ground_station.cpp
   PUBLIC_LIBS tunnelfly::common

@@ -1,8 +1,12 @@
 #pragma once
-// Civetweb behind a small interface: serves the dashboard's static files and the WebSocket /ws.
-// The WebSocket handshake is refused unless Origin is this server (a WebSocket is not covered by
-// the same-origin policy) and the query carries the right token (?token=...). Large messages are
-// reassembled from fragments and refused past a size cap. Civetweb stays in web_server.cpp.
+// Civetweb behind a small interface: serves the dashboard's static files (GET/HEAD only) and the
+// WebSocket /ws. The WebSocket handshake is refused unless Origin is this server (a WebSocket is
+// not covered by the same-origin policy), the query carries the right token (?token=...) and
+// fewer than max_ws_clients are open. Large messages are reassembled from fragments and refused
+// past a size cap; frames that break RFC 6455 close the connection. Each client has a bounded
+// send queue drained by its own writer thread (ground/client_sender.h): send() and broadcast()
+// never wait for the network, and a client that stops reading is dropped. Civetweb stays in
+// web_server.cpp.
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -16,8 +20,16 @@ struct WebServerConfig {
   int port = 8080;
   bool bind_any = false;      // allow a non-loopback host (e.g. 0.0.0.0) for a real network
   std::string document_root;  // the built dashboard (web/ in the build tree)
-  int num_threads = 16;       // Civetweb workers; each open WebSocket holds one
+  // Civetweb workers. Each open WebSocket holds one and so does every connection still sending
+  // its request headers (for at most request_timeout_ms): far more workers than WebSockets, so
+  // idle or half-sent connections cannot take the last one the operator needs.
+  int num_threads = 96;
+  int max_ws_clients = 8;                 // WebSocket handshakes beyond this are refused
+  int request_timeout_ms = 3000;          // whole request headers (and a stuck write) within this
   std::size_t max_message_bytes = 65536;  // reassembled WebSocket messages beyond this are refused
+  // A client whose unsent messages exceed this is dropped (well above a full map of a long
+  // tunnel, which a newcomer gets at once).
+  std::size_t max_queued_bytes = 8u << 20;
 };
 
 struct WebHandlers {
@@ -37,7 +49,7 @@ class WebServer {
   WebServer(const WebServer&) = delete;
   WebServer& operator=(const WebServer&) = delete;
 
-  // Safe from any thread; unknown or closed clients are ignored.
+  // Safe from any thread and never blocks on a client; unknown or closed clients are ignored.
   void send(int client_id, bool binary, const std::string& data);
   void broadcast(bool binary, const std::string& data);
   std::size_t client_count() const;

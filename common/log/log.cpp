@@ -11,10 +11,11 @@ namespace {
 
 const double* g_sim_time_s = nullptr;
 
-// Logs go to stderr so stdout stays free for the machine-readable summary line.
+// Logs go to stderr so stdout stays free for the machine-readable summary line. The thread-safe
+// sink: the ground logs from Civetweb workers, per-client writers and its DDS loop at once.
 spdlog::logger& logger() {
   static std::shared_ptr<spdlog::logger> instance = [] {
-    auto l = spdlog::stderr_color_st("tunnelfly");
+    auto l = spdlog::stderr_color_mt("tunnelfly");
     l->set_pattern("[%^%l%$] %v");
     return l;
   }();

@@ -4,6 +4,8 @@
 #                               playing the browser (operator flight, ground restart, bad commands)
 #   ground_station_integration  ground-only behaviour against fake_vehicle_fixture (TEST FIXTURE:
 #                               scripted vehicle on the real VehicleLink)
+#   web_server_attack_integration  the real WebServer (Civetweb, loopback) attacked with raw
+#                               sockets: slow reader, idle/half-sent connections, methods, frames
 find_package(civetweb CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -12,7 +14,7 @@ find_package(octomap REQUIRED CONFIG)
 # Harness shared by the integration tests (and the ground bench): child processes, a WebSocket
 # client that plays the browser, isolated domains, ground and vehicle launchers.
 add_library(tunnelfly_test_harness STATIC
-  process_harness.cpp ws_test_client.cpp ground_test_support.cpp)
+  process_harness.cpp ws_test_client.cpp ground_test_support.cpp raw_socket.cpp)
 target_include_directories(tunnelfly_test_harness PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tunnelfly_test_harness
   PUBLIC nlohmann_json::nlohmann_json civetweb::civetweb tunnelfly::ground)
@@ -29,6 +31,11 @@ tunnelfly_gtest(ground_station_integration LABELS integration TIMEOUT 180
   LIBS tunnelfly_test_harness
   ENV "${tunnelfly_loopback_dds}")
 add_dependencies(ground_station_integration fake_vehicle_fixture tunnelfly-ground)
+
+# No DDS: each test starts its own WebServer; wall time is network timeouts (~60 s in all).
+tunnelfly_gtest(web_server_attack_integration LABELS integration TIMEOUT 180
+  SOURCES web_server_attack_test.cpp
+  LIBS tunnelfly_test_harness)
 
 # Three real flights of ~15 s simulated each (paced to the wall clock; ~40 s each on a loaded
 # 2-core machine).

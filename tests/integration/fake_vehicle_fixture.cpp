@@ -69,12 +69,14 @@ struct Options {
   double state_rate_hz = 20.0;
   double tunnel_length_m = 6.0;
   double map_period_s = 0.2;
+  double reveal_step_m = 0.5;  // tunnel axis revealed per map update
   double full_every_m = 2.0;
   double duration_s = 0.0;
   int domain_id = 0;
 };
 
-// Reveals the tube wall 0.5 m of axis at a time, as a mapping vehicle would.
+// Reveals the tube wall a few decimetres of axis at a time (--reveal-step), as a mapping vehicle
+// would.
 class TunnelMap {
  public:
   explicit TunnelMap(double length_m) : tree_(kResolution), length_m_(length_m) {}
@@ -120,6 +122,7 @@ class FakeVehicle {
       const double now = wall_s();
       if (options_.duration_s > 0 && now - t0 > options_.duration_s) break;
       link_.heartbeat(now);
+      report_ground_link(now);
       handle_commands(now);
       fly(now, now - t0);
       if (now >= next_map) {
@@ -151,6 +154,16 @@ class FakeVehicle {
     return c;
   }
 
+  // One line per change of the vehicle's view of the ground link, as the real vehicle would act on
+  // it (tests assert the ground's heartbeats never stop while it is attacked).
+  void report_ground_link(double now) {
+    const bool lost = link_.link_lost(now);
+    if (std::isinf(link_.ground_heartbeat_age_s(now)) || lost == ground_lost_) return;
+    ground_lost_ = lost;
+    std::printf("fake_vehicle_fixture: ground link %s\n", lost ? "lost" : "up");
+    std::fflush(stdout);
+  }
+
   void set_state(MissionState to, double now, const std::string& why) {
     if (to == state_) return;
     link_.publish_event({0, now, state_, to, messages::EventLevel::kInfo, why});
@@ -170,7 +183,7 @@ class FakeVehicle {
 
   void publish_map(double now) {
     if (revealed_m_ >= map_.length_m()) return;
-    const double x1 = std::min(map_.length_m(), revealed_m_ + 0.5);
+    const double x1 = std::min(map_.length_m(), revealed_m_ + options_.reveal_step_m);
     const auto changed = map_.reveal(revealed_m_, x1);
     revealed_m_ = x1;
     // First update (and every full_every_m of tunnel) as a full snapshot, the rest as regions.
@@ -292,6 +305,7 @@ class FakeVehicle {
   TunnelMap map_;
   map_codec::MapEncoder encoder_;
   MissionState state_ = MissionState::kInit;
+  bool ground_lost_ = true;  // until the first ground heartbeat
   Vec3 p_ = Vec3(-1.0, 0.0, 0.2);
   double speed_setpoint_ = 1.0;
   double speed_now_ = 0.0;
@@ -315,7 +329,9 @@ int main(int argc, char** argv) {
   app.add_option("--await-after", o.await_after_s, "Seconds until AWAIT_OPERATOR")
       ->check(CLI::PositiveNumber);
   app.add_option("--state-rate", o.state_rate_hz)->check(CLI::Range(1.0, 1000.0));
-  app.add_option("--tunnel-length", o.tunnel_length_m)->check(CLI::Range(0.5, 200.0));
+  app.add_option("--tunnel-length", o.tunnel_length_m)->check(CLI::Range(0.5, 500.0));
+  app.add_option("--reveal-step", o.reveal_step_m, "Metres of tunnel per map update")
+      ->check(CLI::Range(0.1, 20.0));
   app.add_option("--map-period", o.map_period_s)->check(CLI::Range(0.01, 10.0));
   app.add_option("--full-every", o.full_every_m, "Metres of tunnel between full snapshots")
       ->check(CLI::Range(0.5, 1e6));

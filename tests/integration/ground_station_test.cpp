@@ -7,15 +7,23 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <memory>
+#include <thread>
 
 #include "tests/integration/ground_test_support.h"
+#include "tests/integration/raw_socket.h"
 
 namespace tunnelfly::testing {
 namespace {
 
 using nlohmann::json;
+
+double wall_s() {
+  using namespace std::chrono;
+  return duration<double>(system_clock::now().time_since_epoch()).count();
+}
 
 class GroundStationTest : public ::testing::Test {
  protected:
@@ -108,6 +116,50 @@ TEST_F(GroundStationTest, CommandFloodIsRateLimited) {
                 }).is_null();
       },
       5.0));
+}
+
+TEST_F(GroundStationTest, BrowserThatStopsReadingDoesNotStopTheGround) {
+  // 400 m of tunnel in 100 updates: the full map a browser gets on connecting (~4.5 MB) is more
+  // than a non-reading peer's socket buffers take (~3 MB on loopback), so the ground's writes to
+  // it stick at once, and the map is complete before the measurement (no decoding load then).
+  start_vehicle({"--tunnel-length", "400", "--reveal-step", "4", "--map-period", "0.02",
+                 "--full-every", "1000"});
+  start_ground();
+  ASSERT_TRUE(vehicle_->wait_for_line("ground link up", 10.0)) << vehicle_->output();
+  Operator op(port_);
+  ASSERT_TRUE(op.connected());
+  ASSERT_TRUE(op.ws().wait_map([](std::size_t, uint64_t seq) { return seq >= 100; }, 30.0))
+      << "map sequence " << op.ws().map_sequence();
+  RawSocket slow(port_, 4096);
+  ASSERT_TRUE(slow.websocket_handshake(port_, kTestToken));
+  const double t0 = wall_s();
+
+  // 7 s: longer than the vehicle's 5 s link-loss timeout, so a stalled ground would show.
+  double worst_ack_s = 0.0;
+  for (int i = 0; i < 14; ++i) {
+    const double sent = wall_s();
+    const json answer = op.command("set_speed", 1.0, 3.0);
+    worst_ack_s = std::max(worst_ack_s, answer.is_null() ? 1e9 : wall_s() - sent);
+    EXPECT_EQ(answer.is_null() ? "(none)" : answer.value("result", ""), "accepted")
+        << answer.dump();
+    const double rest_s = 0.5 - (wall_s() - sent);
+    if (rest_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(rest_s));
+  }
+  const double t1 = wall_s();
+  std::size_t states = 0;
+  for (const json& m : op.ws().messages()) {
+    const double t = m.is_object() ? m.value("_rx_wall_s", 0.0) : 0.0;
+    states += m.is_object() && m.value("type", "") == "state" && t >= t0 && t < t1;
+  }
+  const double rate_hz = states / (t1 - t0);
+  std::printf(
+      "[measure] real ground, stuck browser: operator %.1f Hz state, worst ack %.0f ms "
+      "over %.1f s; operator map %zu frame bytes\n",
+      rate_hz, 1e3 * worst_ack_s, t1 - t0, op.ws().map_bytes());
+  EXPECT_GE(rate_hz, 15.0);
+  EXPECT_LT(worst_ack_s, 1.0);
+  EXPECT_EQ(vehicle_->output().find("ground link lost"), std::string::npos) << vehicle_->output();
+  EXPECT_TRUE(slow.wait_closed(10.0)) << "the stuck browser was not dropped";
 }
 
 TEST_F(GroundStationTest, RestartedGroundGetsTheWholeMapBack) {
