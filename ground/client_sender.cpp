@@ -19,22 +19,27 @@ bool ClientSender::enqueue(int opcode, std::shared_ptr<const std::string> data) 
                    " bytes (the browser is not reading)");
     return false;
   }
-  cv_.notify_one();
+  cv_.notify_all();
   return true;
 }
 
 // Marks the client dropped, frees its queue and tells the owner (outside the lock: drop_ closes
-// the socket and logs).
+// the socket and logs). stop() waits for a drop_ in flight: once the connection is closed its
+// socket number may belong to another connection.
 void ClientSender::fail(std::unique_lock<std::mutex>& lock, const std::string& reason) {
   const bool first = !dropped_;
   dropped_ = true;
   stopping_ = true;
   queue_.clear();
   queued_bytes_ = 0;
-  cv_.notify_one();
+  cv_.notify_all();
+  if (!first) return;
+  ++drops_in_flight_;
   lock.unlock();
-  if (first) drop_(reason);
+  drop_(reason);
   lock.lock();
+  --drops_in_flight_;
+  cv_.notify_all();
 }
 
 void ClientSender::run() {
@@ -57,7 +62,7 @@ void ClientSender::run() {
 void ClientSender::stop() {
   std::unique_lock<std::mutex> lock(mutex_);
   stopping_ = true;
-  cv_.notify_one();
+  cv_.notify_all();
   if (writing_ && !dropped_) {
     // The write may be stuck on a peer that does not read: ending the socket ends it.
     dropped_ = true;
@@ -65,6 +70,7 @@ void ClientSender::stop() {
     drop_("closed");
     lock.lock();
   }
+  cv_.wait(lock, [&] { return drops_in_flight_ == 0; });
   lock.unlock();
   if (writer_.joinable() && writer_.get_id() != std::this_thread::get_id()) writer_.join();
 }

@@ -51,6 +51,7 @@ class ClientSender {
   bool stopping_ = false;
   bool dropped_ = false;
   bool writing_ = false;
+  int drops_in_flight_ = 0;  // drop_ calls running outside the lock
   std::thread writer_;
 };
 
