@@ -21,6 +21,7 @@ endif()
 option(TUNNELFLY_BUILD_TESTS "Build unit, integration and e2e tests" ON)
 option(TUNNELFLY_BUILD_BENCH "Build benchmarks (never part of ctest)" ON)
 option(TUNNELFLY_WERROR "Treat warnings as errors" OFF)
+option(TUNNELFLY_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(TUNNELFLY_WERROR)

@@ -33,6 +33,15 @@ std::optional<uint64_t> read_command_id(const json& v) {
   return std::nullopt;
 }
 
+// At most max_bytes of s, cut before a UTF-8 continuation byte: the message is sent back as JSON,
+// and nlohmann's dump() throws on a split character (found by tests/fuzz/fuzz_ws_command).
+std::string utf8_prefix(const std::string& s, std::size_t max_bytes) {
+  if (s.size() <= max_bytes) return s;
+  std::size_t n = max_bytes;
+  while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;
+  return s.substr(0, n);
+}
+
 }  // namespace
 
 std::string_view command_kind_name(CommandKind kind) {
@@ -95,7 +104,7 @@ CommandParseResult parse_command(std::string_view text, std::string_view expecte
   const auto kind = parse_command_kind(kind_field->get_ref<const std::string&>());
   if (!kind) {
     return fail("unknown_kind",
-                "unknown kind '" + kind_field->get<std::string>().substr(0, 40) +
+                "unknown kind '" + utf8_prefix(kind_field->get<std::string>(), 40) +
                     "' (confirm_entrance, set_speed, hold, abort, resume)",
                 id);
   }

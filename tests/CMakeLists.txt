@@ -1,5 +1,6 @@
 # unit/<module> holds GoogleTest suites labelled "unit"; integration/ multi-process and closed-loop
-# suites labelled "integration"; bench/ benchmarks, built but never run by ctest.
+# suites labelled "integration"; bench/ benchmarks, built but never run by ctest; fuzz/ libFuzzer
+# targets (TUNNELFLY_FUZZ).
 set(TUNNELFLY_TEST_DIRS
   unit/common unit/sim_world unit/sim_worldgen unit/sim_physics unit/sim_sensors unit/control
   unit/estimation unit/mapping unit/planning unit/mission unit/transport unit/ground unit/app_sweep
@@ -10,6 +11,10 @@ foreach(dir IN LISTS TUNNELFLY_TEST_DIRS)
     add_subdirectory(${dir})
   endif()
 endforeach()
+# fuzz/: libFuzzer targets (clang), never registered with ctest.
+if(TUNNELFLY_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(TUNNELFLY_BUILD_BENCH)
   find_package(benchmark QUIET)
   foreach(dir common sim_world sim_physics sim_sensors control mapping planning estimation mission

@@ -85,9 +85,15 @@ ApplyResult MapDecoder::apply_full(const MapUpdate& update) {
     return corrupt(update, "tree resolution " + std::to_string(tree->getResolution()) +
                                " != resolution_m " + std::to_string(update.resolution_m));
   }
+  const std::uint64_t occupied = expanded_voxel_count(*tree, true);
+  if (occupied > kMaxOccupiedVoxels) {
+    return corrupt(update, std::to_string(occupied) + " occupied voxels, limit " +
+                               std::to_string(kMaxOccupiedVoxels));
+  }
   tree_ = std::move(tree);
   last_sequence_ = update.sequence;
   need_full_ = false;
+  occupied_bound_ = occupied;
   return {ApplyStatus::kApplied, "full snapshot " + seq(update.sequence)};
 }
 
@@ -117,9 +123,33 @@ ApplyResult MapDecoder::apply_region(const MapUpdate& update) {
     need_full_ = true;  // this update's changes are lost
     return corrupt(update, region ? "region leaves lie outside box_min/box_max" : error);
   }
+  std::uint64_t occupied = 0;
+  if (auto refused = check_limits(*region, update, &occupied)) {
+    need_full_ = true;  // this update's changes are lost
+    return *refused;
+  }
   overwrite_from(*region, tree_.get());
+  occupied_bound_ += occupied;
   last_sequence_ = update.sequence;
   return {ApplyStatus::kApplied, "region update " + seq(update.sequence)};
+}
+
+// Refuses a region that would take the expansion past the limits (nullopt: fine, *occupied set).
+// A region too large is corrupt; a map grown past the bound by many regions waits for the
+// vehicle's next full snapshot, whose count is exact.
+std::optional<ApplyResult> MapDecoder::check_limits(const octomap::OcTree& region,
+                                                    const MapUpdate& update,
+                                                    std::uint64_t* occupied) const {
+  const std::uint64_t all = expanded_voxel_count(region, false);
+  if (all > kMaxRegionVoxels) {
+    return corrupt(update, "region covers " + std::to_string(all) + " voxels, limit " +
+                               std::to_string(kMaxRegionVoxels));
+  }
+  *occupied = expanded_voxel_count(region, true);
+  if (occupied_bound_ + *occupied <= kMaxOccupiedVoxels) return std::nullopt;
+  return ApplyResult{ApplyStatus::kNeedFullSnapshot,
+                     "region update " + seq(update.sequence) + " could take the map past " +
+                         std::to_string(kMaxOccupiedVoxels) + " occupied voxels"};
 }
 
 VoxelCloud MapDecoder::occupied_voxels() const {

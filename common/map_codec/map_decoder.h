@@ -5,6 +5,7 @@
 // parses it.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "common/map_codec/map_update.h"
@@ -30,6 +31,12 @@ struct ApplyResult {
 
 class MapDecoder {
  public:
+  // Expansion limits (occupied_voxels() makes one point per voxel, a region writes each voxel):
+  // far above a flight's map (~10^5 occupied voxels, regions of ~10^4), far below what a pruned
+  // leaf near the root stands for (2^45). Found by tests/fuzz/fuzz_map_decoder.
+  static constexpr std::uint64_t kMaxOccupiedVoxels = std::uint64_t{1} << 22;
+  static constexpr std::uint64_t kMaxRegionVoxels = std::uint64_t{1} << 22;
+
   MapDecoder();
   ~MapDecoder();
   MapDecoder(MapDecoder&&) noexcept;
@@ -48,10 +55,14 @@ class MapDecoder {
  private:
   ApplyResult apply_full(const MapUpdate& update);
   ApplyResult apply_region(const MapUpdate& update);
+  std::optional<ApplyResult> check_limits(const octomap::OcTree& region, const MapUpdate& update,
+                                          std::uint64_t* occupied) const;
 
   std::unique_ptr<octomap::OcTree> tree_;
   std::uint64_t last_sequence_ = 0;
   bool need_full_ = true;
+  // Occupied voxels of the tree at most: exact at a full snapshot, plus each region's since.
+  std::uint64_t occupied_bound_ = 0;
 };
 
 }  // namespace tunnelfly::map_codec

@@ -207,4 +207,14 @@ VoxelCloud occupied_voxels(const octomap::OcTree& tree) {
   return cloud;
 }
 
+std::uint64_t expanded_voxel_count(const octomap::OcTree& tree, bool occupied_only) {
+  const unsigned max_depth = tree.getTreeDepth();
+  std::uint64_t n = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (occupied_only && !tree.isNodeOccupied(*it)) continue;
+    n += std::uint64_t{1} << (3 * (max_depth - it.getDepth()));
+  }
+  return n;
+}
+
 }  // namespace tunnelfly::map_codec

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 namespace tunnelfly::ground {
 namespace {
 
@@ -58,6 +60,21 @@ TEST(CommandParser, RefusesUnknownKindsAndBadFields) {
   EXPECT_EQ(code_of(t + R"("kind":"set_speed","value":"fast","command_id":1})"), "bad_value");
   EXPECT_EQ(code_of(t + R"("kind":"hold","value":"x","command_id":1})"), "bad_value");
   EXPECT_EQ(code_of(t + R"("kind":"hold","value":null,"command_id":1})"), "ok");
+}
+
+// The error goes back to the browser as JSON: a kind cut inside a multi-byte character made
+// dump() throw and took the ground down (tests/fuzz/fuzz_ws_command's first find).
+TEST(CommandParser, ShortensAnUnknownKindOnACharacterBoundary) {
+  for (const std::string tail : {R"(\u00e9)", R"(\u15e9)", R"(\ud83d\ude80)"}) {  // 2, 3, 4 bytes
+    const std::string kind = std::string(39, 'k') + tail + "x";
+    const auto r = parse_command(
+        R"({"token":")" + kToken + R"(","kind":")" + kind + R"(","command_id":2})", kToken);
+    ASSERT_TRUE(r.error);
+    EXPECT_EQ(r.error->code, "unknown_kind");
+    const auto dump = [&] { return nlohmann::json{{"message", r.error->message}}.dump(); };
+    EXPECT_NO_THROW(dump()) << tail;
+    EXPECT_NE(r.error->message.find(std::string(39, 'k')), std::string::npos);
+  }
 }
 
 TEST(CommandParser, ReportsTheClientCommandIdWhenReadable) {

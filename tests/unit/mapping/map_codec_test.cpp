@@ -171,6 +171,38 @@ TEST(MapCodec, CorruptBytesGiveAClearErrorAndLeaveTheMap) {
   EXPECT_EQ(other.apply(region).status, ApplyStatus::kCorrupt);
 }
 
+// One occupied leaf just below the root stands for 2^45 voxels: expanding it (for the browser, or
+// into the map) would never finish (root byte 0x02: child 0 is an occupied leaf). Found by
+// tests/fuzz/fuzz_map_decoder; refused, not expanded.
+TEST(MapCodec, PrunedLeafNearTheRootIsRefusedNotExpanded) {
+  const std::string huge_leaf =
+      "# Octomap OcTree binary file\nid OcTree\nsize 2\nres 0.05\ndata\n" +
+      std::string("\x02\x00", 2);
+  MapUpdate full;
+  full.sequence = 1;
+  full.full = true;
+  full.resolution_m = 0.05;
+  full.zstd_bytes = zstd_of(huge_leaf);
+  MapDecoder decoder;
+  const auto r = decoder.apply(full);
+  EXPECT_EQ(r.status, ApplyStatus::kCorrupt) << r.message;
+  EXPECT_NE(r.message.find("occupied voxels, limit"), std::string::npos) << r.message;
+  EXPECT_TRUE(decoder.occupied_voxels().centers.empty());
+
+  Flight flight;
+  flight.step(1, 0.0);
+  ASSERT_TRUE(decoder.apply(flight.updates[0]).applied());
+  MapUpdate region = full;
+  region.sequence = decoder.last_sequence() + 1;
+  region.full = false;
+  region.box_min = Vec3::Constant(-1e9);
+  region.box_max = Vec3::Constant(1e9);
+  const auto rr = decoder.apply(region);
+  EXPECT_EQ(rr.status, ApplyStatus::kCorrupt) << rr.message;
+  EXPECT_NE(rr.message.find("region covers"), std::string::npos) << rr.message;
+  EXPECT_TRUE(decoder.needs_full_snapshot());
+}
+
 std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("tunnelfly_mapping_" + name)).string();
 }
