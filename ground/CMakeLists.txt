@@ -14,6 +14,8 @@ tunnelfly_module(ground
     ground_link.cpp
     client_sender.cpp
     ws_frame_rules.cpp
+    ws_frame_reader.cpp
+    ws_session.cpp
     web_server.cpp
     ground_station.cpp
   PUBLIC_LIBS tunnelfly::common

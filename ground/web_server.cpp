@@ -7,6 +7,7 @@
 #include <sys/socket.h>
 #include <sys/stat.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -18,7 +19,7 @@
 #include "common/log/log.h"
 #include "ground/client_sender.h"
 #include "ground/command_parser.h"
-#include "ground/ws_frame_rules.h"
+#include "ground/ws_session.h"
 
 namespace tunnelfly::ground {
 namespace {
@@ -87,10 +88,8 @@ struct Connection {
   int client_id = 0;
   int fd = -1;
   std::shared_ptr<ClientSender> sender;
-  FrameRules rules;
-  std::string partial;  // fragments of the message being received
-  bool partial_binary = false;
-  bool overflow = false;  // current message exceeded the cap: drop until FIN
+  std::unique_ptr<WsSession> session;
+  bool own_reader = false;  // read_socket() had the socket: Civetweb's reader must not go on
 };
 
 }  // namespace
@@ -109,6 +108,7 @@ struct WebServer::Impl {
   // failed never reaches on_ready and expires.
   std::map<const mg_connection*, std::chrono::steady_clock::time_point> handshakes;
   int next_client_id = 1;
+  std::atomic<bool> stopping{false};  // read_socket() loops end when set
 
   static int on_connect(const mg_connection* conn, void* cbdata) {
     Impl* self = static_cast<Impl*>(cbdata);
@@ -149,8 +149,32 @@ struct WebServer::Impl {
       c->sender = self->make_sender(conn, c->client_id, c->fd);
       self->clients[c->client_id] = c->sender;
     }
-    if (c->fd < 0) log::warn("web client " + std::to_string(c->client_id) + ": socket not found");
+    c->session = self->make_session(c->client_id, c->sender);
     if (self->handlers.on_open) self->handlers.on_open(c->client_id);
+    if (c->fd < 0) {
+      log::warn("web client " + std::to_string(c->client_id) +
+                ": socket not found, Civetweb reads");
+      return;
+    }
+    // This worker reads the frames itself (Civetweb's reader would start after this returns);
+    // then the socket is shut so that Civetweb's reader ends at once and on_close follows.
+    c->own_reader = true;
+    c->session->read_socket(c->fd, self->stopping);
+    shutdown(c->fd, SHUT_RDWR);
+  }
+
+  std::unique_ptr<WsSession> make_session(int id, const std::shared_ptr<ClientSender>& sender) {
+    WsSession::Callbacks cb;
+    cb.on_text = [this, id](std::string_view text) {
+      if (handlers.on_text) handlers.on_text(id, text);
+    };
+    cb.on_refused = [this, id](const std::string& code, const std::string& message) {
+      if (handlers.on_refused) handlers.on_refused(id, code, message);
+    };
+    cb.on_ping = [sender](std::string payload) {
+      sender->enqueue(MG_WEBSOCKET_OPCODE_PONG, std::make_shared<std::string>(std::move(payload)));
+    };
+    return std::make_unique<WsSession>(id, config.max_message_bytes, std::move(cb));
   }
 
   std::shared_ptr<ClientSender> make_sender(mg_connection* conn, int id, int fd) {
@@ -165,56 +189,12 @@ struct WebServer::Impl {
     return std::make_shared<ClientSender>(config.max_queued_bytes, write, drop);
   }
 
-  static int on_data(mg_connection* conn, int bits, char* data, size_t len, void* cbdata) {
-    Impl* self = static_cast<Impl*>(cbdata);
+  // Frames Civetweb parsed: only when the socket was not found (no mask-bit check then), or
+  // bytes it buffered before read_socket() took over, which end the connection.
+  static int on_data(mg_connection* conn, int bits, char* data, size_t len, void*) {
     auto* c = static_cast<Connection*>(mg_get_user_connection_data(conn));
-    if (!c || !c->sender) return 0;
-    if (const auto bad = c->rules.violation(bits, len)) {
-      log::warn("web client " + std::to_string(c->client_id) + " closed: " + *bad);
-      return 0;
-    }
-    const int opcode = bits & 0x0f;
-    if (opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE) return 0;
-    if (opcode == MG_WEBSOCKET_OPCODE_PING) {
-      c->sender->enqueue(MG_WEBSOCKET_OPCODE_PONG, std::make_shared<std::string>(data, len));
-      return 1;
-    }
-    if (opcode == MG_WEBSOCKET_OPCODE_PONG) return 1;
-    self->assemble(c, opcode, (bits & 0x80) != 0, data, len);
-    return 1;
-  }
-
-  // Appends a data frame to the message being received and hands over complete messages.
-  void assemble(Connection* c, int opcode, bool fin, const char* data, size_t len) {
-    if (opcode == MG_WEBSOCKET_OPCODE_TEXT || opcode == MG_WEBSOCKET_OPCODE_BINARY) {
-      c->partial.clear();
-      c->overflow = false;
-      c->partial_binary = opcode == MG_WEBSOCKET_OPCODE_BINARY;
-    }
-    if (!c->overflow) {
-      if (c->partial.size() + len > config.max_message_bytes) {
-        c->overflow = true;
-        c->partial.clear();
-      } else {
-        c->partial.append(data, len);
-      }
-    }
-    if (!fin) return;
-    if (c->overflow) {
-      if (handlers.on_refused) {
-        handlers.on_refused(
-            c->client_id, "too_large",
-            "message exceeds " + std::to_string(config.max_message_bytes) + " bytes");
-      }
-    } else if (c->partial_binary) {
-      if (handlers.on_refused) {
-        handlers.on_refused(c->client_id, "binary_not_accepted", "commands are JSON text messages");
-      }
-    } else if (handlers.on_text) {
-      handlers.on_text(c->client_id, c->partial);
-    }
-    c->partial.clear();
-    c->overflow = false;
+    if (!c || !c->sender || c->own_reader) return 0;
+    return c->session->on_frame(bits, std::string_view(data, len), len, false) ? 1 : 0;
   }
 
   static void on_close(const mg_connection* conn, void* cbdata) {
@@ -323,6 +303,7 @@ WebServer::WebServer(const WebServerConfig& config, WebHandlers handlers, std::s
 }
 
 WebServer::~WebServer() {
+  impl_->stopping = true;
   if (impl_->ctx) mg_stop(impl_->ctx);
 }
 

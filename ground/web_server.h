@@ -3,7 +3,8 @@
 // WebSocket /ws. The WebSocket handshake is refused unless Origin is this server (a WebSocket is
 // not covered by the same-origin policy), the query carries the right token (?token=...) and
 // fewer than max_ws_clients are open. Large messages are reassembled from fragments and refused
-// past a size cap; frames that break RFC 6455 close the connection. Each client has a bounded
+// past a size cap; frames that break RFC 6455 close the connection (each WebSocket's worker reads
+// its frames itself: ground/ws_session.h). Each client has a bounded
 // send queue drained by its own writer thread (ground/client_sender.h): send() and broadcast()
 // never wait for the network, and a client that stops reading is dropped. Civetweb stays in
 // web_server.cpp.

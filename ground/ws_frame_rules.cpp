@@ -3,7 +3,7 @@
 namespace tunnelfly::ground {
 namespace {
 
-constexpr int kContinuation = 0x0, kText = 0x1, kBinary = 0x2, kClose = 0x8, kPong = 0xA;
+constexpr int kContinuation = 0x0, kBinary = 0x2, kClose = 0x8, kPong = 0xA;
 
 bool reserved(int opcode) { return (opcode > kBinary && opcode < kClose) || opcode > kPong; }
 

@@ -2,7 +2,7 @@
 // RFC 6455 section 5 rules on the frames a browser sends that Civetweb 1.15 does not enforce
 // (it hands every frame to the data handler): reserved opcodes, RSV bits without an extension,
 // control frames over 125 bytes or fragmented, continuations out of place. One per connection.
-// Not checkable here: the mask bit (Civetweb unmasks and does not pass it on).
+// The mask bit and length fields are FrameReader's (ground/ws_frame_reader.h).
 #include <cstddef>
 #include <optional>
 #include <string>

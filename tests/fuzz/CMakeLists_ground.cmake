@@ -1,5 +1,5 @@
-# Ground fuzz targets (libFuzzer, clang): the browser's WebSocket command parser and the map
-# decoder. Each compiles the code under test itself so it is instrumented; the libraries it sits
+# Ground fuzz targets (libFuzzer, clang): the browser's WebSocket bytes (frame reader, session,
+# command parser) and the map decoder. Each compiles the code under test itself so it is instrumented; the libraries it sits
 # on (nlohmann_json, OctoMap, zstd) are Debian's. Seed corpora: corpus/ws_command/ and
 # corpus/map_decoder/ (the latter written by make_map_decoder_seeds).
 find_package(nlohmann_json 3 REQUIRED)
@@ -10,8 +10,14 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 set(tunnelfly_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
   -fno-omit-frame-pointer -g -O1)
 
-add_executable(fuzz_ws_command fuzz_ws_command.cpp ${PROJECT_SOURCE_DIR}/ground/command_parser.cpp)
-target_link_libraries(fuzz_ws_command PRIVATE nlohmann_json::nlohmann_json)
+find_package(spdlog REQUIRED)
+add_executable(fuzz_ws_command fuzz_ws_command.cpp
+  ${PROJECT_SOURCE_DIR}/ground/command_parser.cpp
+  ${PROJECT_SOURCE_DIR}/ground/ws_frame_reader.cpp
+  ${PROJECT_SOURCE_DIR}/ground/ws_frame_rules.cpp
+  ${PROJECT_SOURCE_DIR}/ground/ws_session.cpp
+  ${PROJECT_SOURCE_DIR}/common/log/log.cpp)
+target_link_libraries(fuzz_ws_command PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog)
 
 add_executable(fuzz_map_decoder fuzz_map_decoder.cpp
   ${PROJECT_SOURCE_DIR}/common/map_codec/map_decoder.cpp

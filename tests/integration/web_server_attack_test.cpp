@@ -286,6 +286,8 @@ TEST_F(WebServerAttackTest, ProtocolViolationsCloseTheWebSocket) {
       {"fragmented ping", ws_frame(0x09, "x")},
       {"continuation without a message", ws_frame(0x80, "{}")},
       {"text inside a fragmented text", ws_frame(0x01, "{") + ws_frame(0x81, "{}")},
+      {"unmasked text", ws_frame(0x81, "{\"id\":1}", false)},
+      {"length 5 in a 16-bit field", std::string("\x81\xfe\x00\x05", 4) + "abcd" + "hello"},
   };
   for (const auto& [what, frames] : bad) {
     RawSocket s(port_);
