@@ -174,7 +174,11 @@ struct WebServer::Impl {
     cb.on_ping = [sender](std::string payload) {
       sender->enqueue(MG_WEBSOCKET_OPCODE_PONG, std::make_shared<std::string>(std::move(payload)));
     };
-    return std::make_unique<WsSession>(id, config.max_message_bytes, std::move(cb));
+    cb.send_ping = [sender] {
+      sender->enqueue(MG_WEBSOCKET_OPCODE_PING, std::make_shared<std::string>());
+    };
+    return std::make_unique<WsSession>(id, config.max_message_bytes, config.ws_idle_timeout_ms,
+                                       std::move(cb));
   }
 
   std::shared_ptr<ClientSender> make_sender(mg_connection* conn, int id, int fd) {

@@ -25,8 +25,11 @@ struct WebServerConfig {
   // its request headers (for at most request_timeout_ms): far more workers than WebSockets, so
   // idle or half-sent connections cannot take the last one the operator needs.
   int num_threads = 96;
-  int max_ws_clients = 8;                 // WebSocket handshakes beyond this are refused
-  int request_timeout_ms = 3000;          // whole request headers (and a stuck write) within this
+  int max_ws_clients = 8;         // WebSocket handshakes beyond this are refused
+  int request_timeout_ms = 3000;  // whole request headers (and a stuck write) within this
+  // A WebSocket silent this long is closed (pinged after a third of it; browsers answer pings),
+  // so a dead tab's connection does not hold one of the max_ws_clients slots for ever.
+  int ws_idle_timeout_ms = 30000;
   std::size_t max_message_bytes = 65536;  // reassembled WebSocket messages beyond this are refused
   // A client whose unsent messages exceed this is dropped (well above a full map of a long
   // tunnel, which a newcomer gets at once).

@@ -4,6 +4,7 @@
 #include <sys/socket.h>
 
 #include <cerrno>
+#include <chrono>
 #include <vector>
 
 #include "common/log/log.h"
@@ -16,9 +17,11 @@ constexpr int kText = 0x1, kBinary = 0x2, kClose = 0x8, kPing = 0x9, kPong = 0xA
 
 }  // namespace
 
-WsSession::WsSession(int client_id, std::size_t max_message_bytes, Callbacks callbacks)
+WsSession::WsSession(int client_id, std::size_t max_message_bytes, int idle_timeout_ms,
+                     Callbacks callbacks)
     : client_id_(client_id),
       max_message_bytes_(max_message_bytes),
+      idle_timeout_ms_(idle_timeout_ms),
       callbacks_(std::move(callbacks)) {}
 
 bool WsSession::on_frame(int bits, std::string_view payload, std::uint64_t length, bool skipped) {
@@ -72,17 +75,33 @@ void WsSession::refuse(const std::string& code, const std::string& message) {
 std::string WsSession::read_socket(int fd, const std::atomic<bool>& stop) {
   FrameReader reader(max_message_bytes_);
   std::vector<char> buf(16384);
+  using Clock = std::chrono::steady_clock;
+  const auto idle = std::chrono::milliseconds(idle_timeout_ms_);
+  auto last_rx = Clock::now(), last_ping = last_rx;
   while (!stop.load()) {
     pollfd p{fd, POLLIN, 0};
     const int r = ::poll(&p, 1, 200);
     if (r < 0 && errno != EINTR) return "poll failed";
-    if (r <= 0) continue;
+    if (r <= 0) {
+      const auto now = Clock::now();
+      if (now - last_rx > idle) {
+        log::warn("web client " + std::to_string(client_id_) + " closed: silent for " +
+                  std::to_string(idle_timeout_ms_) + " ms");
+        return "idle";
+      }
+      if (now - last_rx > idle / 3 && now - last_ping > idle / 3 && callbacks_.send_ping) {
+        callbacks_.send_ping();
+        last_ping = now;
+      }
+      continue;
+    }
     const ssize_t n = ::recv(fd, buf.data(), buf.size(), 0);
     if (n == 0) return "closed by the peer";
     if (n < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) continue;
       return "receive failed";
     }
+    last_rx = Clock::now();
     reader.feed(buf.data(), static_cast<std::size_t>(n));
     while (auto f = reader.next()) {
       if (!on_frame(f->bits, f->payload, f->length, f->skipped)) return "closed";

@@ -20,15 +20,19 @@ class WsSession {
     std::function<void(std::string_view text)> on_text;
     std::function<void(const std::string& code, const std::string& message)> on_refused;
     std::function<void(std::string payload)> on_ping;  // answer with a pong of this payload
+    std::function<void()> send_ping;                   // the peer has been silent a while
   };
 
-  WsSession(int client_id, std::size_t max_message_bytes, Callbacks callbacks);
+  // idle_timeout_ms: a peer silent this long is closed; it is pinged after a third of it (a
+  // browser answers pings by itself), so only a dead or stalled peer is silent that long.
+  WsSession(int client_id, std::size_t max_message_bytes, int idle_timeout_ms, Callbacks callbacks);
 
   // One frame (bits: FIN, RSV, opcode; length: declared payload length; skipped: payload over
   // the cap, not read). False when the connection must close (close frame or a violation).
   bool on_frame(int bits, std::string_view payload, std::uint64_t length, bool skipped);
-  // Reads and handles frames from the socket until the peer closes, breaks the protocol, the
-  // socket fails or `stop` is set (checked every 200 ms). Returns why it ended.
+  // Reads and handles frames from the socket until the peer closes, breaks the protocol, stays
+  // silent past the idle timeout, the socket fails or `stop` is set (checked every 200 ms).
+  // Returns why it ended.
   std::string read_socket(int fd, const std::atomic<bool>& stop);
 
  private:
@@ -37,6 +41,7 @@ class WsSession {
 
   int client_id_;
   std::size_t max_message_bytes_;
+  int idle_timeout_ms_;
   Callbacks callbacks_;
   FrameRules rules_;
   std::string partial_;  // fragments of the message being received

@@ -54,7 +54,7 @@ void check_frames(const std::uint8_t* data, std::size_t size) {
     check_command(text);
   };
   cb.on_ping = [](std::string payload) { require(payload.size() <= 125); };
-  WsSession session(1, kCap, cb);
+  WsSession session(1, kCap, 30000, cb);
   FrameReader reader(kCap);
   for (std::size_t pos = 0; pos < size;) {
     const std::size_t n = std::min<std::size_t>(1 + data[pos] % 64, size - pos);

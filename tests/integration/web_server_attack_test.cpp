@@ -276,6 +276,28 @@ TEST_F(WebServerAttackTest, OnlyGetAndHeadReachTheStaticFiles) {
   EXPECT_EQ(h.find("dashboard"), std::string::npos);
 }
 
+TEST_F(WebServerAttackTest, SilentWebSocketIsPingedThenClosed) {
+  ground::WebServerConfig config;
+  config.ws_idle_timeout_ms = 3000;
+  start(config);
+  RawSocket silent(port_);
+  ASSERT_TRUE(silent.websocket_handshake(port_, kToken));
+  RawSocket answering(port_);
+  ASSERT_TRUE(answering.websocket_handshake(port_, kToken));
+  const std::string ping("\x89\x00", 2);
+  // After a third of the timeout both get a ping; one answers every ping it gets.
+  EXPECT_NE(silent.read_for(2.5, ping).find(ping), std::string::npos) << "no ping";
+  const double t0 = wall_s();
+  while (wall_s() < t0 + 5.0) {
+    if (answering.read_for(0.2, ping).find(ping) != std::string::npos) {
+      answering.send_all(ws_frame(0x8A, ""));
+    }
+  }
+  EXPECT_TRUE(silent.wait_closed(2.0)) << "silent peer still open after the idle timeout";
+  EXPECT_FALSE(answering.wait_closed(0.5)) << "a peer answering pings was closed";
+  EXPECT_EQ(server_->client_count(), 1u);
+}
+
 TEST_F(WebServerAttackTest, ProtocolViolationsCloseTheWebSocket) {
   start();
   const std::vector<std::pair<std::string, std::string>> bad = {

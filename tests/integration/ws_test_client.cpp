@@ -39,10 +39,14 @@ bool WsTestClient::send_text(const std::string& text) {
   return mg_websocket_client_write(conn_, MG_WEBSOCKET_OPCODE_TEXT, text.data(), text.size()) > 0;
 }
 
-int WsTestClient::on_data(mg_connection*, int bits, char* data, std::size_t len, void* user) {
+int WsTestClient::on_data(mg_connection* conn, int bits, char* data, std::size_t len, void* user) {
   auto* self = static_cast<WsTestClient*>(user);
   const int opcode = bits & 0x0f;
   if (opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE) return 0;
+  if (opcode == MG_WEBSOCKET_OPCODE_PING) {  // as a browser does (the ground closes silent peers)
+    mg_websocket_client_write(conn, MG_WEBSOCKET_OPCODE_PONG, data, len);
+    return 1;
+  }
   if (opcode != MG_WEBSOCKET_OPCODE_TEXT && opcode != MG_WEBSOCKET_OPCODE_BINARY &&
       opcode != MG_WEBSOCKET_OPCODE_CONTINUATION) {
     return 1;
