@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "tests/integration/ws_frame.h"
+
 namespace tunnelfly::testing {
 
 class RawSocket {
@@ -32,9 +34,6 @@ class RawSocket {
  private:
   int fd_ = -1;
 };
-
-// A client WebSocket frame: first byte `bits` (FIN/RSV/opcode), masked unless masked == false.
-std::string ws_frame(int bits, const std::string& payload, bool masked = true);
 
 // A complete HTTP/1.1 request with Connection: close.
 std::string http_request(const std::string& method, const std::string& path);

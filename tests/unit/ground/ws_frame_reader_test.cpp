@@ -4,34 +4,17 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/integration/ws_frame.h"
+
 namespace tunnelfly::ground {
 namespace {
 
-std::string frame(int bits, const std::string& payload, bool masked = true) {
-  std::string f(1, static_cast<char>(bits));
-  const std::size_t n = payload.size();
-  const char m = masked ? '\x80' : '\0';
-  if (n < 126) {
-    f += static_cast<char>(m | n);
-  } else if (n <= 0xffff) {
-    f += static_cast<char>(m | 126);
-    f += static_cast<char>(n >> 8);
-    f += static_cast<char>(n & 0xff);
-  } else {
-    f += static_cast<char>(m | 127);
-    for (int i = 7; i >= 0; --i) f += static_cast<char>((uint64_t{n} >> (8 * i)) & 0xff);
-  }
-  const std::string key = "\x01\x02\x03\x04";
-  if (masked) f += key;
-  for (std::size_t i = 0; i < n; ++i)
-    f += masked ? static_cast<char>(payload[i] ^ key[i % 4]) : payload[i];
-  return f;
-}
+using tunnelfly::testing::ws_frame;
 
 TEST(FrameReader, ParsesFramesFedByteByByte) {
   FrameReader r(1000);
   const std::string bytes =
-      frame(0x81, "hello") + frame(0x89, "") + frame(0x82, std::string(300, 'b'));
+      ws_frame(0x81, "hello") + ws_frame(0x89, "") + ws_frame(0x82, std::string(300, 'b'));
   std::vector<WsFrame> got;
   for (char c : bytes) {
     r.feed(&c, 1);
@@ -47,8 +30,8 @@ TEST(FrameReader, ParsesFramesFedByteByByte) {
 
 TEST(FrameReader, SkipsAPayloadOverTheCapAndGoesOn) {
   FrameReader r(100);
-  const std::string big = frame(0x81, std::string(70000, 'x'));
-  const std::string bytes = big + frame(0x81, "after");
+  const std::string big = ws_frame(0x81, std::string(70000, 'x'));
+  const std::string bytes = big + ws_frame(0x81, "after");
   std::vector<WsFrame> got;
   for (std::size_t i = 0; i < bytes.size(); i += 4096) {
     r.feed(bytes.data() + i, std::min<std::size_t>(4096, bytes.size() - i));
@@ -69,13 +52,13 @@ TEST(FrameReader, RefusesUnmaskedFramesAndBadLengthFields) {
     }
     return r.error();
   };
-  EXPECT_NE(error_of(frame(0x81, "hi", false)).find("unmasked"), std::string::npos);
+  EXPECT_NE(error_of(ws_frame(0x81, "hi", false)).find("unmasked"), std::string::npos);
   EXPECT_FALSE(error_of(std::string("\x81\xfe\x00\x05", 4) + "abcdhello").empty());  // 5 in 16 bits
   EXPECT_FALSE(error_of(std::string("\x81\xff\x00\x00\x00\x00\x00\x00\x01\x00", 10) + "abcd")
                    .empty());  // 256 in 64 bits
   EXPECT_FALSE(error_of(std::string("\x81\xff\x80\x00\x00\x00\x00\x00\x00\x00", 10) + "abcd")
                    .empty());  // top bit set
-  EXPECT_TRUE(error_of(frame(0x81, "fine")).empty());
+  EXPECT_TRUE(error_of(ws_frame(0x81, "fine")).empty());
 }
 
 }  // namespace
