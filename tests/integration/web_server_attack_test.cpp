@@ -78,6 +78,16 @@ class WebServerAttackTest : public ::testing::Test {
 
   std::string origin() const { return "http://127.0.0.1:" + std::to_string(port_); }
 
+  // Civetweb sends the 101 before the server registers the client: a client may see its
+  // handshake done a moment before client_count() counts it.
+  bool wait_clients(std::size_t n, double timeout_s = 2.0) const {
+    const double end = wall_s() + timeout_s;
+    while (server_->client_count() != n && wall_s() < end) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return server_->client_count() == n;
+  }
+
   static std::size_t count_states(const std::vector<json>& ms, double from, double to) {
     std::size_t n = 0;
     for (const json& m : ms) {
@@ -124,6 +134,7 @@ TEST_F(WebServerAttackTest, BrowserThatStopsReadingIsDroppedWhileOthersKeepTheir
   ASSERT_TRUE(good.connected()) << good.connect_error();
   RawSocket slow(port_, 4096);  // a tiny window: it stops reading right after the handshake
   ASSERT_TRUE(slow.websocket_handshake(port_, kToken));
+  ASSERT_TRUE(wait_clients(2));
   start_pusher();
   const double t0 = wall_s();
 
@@ -162,6 +173,7 @@ TEST_F(WebServerAttackTest, BrowserThatReadsTooSlowlyIsDroppedAtTheQueueBound) {
   ASSERT_TRUE(good.connected()) << good.connect_error();
   RawSocket slow(port_, 4096);
   ASSERT_TRUE(slow.websocket_handshake(port_, kToken));
+  ASSERT_TRUE(wait_clients(2));
   // 80 KB/s: every write makes progress (no send timeout), yet 2.6 MB/s arrive for it.
   std::atomic<bool> reading{true};
   std::thread reader([&] {
@@ -242,7 +254,7 @@ TEST_F(WebServerAttackTest, WebSocketsBeyondTheCapAreRefusedAndThePageStillLoads
     connected += clients.back()->connected();
   }
   EXPECT_EQ(connected, config.max_ws_clients);
-  EXPECT_EQ(server_->client_count(), static_cast<std::size_t>(config.max_ws_clients));
+  EXPECT_TRUE(wait_clients(static_cast<std::size_t>(config.max_ws_clients)));
   RawSocket page(port_);
   ASSERT_TRUE(page.send_all(http_request("GET", "/")));
   const double t0 = wall_s();
@@ -295,7 +307,7 @@ TEST_F(WebServerAttackTest, SilentWebSocketIsPingedThenClosed) {
   }
   EXPECT_TRUE(silent.wait_closed(2.0)) << "silent peer still open after the idle timeout";
   EXPECT_FALSE(answering.wait_closed(0.5)) << "a peer answering pings was closed";
-  EXPECT_EQ(server_->client_count(), 1u);
+  EXPECT_TRUE(wait_clients(1));
 }
 
 TEST_F(WebServerAttackTest, ProtocolViolationsCloseTheWebSocket) {
