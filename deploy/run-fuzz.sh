@@ -20,19 +20,22 @@ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DTUNNELFLY_BUILD_TESTS=OFF -DTUNNELFLY_BUILD_BENCH=OFF >"$build/configure.log" 2>&1 \
   || { cat "$build/configure.log"; exit 2; }
 # corpus folder (tests/fuzz/corpus/<name>) -> fuzz target
-declare -A targets=([world]=fuzz_world_yaml [params]=fuzz_param_yaml [cli]=fuzz_cli_number)
+declare -A targets=([world]=fuzz_world_yaml [params]=fuzz_param_yaml [cli]=fuzz_cli_number
+                    [ws_command]=fuzz_ws_command [map_decoder]=fuzz_map_decoder)
 cmake --build "$build" -j"$jobs" --target "${targets[@]}" || exit 2
 
 status=0
 summary=""
-for target in world params cli; do
+for target in world params cli ws_command map_decoder; do
   bin="$build/tests/fuzz/${targets[$target]}"
   work="$build/fuzz/$target"
   mkdir -p "$work/corpus" "$work/artifacts"
   rm -f "$work/artifacts"/*
   # -rss_limit_mb: an input that needs more than 2 GB is a finding (the alias bomb took 1.9 GB);
   # -timeout: one input taking over 10 s is a finding (a hang).
-  "$bin" "$work/corpus" "$here/tests/fuzz/corpus/$target" -dict="$here/tests/fuzz/yaml.dict" \
+  dict=()
+  case "$target" in world | params) dict=(-dict="$here/tests/fuzz/yaml.dict") ;; esac
+  "$bin" "$work/corpus" "$here/tests/fuzz/corpus/$target" "${dict[@]}" \
     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$work/artifacts/" >"$work/fuzz.log" 2>&1
   rc=$?

@@ -1,5 +1,6 @@
 # unit/<module> holds GoogleTest suites labelled "unit"; integration/ multi-process and closed-loop
-# suites labelled "integration"; bench/ benchmarks, built but never run by ctest.
+# suites labelled "integration"; bench/ benchmarks, built but never run by ctest; fuzz/ libFuzzer
+# targets (TUNNELFLY_FUZZ, added by the top-level CMakeLists.txt).
 set(TUNNELFLY_TEST_DIRS
   unit/common unit/sim_world unit/sim_worldgen unit/sim_physics unit/sim_sensors unit/control
   unit/estimation unit/mapping unit/planning unit/mission unit/transport unit/ground unit/app_sweep
