@@ -390,12 +390,9 @@ void CenterLineExtractor::fitted_direction(const std::vector<Vec3>& on_wall,
   const Vec3 normal = oriented_like(fit.normal, dir);
   const double turn = angle_between(normal, dir);
   if (turn > config_.max_turn_per_step_rad) {
-    // A plane fit through a bend's partly seen walls can tilt far off the axis; the wall normals
-    // of the same contacts often still agree on it (measured: two contact flights flew clean).
-    if (wall_normal_direction(on_wall, center_world, radius, dir, field, r,
-                              "plane fit turned too sharply, axis from the wall normals")) {
-      return;
-    }
+    // Not the wall-normal axis here: tried, it fixed two contact flights in replay but on the
+    // 300-world population it declared five exits in mid-tunnel (a wrong axis in a bend puts the
+    // exit ring along the tube, where it is free). docs/robustness.md.
     r->dir = fallback_dir;
     r->fallback = "sharp turn rejected, last step's direction kept";
     r->detail =
