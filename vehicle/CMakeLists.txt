@@ -1,7 +1,7 @@
 # Onboard libraries (estimation, mapping, planning, control, mission) never link the simulator,
 # DDS or Civetweb; the app and the transport adapter wire them to drivers.
 set(TUNNELFLY_VEHICLE_MODULES
-  sim/world sim/worldgen sim/physics sim/flight_controller sim/sensors
+  sim/world sim/worldgen sim/physics sim/flight_controller sim/sensors sim/faults
   control estimation mapping planning mission transport
   app)
 foreach(dir IN LISTS TUNNELFLY_VEHICLE_MODULES)
