@@ -16,7 +16,7 @@ tunnelfly_module(app
     vehicle_config.cpp
   PUBLIC_LIBS
     tunnelfly::common tunnelfly::control tunnelfly::sim_world tunnelfly::sim_physics
-    tunnelfly::sim_flight_controller tunnelfly::sim_sensors tunnelfly::mapping tunnelfly::estimation
+    tunnelfly::sim_flight_controller tunnelfly::sim_sensors tunnelfly::sim_faults tunnelfly::mapping tunnelfly::estimation
     tunnelfly::planning tunnelfly::mission tunnelfly::transport
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 

@@ -62,7 +62,8 @@ MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& confi
       controller_(config.se3),
       server_(config.trajectory),
       planner_(config.planner),
-      mission_(with_speed(config.mission, options.flight.speed_mps), planner_, server_) {
+      mission_(with_speed(config.mission, options.flight.speed_mps), planner_, server_),
+      faults_(config.faults, options.flight.seed * 15485863 + 3) {
   if (world.spec().cross_section == sim::CrossSection::kNone) {
     throw std::invalid_argument(
         "world '" + world.spec().name +
@@ -118,6 +119,7 @@ void MissionFlight::mission_tick() {
   in.field = &mapping_.distance_field();
   in.tunnel_dimension_m = world_.spec().size_m;
   in.clearance_m = edf_clearance();
+  in.map_age_s = map_age_s();
   mission_.update(in);
   for (auto& e : mission_.take_events()) {
     log::info(std::string(mission::to_string(e.kind)) + ": " + e.text);
@@ -150,22 +152,39 @@ void MissionFlight::collect_mapping_costs() {
     result_.module_wall_s["mapping_worker_wall"] += t.total_time.wall_ms * 1e-3;
   }
   result_.module_wall_s["mapping_wait"] = mapping_.stats().handover_wall_s;
+  if (mapping_.stats().frames != map_frames_seen_) {
+    map_frames_seen_ = mapping_.stats().frames;
+    map_updated_t_s_ = now_s();
+  }
 }
+
+// Simulated time since the planner's map last changed (a hand-over published a frame).
+double MissionFlight::map_age_s() const { return now_s() - map_updated_t_s_; }
 
 void MissionFlight::camera_tick() {
   const RigidBodyState& truth = vehicle_.true_state();
   const int64_t now_ns = std::llround(truth.t_s * 1e9);
-  const bool map =
-      mapping_.frame_due(truth.t_s, estimate_.state.p_world_body, estimate_.state.q_world_body);
+  // A stalled mapping worker (sim.fault.mapping_stall) takes no frame and hands none over: the
+  // published EDF, and so the planner's map, freezes until it runs again.
+  const bool stalled = faults_.mapping_stalled(truth.t_s);
+  if (faults_.drop_camera_frame(truth.t_s)) {  // camera blackout: the driver delivers nothing
+    if (!stalled) mapping_.idle_tick();
+    collect_mapping_costs();
+    return;
+  }
+  const bool map = !stalled && mapping_.frame_due(truth.t_s, estimate_.state.p_world_body,
+                                                  estimate_.state.q_world_body);
   const bool localise = mission_.wants_entrance_localisation();
   const bool track = feature_period_ns_ > 0 && now_ns >= next_feature_ns_;
-  if (!map) mapping_.idle_tick();
+  if (!map && !stalled) mapping_.idle_tick();
   if (!map && !localise && !track) {  // nobody needs this frame: do not render it
     collect_mapping_costs();
     return;
   }
   auto t0 = std::chrono::steady_clock::now();
   DepthFrame depth = camera_.render_depth(truth, truth.t_s);
+  faults_.degrade_depth(depth, config_.camera.depth.noise_sigma_1m_m,
+                        config_.camera.depth.noise_range_exponent);
   account("render_depth", t0);
   if (map) {
     // Rendered while the worker inserted the previous frame, which submit() hands over first.
@@ -328,6 +347,10 @@ MissionResult MissionFlight::result() const {
   r.abort_reason = st.abort_reason;
   r.governor_slowdowns = st.governor_slowdowns;
   r.recoveries = st.recoveries;
+  r.recovery_stops = st.recovery_stops;
+  r.map_stale_warnings = st.map_stale_warnings;
+  r.faults = faults_.counts();
+  r.faults.imu_samples_spiked = vehicle_.fault_counts().imu_samples_spiked;
   if (r.failure_reason.empty() && r.flight.outcome != "success") {
     r.failure_reason = failure_reason(r);
   }

@@ -27,6 +27,7 @@
 #include "vehicle/mapping/mapping_pipeline.h"
 #include "vehicle/mission/mission.h"
 #include "vehicle/planning/tunnel_planner.h"
+#include "vehicle/sim/faults/fault_schedule.h"
 #include "vehicle/sim/sensors/rgbd_camera.h"
 
 namespace tunnelfly::app {
@@ -59,6 +60,9 @@ struct MissionResult {
   double min_tunnel_speed_mps = std::numeric_limits<double>::quiet_NaN();
   int governor_slowdowns = 0;  // times the speed governor cut the speed below v_des
   int recoveries = 0;          // times the mission stopped on a failed horizon and resumed
+  int recovery_stops = 0;      // times the mission braked on an exhausted horizon (-> RECOVER)
+  int map_stale_warnings = 0;  // times the mission warned that its map stopped updating
+  sim::FaultCounts faults;     // what the injected sim.fault.* did (all 0 without faults)
 };
 
 class MissionFlight {
@@ -90,6 +94,7 @@ class MissionFlight {
   void control_tick();
   void camera_tick();
   void collect_mapping_costs();
+  double map_age_s() const;
   void track_features(const GreyFrame& grey);
   void mission_tick();
   bool finished();
@@ -110,6 +115,9 @@ class MissionFlight {
   control::TrajectoryServer server_;
   planning::TunnelPlanner planner_;
   mission::Mission mission_;
+  sim::FaultInjector faults_;  // camera, depth and mapping-worker faults (sim.fault.*)
+  int map_frames_seen_ = 0;     // mapping frames handed over so far
+  double map_updated_t_s_ = 0.0;  // when the planner's map last changed
 
   int64_t step_ = 0;
   int64_t steps_per_control_ = 1;

@@ -15,6 +15,7 @@ SimulatedVehicle::SimulatedVehicle(const sim::World& world, const VehicleConfig&
                                    uint64_t seed)
     : quad_(config.quad, config.aero, &world, seed),
       imu_model_(config.imu, seed ^ 0x9e3779b97f4a7c15ULL),
+      imu_faults_(config.faults, seed),
       flight_controller_(config.flight_controller, config.quad),
       dt_s_(1.0 / config.run.physics_rate_hz),
       imu_period_s_(1.0 / config.imu.rate_hz) {
@@ -33,6 +34,7 @@ void SimulatedVehicle::step() {
     imu_accumulator_s_ -= imu_period_s_;
     const RigidBodyState& s = quad_.state();
     imu_sample_ = imu_model_.sample(s.t_s, quad_.specific_force_body(), s.w_body);
+    imu_faults_.spike_imu(*imu_sample_);
   }
 }
 

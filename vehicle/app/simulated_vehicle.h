@@ -29,6 +29,8 @@ class SimulatedVehicle {
   const std::optional<ImuSample>& imu() const { return imu_sample_; }
   double clearance_m() const { return quad_.clearance(); }
   const sim::QuadrotorSim& physics() const { return quad_; }
+  // The IMU spike of sim.fault.* acts on the samples above.
+  const sim::FaultCounts& fault_counts() const { return imu_faults_.counts(); }
   // The flight is over: a hard impact, or the integration left the finite numbers (a model fault
   // that must end the flight as a crash rather than feed NaN poses to the sensors).
   bool crashed() const { return quad_.crashed() || !finite_; }
@@ -36,6 +38,7 @@ class SimulatedVehicle {
  private:
   sim::QuadrotorSim quad_;
   sim::ImuModel imu_model_;
+  sim::FaultInjector imu_faults_;
   sim::SimFlightController flight_controller_;
   double dt_s_;
   double imu_period_s_;

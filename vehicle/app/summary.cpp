@@ -52,6 +52,12 @@ std::string mission_summary_json(const std::string& world, const MissionOptions&
                                   : nlohmann::ordered_json(nullptr);
   j["governor_slowdowns"] = r.governor_slowdowns;
   j["recoveries"] = r.recoveries;
+  j["recovery_stops"] = r.recovery_stops;
+  j["map_stale_warnings"] = r.map_stale_warnings;
+  j["faults"] = {{"camera_frames_dropped", r.faults.camera_frames_dropped},
+                 {"depth_frames_noised", r.faults.depth_frames_noised},
+                 {"imu_samples_spiked", r.faults.imu_samples_spiked},
+                 {"mapping_ticks_stalled", r.faults.mapping_ticks_stalled}};
   nlohmann::ordered_json modules;
   for (const auto& [name, seconds] : r.module_wall_s) modules[name] = seconds;
   j["module_wall_s"] = modules;

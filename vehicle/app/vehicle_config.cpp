@@ -58,6 +58,7 @@ void declare_all_params(ParamSet& params, VehicleConfig& c) {
   mission::declare_params(params, c.mission);
   transport::declare_params(params, c.link);
   declare_params(params, c.bridge);
+  sim::declare_params(params, c.faults);
 }
 
 }  // namespace tunnelfly::app

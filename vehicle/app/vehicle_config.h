@@ -11,6 +11,7 @@
 #include "vehicle/mapping/mapping_config.h"
 #include "vehicle/mission/mission_config.h"
 #include "vehicle/planning/tunnel_planner.h"
+#include "vehicle/sim/faults/fault_schedule.h"
 #include "vehicle/sim/sensors/camera_config.h"
 #include "vehicle/transport/vehicle_link.h"
 #include "vehicle/control/se3_controller.h"
@@ -56,6 +57,8 @@ struct VehicleConfig {
   // The adapter to the ground station.
   transport::VehicleLinkConfig link;
   GroundBridgeConfig bridge;
+  // Simulated hardware faults (sim.fault.*), all off by default.
+  sim::FaultConfig faults;
 };
 
 // Declares every parameter of `config` into `params` (which keeps pointers into `config`: keep both

@@ -9,4 +9,5 @@ tunnelfly_module(mission
     mission_config.cpp
     mission_recovery.cpp
     mission_tunnel.cpp
+    mission_watchdog.cpp
   PUBLIC_LIBS tunnelfly::common tunnelfly::planning tunnelfly::control)

@@ -57,6 +57,7 @@ void Mission::update(const MissionInputs& in) {
   p_vehicle_world_ = in.estimate.state.p_world_body;
   has_estimate_ = true;
   check_estimate(in);
+  check_map_age(in);
   if (!commanded_ && state_ == MissionState::kAbort && in.estimate.healthy) {
     hold_at(p_vehicle_world_);  // aborted before the first update: take the hover where it is
   }

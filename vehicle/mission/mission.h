@@ -55,6 +55,8 @@ struct MissionInputs {
   const mapping::DistanceField* field = nullptr;  // current map's EDF (needed inside the tunnel)
   double tunnel_dimension_m = 0.6;                // D [m], from the world
   double clearance_m = std::numeric_limits<double>::quiet_NaN();  // EDF at the vehicle; NaN unknown
+  // Simulated time since `field` last changed [s] (0 = just updated): the map watchdog's input.
+  double map_age_s = 0.0;
 };
 
 struct MissionEvent {
@@ -77,6 +79,7 @@ struct MissionStats {
   double min_plan_speed_mps = std::numeric_limits<double>::quiet_NaN();  // lowest taken plan's
   int recovery_stops = 0;         // stops on an exhausted horizon (IN_TUNNEL -> RECOVER)
   int recoveries = 0;             // RECOVER -> IN_TUNNEL: a plan succeeded after the stop
+  int map_stale_warnings = 0;     // inside: the map stopped updating for map_stale (watchdog)
   std::string stuck_reason;       // set on STUCK
   int replan_overruns = 0;         // replans over the wall-clock budget
   double replan_time_p50_s = 0.0;  // wall-clock planner time per replan
@@ -178,6 +181,7 @@ class Mission {
   bool pre_tunnel() const;
   bool inside_tunnel() const;
 
+  void check_map_age(const MissionInputs& in);  // mission_watchdog.cpp
   void transition(MissionState to, double t_s, const std::string& text);
   void event(MissionEvent::Kind kind, double t_s, const std::string& text);
 
@@ -211,6 +215,8 @@ class Mission {
   std::optional<std::pair<Vec3, Vec3>> exit_point_dir_;  // where a centre line found the exit
   std::string last_failure_;  // the last failed replan's status and detail
   bool governed_ = false;     // the last plan taken was slower than v_des
+  bool map_stale_ = false;    // the watchdog has warned and the map has not updated since
+  double map_stale_since_s_ = 0.0;
   // Recovery: the direction of travel before the stop (the replan's hint and the hover yaw).
   Vec3 travel_dir_world_ = Vec3::UnitX();
   std::vector<Vec3> trail_;  // reference positions flown inside, every 5 cm, newest last (3 m)

@@ -68,6 +68,12 @@ const std::vector<Field>& table() {
       {&C::replan_overrun_budget_s, nullptr, "replan_overrun_budget", 0.001, 1.0, "s",
        "A replan taking longer than this (wall clock) is counted and warned: half the 0.1 s "
        "period, the time the commit horizon leaves for planning onboard."},
+      {&C::map_stale_s, nullptr, "map_stale", 0.1, 10.0, "s",
+       "Inside the tunnel, a map that has not updated for this long (camera blackout, stalled "
+       "mapping worker) is warned to the operator, and again when it updates: normal flight "
+       "hands a frame over at least every ~0.3 s (0.2 s keyframe gate + 2 camera ticks). No map "
+       "means the known horizon stops growing, so the speed governor slows the vehicle and the "
+       "mission brakes to RECOVER on the last known path if it lasts."},
       {&C::keep_horizon_margin_m, nullptr, "keep_horizon_margin", 0.0, 10.0, "m",
        "A successful replan whose centre line reaches this much less far than the executing "
        "trajectory's path (a line cut short by a poorly mapped stretch, e.g. just past a bend) "

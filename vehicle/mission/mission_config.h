@@ -23,6 +23,7 @@ struct MissionConfig {
   double min_clearance_m = 0.2;       // EDF at the vehicle below this -> warning, then safe stop
   double clearance_recovery_s = 1.0;  // inside: time allowed to recover before the safe stop
   double replan_overrun_budget_s = 0.05;  // a replan taking longer (wall clock) is warned
+  double map_stale_s = 0.4;               // inside: no map update for this long is warned
   double keep_horizon_margin_m = 0.5;     // a new plan this much shorter than the executing one
                                           // is not taken while the executing one stays clear
   double exit_margin_m = 0.3;             // EXIT once this close (along track) to the exit point
