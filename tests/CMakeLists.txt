@@ -1,7 +1,8 @@
 # unit/<module> holds GoogleTest suites labelled "unit"; integration/ multi-process and closed-loop
 # suites labelled "integration"; bench/ benchmarks, built but never run by ctest.
 set(TUNNELFLY_TEST_DIRS
-  unit/common unit/sim_world unit/sim_worldgen unit/sim_physics unit/sim_sensors unit/control
+  unit/common unit/sim_world unit/sim_worldgen unit/sim_physics unit/sim_sensors unit/sim_faults
+  unit/control
   unit/estimation unit/mapping unit/planning unit/mission unit/transport unit/ground unit/app_sweep
   integration integration/flight integration/entrance integration/features
   integration/perception integration/mission e2e)

@@ -16,3 +16,9 @@ tunnelfly_gtest(mission_flight_test LABELS integration TIMEOUT 1800
     determinism "Mission.SameSeedSameFlight:Mission.MappingThreadOrInlineSameFlight")
 target_compile_definitions(mission_flight_test PRIVATE
   TUNNELFLY_MISSION_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/worlds")
+
+# Simulated hardware faults in the curved_2 bend (vehicle/sim/faults): each ends in a defined safe
+# behaviour (docs/security.md, "Faults injected"). Six missions of ~25 s simulated each.
+tunnelfly_gtest(mission_fault_test LABELS integration TIMEOUT 1800
+  SOURCES mission_fault_test.cpp
+  LIBS tunnelfly::app)

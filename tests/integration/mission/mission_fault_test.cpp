@@ -1,0 +1,110 @@
+// GIVEN the curved_2 tunnel (45 deg bend between s = 2.0 and 3.96 m) WHEN a simulated hardware
+// fault (sim.fault.*, vehicle/sim/faults/fault_schedule.h) strikes while the vehicle flies the bend
+// THEN the mission ends in its defined safe behaviour, and the fault demonstrably happened:
+//   camera blackout 0.5 s  -> map watchdog warning, the vehicle flies on; success, no contact
+//   mapping worker stalled -> map watchdog warning, the governor slows and the vehicle stops on
+//                             the known path, flies on when the map updates; success, no contact
+//   depth-noise burst      -> the mapping filter keeps the walls where they are; success, no contact
+//   IMU spike              -> nothing onboard reads the IMU today (the pose estimate is the
+//                             TruthPoseEstimator stand-in): the very same flight as without it
+// The fault times are from a normal flight's log (docs/security.md, "Faults injected").
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "vehicle/app/mission_flight.h"
+#include "vehicle/app/vehicle_config.h"
+#include "vehicle/sim/world/world.h"
+
+namespace tunnelfly::app {
+namespace {
+
+// Seed 2: seed 1 of curved_2 touches a wall after the bend without any fault on this base (a
+// known pre-existing failure of CatalogueMission.curved_2_seed1, reported in docs/security.md).
+constexpr uint64_t kSeed = 2;
+// curved_2 seed 2 at 1.0 m/s without faults: the reference enters the bend (s = 2.0 m) at this
+// simulated time and leaves it (s = 3.96 m) at 9.36 s (flight.csv of --log-dir).
+constexpr double kBendStartS = 7.4;
+
+MissionResult fly(const std::vector<std::string>& overrides) {
+  VehicleConfig config;
+  ParamSet params;
+  declare_all_params(params, config);
+  for (const std::string& kv : overrides) params.apply_override(kv);
+  const sim::World world(sim::resolve_world("curved_2"));
+  MissionOptions options;
+  options.flight.speed_mps = 1.0;
+  options.flight.seed = kSeed;
+  options.auto_confirm = true;
+  return fly_mission(world, config, options);
+}
+
+std::string at(const char* key, double v) { return std::string(key) + "=" + std::to_string(v); }
+
+void expect_safe_success(const MissionResult& r, const std::string& what) {
+  EXPECT_EQ(r.flight.outcome, "success") << what << ": " << r.failure_reason;
+  EXPECT_EQ(r.state_reached, "HOVER") << what;
+  EXPECT_EQ(r.flight.wall_contacts, 0) << what;
+  EXPECT_GT(r.flight.min_clearance_m, 0.0) << what;
+}
+
+const MissionResult& baseline() {
+  static const MissionResult r = fly({});
+  return r;
+}
+
+TEST(MissionFaults, WithoutFaultsNothingIsInjectedAndTheMapNeverGoesStale) {
+  const MissionResult& r = baseline();
+  expect_safe_success(r, "no fault");
+  EXPECT_EQ(r.faults.camera_frames_dropped, 0);
+  EXPECT_EQ(r.faults.depth_frames_noised, 0);
+  EXPECT_EQ(r.faults.imu_samples_spiked, 0);
+  EXPECT_EQ(r.faults.mapping_ticks_stalled, 0);
+  EXPECT_EQ(r.map_stale_warnings, 0) << "the watchdog must not fire in a normal flight";
+}
+
+TEST(MissionFaults, CameraBlackoutInTheBendIsWarnedAndTheVehicleFliesOn) {
+  const MissionResult r = fly({at("sim.fault.camera_blackout_start_s", kBendStartS + 0.5),
+                               "sim.fault.camera_blackout_duration_s=0.5"});
+  expect_safe_success(r, "camera blackout 0.5 s");
+  EXPECT_NEAR(r.faults.camera_frames_dropped, 15, 1) << "0.5 s at 30 Hz";
+  EXPECT_GE(r.map_stale_warnings, 1) << "the operator is told the map stopped updating";
+}
+
+TEST(MissionFaults, StalledMappingWorkerStopsTheVehicleUntilTheMapUpdates) {
+  const MissionResult r = fly({at("sim.fault.mapping_stall_start_s", kBendStartS + 0.5),
+                               "sim.fault.mapping_stall_duration_s=3"});
+  expect_safe_success(r, "mapping stalled 3 s");
+  EXPECT_GE(r.faults.mapping_ticks_stalled, 89) << "3 s of 30 Hz camera ticks";
+  EXPECT_GE(r.map_stale_warnings, 1);
+  // No new map: the known horizon stops growing; the vehicle flies what the frozen map knows to be
+  // free, brakes to RECOVER where that runs out and flies on once the map updates.
+  EXPECT_GE(r.recovery_stops, 1) << "min tunnel speed " << r.min_tunnel_speed_mps;
+  EXPECT_GE(r.recoveries, 1);
+  EXPECT_LT(r.min_tunnel_speed_mps, 0.3);
+  EXPECT_GT(r.flight.duration_s, baseline().flight.duration_s + 0.5) << "it waited for the map";
+}
+
+TEST(MissionFaults, DepthNoiseBurstInTheBendCausesNoContact) {
+  const MissionResult r = fly({at("sim.fault.depth_noise_start_s", kBendStartS),
+                               "sim.fault.depth_noise_duration_s=1.5",
+                               "sim.fault.depth_noise_factor=10"});
+  expect_safe_success(r, "depth noise x10 for 1.5 s");
+  EXPECT_GT(r.faults.depth_frames_noised, 10);
+}
+
+// Honest about today's seam: the IMU samples are produced but no onboard module reads them (the
+// pose estimate comes from TruthPoseEstimator), so the spike must change nothing.
+TEST(MissionFaults, ImuSpikeIsNotReadOnboardSoTheFlightIsUnchanged) {
+  const MissionResult r = fly({at("sim.fault.imu_spike_start_s", kBendStartS + 0.5),
+                               "sim.fault.imu_spike_duration_s=0.02"});
+  expect_safe_success(r, "IMU spike");
+  EXPECT_EQ(r.faults.imu_samples_spiked, 8) << "0.02 s at 400 Hz";
+  EXPECT_EQ(r.flight.duration_s, baseline().flight.duration_s);
+  EXPECT_EQ(r.flight.min_clearance_m, baseline().flight.min_clearance_m);
+  EXPECT_EQ(r.replans, baseline().replans);
+}
+
+}  // namespace
+}  // namespace tunnelfly::app
