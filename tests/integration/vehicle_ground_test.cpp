@@ -63,6 +63,38 @@ class VehicleGroundTest : public ::testing::Test {
     EXPECT_TRUE(WIFEXITED(vehicle_->exit_status()) && WEXITSTATUS(vehicle_->exit_status()) == 0);
   }
 
+  // SIGKILLs the ground (no goodbye) and starts a new one with a new session and browser.
+  void restart_ground() {
+    op_.reset();
+    ground_->process().kill();
+    ground_ = std::make_unique<GroundProcess>(iso_);
+    ASSERT_TRUE(ground_->started()) << ground_->process().output();
+    op_ = std::make_unique<Operator>(ground_->port());
+    ASSERT_TRUE(op_->connected()) << op_->ws().connect_error();
+  }
+
+  // An event whose text contains `text` reached the browser (events are transient-local, so a
+  // ground started after the event still gets it).
+  static bool wait_event(Operator& op, const std::string& text) {
+    return op.ws().wait_until(
+        [&](const std::vector<json>& ms) {
+          return !find_last(ms, "event", [&](const json& m) { return contains(m, "text", text); })
+                      .is_null();
+        },
+        kToTunnelS);
+  }
+
+  // Sends the command until the vehicle accepts it: a new ground is obeyed only once the vehicle
+  // has re-paired with it (after the old session's link-loss timeout).
+  static bool command_accepted(Operator& op, const std::string& kind, double value) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (op.command(kind, value).value("result", "") == "accepted") return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
+    return false;
+  }
+
   Isolation iso_;
   std::unique_ptr<ChildProcess> vehicle_;
   std::unique_ptr<GroundProcess> ground_;
@@ -200,6 +232,28 @@ TEST_F(VehicleGroundTest, GroundKilledMidFlightGivesTheBrowserTheWholeMapAgain) 
                         [](const json& m) { return contains(m, "text", "link lost"); })
                   .is_null())
       << "ground A kept the link alive: no link-loss event expected";
+}
+
+// Link loss, end to end, with the only ground killed (SIGKILL) twice. Before the tunnel the vehicle
+// holds and says so; a restarted ground sees the vehicle, and once the old session has been silent
+// for the link-loss timeout (5 s) the vehicle re-pairs with the new one, whose operator confirms.
+// In the tunnel the vehicle finishes the traversal and hovers on its own, and the ground started
+// after the kill sees the link-loss event and the hover.
+TEST_F(VehicleGroundTest, GroundLostBeforeAndInTheTunnelHoldsThenFinishesAndARestartResumes) {
+  start();
+  ASSERT_TRUE(op_->wait_state("AWAIT_OPERATOR", kToAwaitS)) << "last state " << op_->last_state();
+  restart_ground();
+  ASSERT_TRUE(wait_event(*op_, "ground link lost before the tunnel: holding"));
+  EXPECT_EQ(op_->last_state(), "AWAIT_OPERATOR") << "the vehicle holds while the link is down";
+  // The vehicle re-pairs with the new ground's session: its operator's command is obeyed.
+  ASSERT_TRUE(command_accepted(*op_, "confirm_entrance", 0.0)) << op_->last_state();
+  ASSERT_TRUE(op_->wait_state("IN_TUNNEL", kToTunnelS)) << "last state " << op_->last_state();
+
+  // Killed in the tunnel: the vehicle notices after the timeout, says so, finishes and hovers;
+  // the ground started at once sees all of it (transient-local events) and the hover.
+  restart_ground();
+  ASSERT_TRUE(wait_event(*op_, "ground link lost in the tunnel: finishing the traversal"));
+  expect_flight_ends_in_hover(*op_);
 }
 
 TEST_F(VehicleGroundTest, BadCommandsAreRefusedWhileTheFlightGoesOn) {
