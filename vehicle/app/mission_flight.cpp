@@ -172,7 +172,7 @@ void MissionFlight::camera_tick() {
     collect_mapping_costs();
     return;
   }
-  const bool map = !stalled && mapping_.frame_due(truth.t_s, estimate_.state.p_world_body,
+  bool map = !stalled && mapping_.frame_due(truth.t_s, estimate_.state.p_world_body,
                                                   estimate_.state.q_world_body);
   const bool localise = mission_.wants_entrance_localisation();
   const bool track = feature_period_ns_ > 0 && now_ns >= next_feature_ns_;
@@ -186,6 +186,11 @@ void MissionFlight::camera_tick() {
   faults_.degrade_depth(depth, config_.camera.depth.noise_sigma_1m_m,
                         config_.camera.depth.noise_range_exponent);
   account("render_depth", t0);
+  if (map && !mapping::depth_frame_usable(depth, config_.depth_quality)) {
+    ++result_.depth_frames_rejected;  // too rough to be a surface: mapped as if it never came
+    map = false;
+    mapping_.idle_tick();
+  }
   if (map) {
     // Rendered while the worker inserted the previous frame, which submit() hands over first.
     // The localiser below still reads this frame: the mapper gets a copy then.

@@ -61,6 +61,7 @@ struct MissionResult {
   int governor_slowdowns = 0;  // times the speed governor cut the speed below v_des
   int recoveries = 0;          // times the mission stopped on a failed horizon and resumed
   int recovery_stops = 0;      // times the mission braked on an exhausted horizon (-> RECOVER)
+  int depth_frames_rejected = 0;  // not mapped: too rough to be a surface (depth_quality.h)
   int map_stale_warnings = 0;  // times the mission warned that its map stopped updating
   sim::FaultCounts faults;     // what the injected sim.fault.* did (all 0 without faults)
 };

@@ -54,6 +54,7 @@ std::string mission_summary_json(const std::string& world, const MissionOptions&
   j["recoveries"] = r.recoveries;
   j["recovery_stops"] = r.recovery_stops;
   j["map_stale_warnings"] = r.map_stale_warnings;
+  j["depth_frames_rejected"] = r.depth_frames_rejected;
   j["faults"] = {{"camera_frames_dropped", r.faults.camera_frames_dropped},
                  {"depth_frames_noised", r.faults.depth_frames_noised},
                  {"imu_samples_spiked", r.faults.imu_samples_spiked},

@@ -52,6 +52,7 @@ void declare_all_params(ParamSet& params, VehicleConfig& c) {
   declare_params(params, c.estimator);
   sim::declare_params(params, c.camera);
   mapping::declare_params(params, c.mapping);
+  mapping::declare_params(params, c.depth_quality);
   estimation::declare_params(params, c.entrance);
   estimation::declare_params(params, c.features);
   planning::declare_params(params, c.planner);

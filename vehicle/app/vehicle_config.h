@@ -8,6 +8,7 @@
 #include "vehicle/app/truth_pose_estimator.h"
 #include "vehicle/estimation/entrance_config.h"
 #include "vehicle/estimation/feature_tracker.h"
+#include "vehicle/mapping/depth_quality.h"
 #include "vehicle/mapping/mapping_config.h"
 #include "vehicle/mission/mission_config.h"
 #include "vehicle/planning/tunnel_planner.h"
@@ -50,6 +51,7 @@ struct VehicleConfig {
   TruthEstimatorConfig estimator;
   sim::RgbdCameraConfig camera;
   mapping::MapperConfig mapping;
+  mapping::DepthQualityConfig depth_quality;
   estimation::EntranceLocalizerConfig entrance;
   estimation::FeatureTrackerConfig features;
   planning::PlannerConfig planner;

@@ -7,6 +7,7 @@ find_package(Threads REQUIRED)
 tunnelfly_module(mapping
   SOURCES
     mapping_config.cpp
+    depth_quality.cpp
     depth_to_cloud.cpp
     cloud_filter.cpp
     occupancy_map.cpp

@@ -18,3 +18,6 @@ target_include_directories(mapping_codec_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_D
 tunnelfly_gtest(mapping_pipeline_test LABELS unit
   SOURCES mapping_pipeline_test.cpp
   LIBS tunnelfly::mapping)
+tunnelfly_gtest(mapping_depth_quality_test LABELS unit
+  SOURCES depth_quality_test.cpp
+  LIBS tunnelfly::mapping)
