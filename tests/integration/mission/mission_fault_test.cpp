@@ -4,7 +4,8 @@
 //   camera blackout 0.5 s  -> map watchdog warning, the vehicle flies on; success, no contact
 //   mapping worker stalled -> map watchdog warning, the governor slows and the vehicle stops on
 //                             the known path, flies on when the map updates; success, no contact
-//   depth-noise burst      -> the mapping filter keeps the walls where they are; success, no contact
+//   depth-noise burst x10  -> the mapping filter keeps the walls where they are; success, no contact
+//   depth-noise burst x100 -> the depth-quality gate maps none of it (a blackout); no contact
 //   IMU spike              -> nothing onboard reads the IMU today (the pose estimate is the
 //                             TruthPoseEstimator stand-in): the very same flight as without it
 // The fault times are from a normal flight's log (docs/security.md, "Faults injected").
@@ -62,6 +63,7 @@ TEST(MissionFaults, WithoutFaultsNothingIsInjectedAndTheMapNeverGoesStale) {
   EXPECT_EQ(r.faults.imu_samples_spiked, 0);
   EXPECT_EQ(r.faults.mapping_ticks_stalled, 0);
   EXPECT_EQ(r.map_stale_warnings, 0) << "the watchdog must not fire in a normal flight";
+  EXPECT_EQ(r.depth_frames_rejected, 0) << "the depth-quality gate must pass a working sensor";
 }
 
 TEST(MissionFaults, CameraBlackoutInTheBendIsWarnedAndTheVehicleFliesOn) {
@@ -92,6 +94,19 @@ TEST(MissionFaults, DepthNoiseBurstInTheBendCausesNoContact) {
                                "sim.fault.depth_noise_factor=10"});
   expect_safe_success(r, "depth noise x10 for 1.5 s");
   EXPECT_GT(r.faults.depth_frames_noised, 10);
+  EXPECT_EQ(r.depth_frames_rejected, 0) << "10x the L515's noise still describes the walls";
+}
+
+// 100x the sensor's noise (25 cm std at 1 m) is no longer a surface: mapped, it put the vehicle
+// into the wall (3 contacts, clearance abort). The depth-quality gate (mapping/depth_quality.h)
+// keeps such frames out, so the burst becomes a short blackout: warned, slowed, survived.
+TEST(MissionFaults, DepthNoiseBurstBeyondTheSensorIsNotMappedAndCausesNoContact) {
+  const MissionResult r = fly({at("sim.fault.depth_noise_start_s", kBendStartS),
+                               "sim.fault.depth_noise_duration_s=1.5",
+                               "sim.fault.depth_noise_factor=100"});
+  expect_safe_success(r, "depth noise x100 for 1.5 s");
+  EXPECT_GT(r.depth_frames_rejected, 10);
+  EXPECT_GE(r.map_stale_warnings, 1);
 }
 
 // Honest about today's seam: the IMU samples are produced but no onboard module reads them (the
