@@ -2,7 +2,8 @@
 # suites labelled "integration"; bench/ benchmarks, built but never run by ctest; fuzz/ libFuzzer
 # targets (TUNNELFLY_FUZZ, added by the top-level CMakeLists.txt).
 set(TUNNELFLY_TEST_DIRS
-  unit/common unit/sim_world unit/sim_worldgen unit/sim_physics unit/sim_sensors unit/control
+  unit/common unit/sim_world unit/sim_worldgen unit/sim_physics unit/sim_sensors unit/sim_faults
+  unit/control
   unit/estimation unit/mapping unit/planning unit/mission unit/transport unit/ground unit/app_sweep
   integration integration/flight integration/entrance integration/features
   integration/perception integration/mission e2e)

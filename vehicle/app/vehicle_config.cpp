@@ -52,12 +52,14 @@ void declare_all_params(ParamSet& params, VehicleConfig& c) {
   declare_params(params, c.estimator);
   sim::declare_params(params, c.camera);
   mapping::declare_params(params, c.mapping);
+  mapping::declare_params(params, c.depth_quality);
   estimation::declare_params(params, c.entrance);
   estimation::declare_params(params, c.features);
   planning::declare_params(params, c.planner);
   mission::declare_params(params, c.mission);
   transport::declare_params(params, c.link);
   declare_params(params, c.bridge);
+  sim::declare_params(params, c.faults);
 }
 
 }  // namespace tunnelfly::app

@@ -8,9 +8,11 @@
 #include "vehicle/app/truth_pose_estimator.h"
 #include "vehicle/estimation/entrance_config.h"
 #include "vehicle/estimation/feature_tracker.h"
+#include "vehicle/mapping/depth_quality.h"
 #include "vehicle/mapping/mapping_config.h"
 #include "vehicle/mission/mission_config.h"
 #include "vehicle/planning/tunnel_planner.h"
+#include "vehicle/sim/faults/fault_schedule.h"
 #include "vehicle/sim/sensors/camera_config.h"
 #include "vehicle/transport/vehicle_link.h"
 #include "vehicle/control/se3_controller.h"
@@ -49,6 +51,7 @@ struct VehicleConfig {
   TruthEstimatorConfig estimator;
   sim::RgbdCameraConfig camera;
   mapping::MapperConfig mapping;
+  mapping::DepthQualityConfig depth_quality;
   estimation::EntranceLocalizerConfig entrance;
   estimation::FeatureTrackerConfig features;
   planning::PlannerConfig planner;
@@ -56,6 +59,8 @@ struct VehicleConfig {
   // The adapter to the ground station.
   transport::VehicleLinkConfig link;
   GroundBridgeConfig bridge;
+  // Simulated hardware faults (sim.fault.*), all off by default.
+  sim::FaultConfig faults;
 };
 
 // Declares every parameter of `config` into `params` (which keeps pointers into `config`: keep both
