@@ -42,6 +42,22 @@ if(TUNNELFLY_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Sanitizer builds (deploy/run-sanitizers.sh): e.g. -DTUNNELFLY_SANITIZE=address,undefined or =thread.
+# Every target is instrumented; UBSan findings abort (no recover) so a finding fails its test.
+set(TUNNELFLY_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (empty: off)")
+if(TUNNELFLY_SANITIZE)
+  if(TUNNELFLY_FUZZ)
+    message(FATAL_ERROR "TUNNELFLY_SANITIZE and TUNNELFLY_FUZZ both set: the fuzz build has its own")
+  endif()
+  set(san_flags -fsanitize=${TUNNELFLY_SANITIZE} -fno-omit-frame-pointer)
+  if(TUNNELFLY_SANITIZE MATCHES "undefined")
+    list(APPEND san_flags -fno-sanitize-recover=undefined)
+  endif()
+  add_compile_options(${san_flags})
+  add_link_options(${san_flags})
+  message(STATUS "tunnelfly: sanitizers ${TUNNELFLY_SANITIZE}")
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(common)
