@@ -53,6 +53,14 @@ if(TUNNELFLY_SANITIZE)
   if(TUNNELFLY_SANITIZE MATCHES "undefined")
     list(APPEND san_flags -fno-sanitize-recover=undefined)
   endif()
+  if(TUNNELFLY_SANITIZE MATCHES "address")
+    # Under ASan Eigen drops its "glibc malloc is 16-byte aligned" assumption and switches to its
+    # own aligned allocator, but the uninstrumented static libceres.a carries Eigen instantiations
+    # built with the assumption (e.g. minimum_degree_ordering); the linker keeps one copy of each,
+    # so memory realloc'ed by Ceres' copy was freed by ours: a heap-buffer-overflow that is the
+    # build's, not the code's. ASan's malloc is 16-byte aligned on x86-64 like glibc's (checked).
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
   add_compile_options(${san_flags})
   add_link_options(${san_flags})
   message(STATUS "tunnelfly: sanitizers ${TUNNELFLY_SANITIZE}")
