@@ -2,6 +2,7 @@ find_package(octomap REQUIRED CONFIG)
 
 tunnelfly_gtest(ground_unit LABELS unit
   SOURCES command_parser_test.cpp map_frame_test.cpp station_core_test.cpp
+    station_command_rules_test.cpp
   LIBS tunnelfly::ground tunnelfly::map_codec ${OCTOMAP_LIBRARIES})
 target_include_directories(ground_unit PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 find_package(nlohmann_json 3 REQUIRED)

@@ -6,6 +6,7 @@ tunnelfly_gtest(mission_test LABELS unit
     mission_flight_test.cpp
     mission_failure_test.cpp
     mission_commands_test.cpp
+    mission_command_rules_test.cpp
   LIBS tunnelfly::mission)
 tunnelfly_gtest(mission_maneuvers_test LABELS unit
   SOURCES maneuvers_test.cpp
