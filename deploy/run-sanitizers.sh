@@ -22,8 +22,9 @@ export CCACHE_BASEDIR="$here"
 tsan_tests=(mapping_pipeline_test ground_unit ground_station_integration)
 
 configure() {  # dir sanitize-list
+  mkdir -p "$1"
   cmake -S "$here" -B "$1" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTUNNELFLY_SANITIZE="$2" \
-    -DTUNNELFLY_BUILD_BENCH=OFF >"$1.configure.log" 2>&1 || { cat "$1.configure.log"; return 2; }
+    -DTUNNELFLY_BUILD_BENCH=OFF >"$1/configure.log" 2>&1 || { cat "$1/configure.log"; return 2; }
 }
 
 # Unit test targets: the build targets whose name is a ctest name of label unit, or its prefix
