@@ -42,6 +42,30 @@ if(TUNNELFLY_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Sanitizer builds (deploy/run-sanitizers.sh): e.g. -DTUNNELFLY_SANITIZE=address,undefined or =thread.
+# Every target is instrumented; UBSan findings abort (no recover) so a finding fails its test.
+set(TUNNELFLY_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (empty: off)")
+if(TUNNELFLY_SANITIZE)
+  if(TUNNELFLY_FUZZ)
+    message(FATAL_ERROR "TUNNELFLY_SANITIZE and TUNNELFLY_FUZZ both set: the fuzz build has its own")
+  endif()
+  set(san_flags -fsanitize=${TUNNELFLY_SANITIZE} -fno-omit-frame-pointer)
+  if(TUNNELFLY_SANITIZE MATCHES "undefined")
+    list(APPEND san_flags -fno-sanitize-recover=undefined)
+  endif()
+  if(TUNNELFLY_SANITIZE MATCHES "address")
+    # Under ASan Eigen drops its "glibc malloc is 16-byte aligned" assumption and switches to its
+    # own aligned allocator, but the uninstrumented static libceres.a carries Eigen instantiations
+    # built with the assumption (e.g. minimum_degree_ordering); the linker keeps one copy of each,
+    # so memory realloc'ed by Ceres' copy was freed by ours: a heap-buffer-overflow that is the
+    # build's, not the code's. ASan's malloc is 16-byte aligned on x86-64 like glibc's (checked).
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
+  add_compile_options(${san_flags})
+  add_link_options(${san_flags})
+  message(STATUS "tunnelfly: sanitizers ${TUNNELFLY_SANITIZE}")
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(common)
