@@ -9,20 +9,9 @@
 namespace tunnelfly::mission {
 namespace {
 
+using testing::contains;
 using testing::MissionRig;
-
-bool contains(const std::string& s, const std::string& needle) {
-  return s.find(needle) != std::string::npos;
-}
-
-void settle(MissionRig& rig, double max_s = 10.0) {
-  const double t_end = rig.t + max_s;
-  int still = 0;
-  while (rig.t < t_end && still < 50) {
-    rig.tick();
-    still = rig.vehicle.v_world.norm() < 1e-6 ? still + 1 : 0;
-  }
-}
+using testing::settle;
 
 TEST(MissionCommands, ConfirmOutsideAwaitOperatorIsRejectedWithTheState) {
   MissionRig rig;

@@ -12,17 +12,9 @@
 namespace tunnelfly::mission {
 namespace {
 
+using testing::contains;
 using testing::MissionRig;
-
-// Runs until the vehicle has come to rest (reference speed ~0) and stays so for a while.
-void settle(MissionRig& rig, double max_s = 10.0) {
-  const double t_end = rig.t + max_s;
-  int still = 0;
-  while (rig.t < t_end && still < 50) {
-    rig.tick();
-    still = rig.vehicle.v_world.norm() < 1e-6 ? still + 1 : 0;
-  }
-}
+using testing::settle;
 
 TEST(MissionFailure, NoEntranceEstimateTimesOutIntoAnAbortHold) {
   MissionRig rig;

@@ -158,4 +158,18 @@ struct MissionRig {
   uint64_t next_id = 0;
 };
 
+// Runs until the vehicle has come to rest (reference speed ~0) and stays so for a while.
+inline void settle(MissionRig& rig, double max_s = 10.0) {
+  const double t_end = rig.t + max_s;
+  int still = 0;
+  while (rig.t < t_end && still < 50) {
+    rig.tick();
+    still = rig.vehicle.v_world.norm() < 1e-6 ? still + 1 : 0;
+  }
+}
+
+inline bool contains(const std::string& s, const std::string& needle) {
+  return s.find(needle) != std::string::npos;
+}
+
 }  // namespace tunnelfly::mission::testing
