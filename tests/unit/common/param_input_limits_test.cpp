@@ -8,32 +8,16 @@
 #include <string>
 
 #include "common/params/param_set.h"
+#include "tests/unit/common/demo_params.h"
 
 namespace tunnelfly {
 namespace {
 
 const std::string kAttacks = std::string(TUNNELFLY_COMMON_TEST_ATTACKS) + "/";
 
-struct Demo {
-  double mass = 0.0;
-  int count = 0;
-};
-
-ParamSet make(Demo* d) {
-  ParamSet ps;
-  ps.add(&d->mass, {"physics.mass", 1.23, 0.1, 10.0, "kg", "vehicle mass"});
-  ps.add_int(&d->count, {"planning.samples", 32, 8, 64, "1", "sphere samples"});
-  return ps;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::Demo;
+using testing::error_of;
+using testing::make;
 
 void expect_file_refused(const std::string& path, const std::vector<std::string>& fragments) {
   Demo d;

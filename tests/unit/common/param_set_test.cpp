@@ -6,31 +6,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/unit/common/demo_params.h"
+
 namespace tunnelfly {
 namespace {
 
-struct Demo {
-  double mass = 0.0;
-  double speed = 0.0;
-  int count = 0;
-};
-
-ParamSet make(Demo* d) {
-  ParamSet ps;
-  ps.add(&d->mass, {"physics.mass", 1.23, 0.1, 10.0, "kg", "vehicle mass"});
-  ps.add(&d->speed, {"mission.speed", 1.0, 0.1, 2.5, "m/s", "desired speed"});
-  ps.add_int(&d->count, {"planning.samples", 32, 8, 64, "1", "sphere samples"});
-  return ps;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::Demo;
+using testing::error_of;
+using testing::make;
 
 TEST(ParamSet, DeclarationSetsDefaults) {
   Demo d;
