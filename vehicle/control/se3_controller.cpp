@@ -52,8 +52,13 @@ void declare_params(ParamSet& params, Se3ControllerConfig& c) {
              {p + "kv_xy", 4.2, 0.0, 50.0, "1/s",
               "Horizontal velocity gain (2 zeta omega_n, zeta ~0.95: no step overshoot)."});
   params.add(&c.ki_xy,
-             {p + "ki_xy", 0.0, 0.0, 20.0, "1/s^3",
-              "Horizontal position integral gain; off by default since drag is fed forward."});
+             {p + "ki_xy", 1.0, 0.0, 20.0, "1/s^3",
+              "Horizontal position integral gain. Drag is fed forward; what the integral is for "
+              "is the tunnel's wall suction, a negative spring (5.6 N/m on the axis at 2 m/s "
+              "against the 6.2 N/m of kp_xy) that amplifies any steady offset of the command, "
+              "such as a centre line 2.5 cm (half a voxel) off, about tenfold: without it the "
+              "straight tunnel at 2 m/s touched on 2 of 10 seeds, with it on none. Routh bound "
+              "with the suction: ki < kv_xy (kp_xy - k_wall/m) = 1.9 at 2 m/s."});
   params.add(&c.kp_z, {p + "kp_z", 9.0, 0.0, 100.0, "1/s^2",
                        "Vertical position gain (omega_n^2, omega_n = 3 rad/s)."});
   params.add(&c.kv_z, {p + "kv_z", 6.0, 0.0, 50.0, "1/s",

@@ -29,6 +29,13 @@ void declare_params(ParamSet& params, TrajectoryServerConfig& c) {
   params.add(&c.yaw_rate_max_rad_s,
              {p + "yaw_rate_max", 1.0, 0.05, 6.0, "rad/s",
               "Reference yaw-rate limit: keeps camera motion blur and VIO feature loss bounded."});
+  params.add(&c.yaw_preview_s,
+             {p + "yaw_preview", 0.4, 0.0, 2.0, "s",
+              "The heading is read from the reference velocity this far ahead on the trajectory. "
+              "A first-order filter of time constant tau trails a turning heading by tau, so in a "
+              "bend yaw lagged by omega * tau (about 14 deg at 1 m/s, r = 1.6 m) and the camera "
+              "watched the outer wall while the inner wall ahead stayed unmapped; a preview equal "
+              "to yaw_time_constant cancels that lag. 0 follows the velocity now."});
 }
 
 TrajectoryServer::TrajectoryServer(const TrajectoryServerConfig& config) : config_(config) {
@@ -38,6 +45,9 @@ TrajectoryServer::TrajectoryServer(const TrajectoryServerConfig& config) : confi
   if (!(config_.yaw_rate_max_rad_s > 0.0))
     throw std::invalid_argument("TrajectoryServerConfig: yaw_rate_max_rad_s=" +
                                 std::to_string(config_.yaw_rate_max_rad_s) + " must be > 0");
+  if (!(config_.yaw_preview_s >= 0.0))
+    throw std::invalid_argument("TrajectoryServerConfig: yaw_preview_s=" +
+                                std::to_string(config_.yaw_preview_s) + " must be >= 0");
   if (!(config_.yaw_follow_speed_m_s >= 0.0))
     throw std::invalid_argument("TrajectoryServerConfig: yaw_follow_speed_m_s=" +
                                 std::to_string(config_.yaw_follow_speed_m_s) + " must be >= 0");
@@ -90,6 +100,15 @@ double TrajectoryServer::advance_yaw(double target, double dt_s) {
   return yaw_rate_rad_s_;
 }
 
+Vec3 TrajectoryServer::heading_velocity(double t_s, const Vec3& v_now_world) const {
+  if (!trajectory_ || config_.yaw_preview_s <= 0.0) return v_now_world;
+  // Clamped to the trajectory's end, where a stop has no heading: then the velocity now.
+  const double tau = std::min(t_s - t_start_s_ + config_.yaw_preview_s, trajectory_->duration());
+  const Vec3 v_ahead = trajectory_->sample(tau).v;
+  return std::hypot(v_ahead.x(), v_ahead.y()) > config_.yaw_follow_speed_m_s ? v_ahead
+                                                                              : v_now_world;
+}
+
 ReferenceState TrajectoryServer::reference(double t_s) {
   const double dt_s = has_last_t_ ? t_s - last_t_s_ : 0.0;
   if (!has_last_t_ || dt_s > 0.0) {
@@ -103,7 +122,7 @@ ReferenceState TrajectoryServer::reference(double t_s) {
   ref.v_world = flat.v;
   ref.a_world = flat.a;
   ref.j_world = flat.j;
-  ref.yaw_rate_rad_s = advance_yaw(target_yaw(flat.v), dt_s);
+  ref.yaw_rate_rad_s = advance_yaw(target_yaw(heading_velocity(t_s, flat.v)), dt_s);
   ref.yaw_rad = yaw_rad_;
   return ref;
 }

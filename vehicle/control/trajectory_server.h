@@ -1,8 +1,9 @@
 #pragma once
 // Holds the trajectory being executed and turns it into a ReferenceState at each control tick
 // (>= 100 Hz). Yaw is a policy of the server, not of the planner: it follows the direction of the
-// horizontal reference velocity when the vehicle moves faster than a threshold (so the camera looks
-// down the tunnel), rate-limited and smoothed; when slow it holds the last yaw.
+// horizontal reference velocity a preview time ahead on the trajectory when the vehicle moves
+// faster than a threshold (so the camera looks down the tunnel, and into a bend rather than at
+// its outer wall), rate-limited and smoothed; when slow it holds the last yaw.
 #include <memory>
 
 #include "common/math/trajectory.h"
@@ -16,6 +17,7 @@ struct TrajectoryServerConfig {
   double yaw_follow_speed_m_s = 0.0;  // horizontal speed above which yaw follows the velocity
   double yaw_time_constant_s = 0.0;   // first-order smoothing of yaw towards its target
   double yaw_rate_max_rad_s = 0.0;    // rate limit on the reference yaw
+  double yaw_preview_s = 0.0;         // how far ahead on the trajectory the heading is read
 };
 
 // Declares every field under "control.trajectory.*".
@@ -47,6 +49,7 @@ class TrajectoryServer {
 
  private:
   double target_yaw(const Vec3& v_world) const;
+  Vec3 heading_velocity(double t_s, const Vec3& v_now_world) const;
   double advance_yaw(double target, double dt_s);
 
   TrajectoryServerConfig config_;

@@ -115,9 +115,6 @@ void complete_frame(const Vec3& dir, Vec3* e1, Vec3* e2) {
   *e2 = dir.cross(*e1);
 }
 
-// Points of the cross-section ring of `radius` about p_world (normal to dir) in unknown space. The
-// EDF measures distance to observed walls only, so a large EDF next to unobserved space (the inner
-// side of a bend not yet seen) is a map frontier, not a tunnel end.
 // A fitted normal or axis has no sign: the one pointing along the travel direction.
 Vec3 oriented_like(const Vec3& v, const Vec3& dir) { return v.dot(dir) < 0.0 ? Vec3(-v) : v; }
 
@@ -137,6 +134,9 @@ std::array<Vec3, 8> ring_points(const Vec3& p_world, const Vec3& dir, double rad
   return ring;
 }
 
+// Points of the cross-section ring of `radius` about p_world (normal to dir) in unknown space. The
+// EDF measures distance to observed walls only, so a large EDF next to unobserved space (the inner
+// side of a bend not yet seen) is a map frontier, not a tunnel end.
 int unknown_on_ring(const Vec3& p_world, const Vec3& dir, double radius,
                     const mapping::DistanceField& field) {
   int unknown = 0;
@@ -534,6 +534,27 @@ class FallbackNotes {
 
 }  // namespace
 
+bool CenterLineExtractor::sees_unobserved_space(const Ascent& at, const Vec3& dir,
+                                                const mapping::DistanceField& field,
+                                                std::string* why) const {
+  // The EDF is the distance to observed walls only. Where part of a waypoint's inscribed sphere
+  // is unobserved (the inner wall just past a bend the camera has not looked into, the far end
+  // of a map that stopped updating) the wall may be right there: the EDF there is too large, its
+  // ridge leans toward the unseen side and a line built on it runs into that wall (measured:
+  // waypoints 0.1-0.2 m off the axis of a 0.6 m tube). Such a point is the map's frontier.
+  // Half the EDF: mid-way to the walls, where every ray to them passes. Nearer the walls small
+  // unobserved pockets are normal (grazing rays, corners) and say nothing about a missing wall:
+  // a ring one voxel inside the EDF found one in 300 worlds and stopped the vehicle for good.
+  const double radius = 0.5 * at.distance_m;
+  if (radius < config_.voxel_size_m) return false;  // against a wall: the sphere is all but empty
+  const int unknown = unknown_on_ring(at.p_world, dir, radius, field);
+  if (unknown == 0) return false;
+  *why = std::to_string(unknown) + " of 8 points of the cross-section ring of radius " +
+         std::to_string(radius) + " m (half the EDF) unobserved: the walls there are not "
+         "mapped yet";
+  return true;
+}
+
 bool CenterLineExtractor::outside_the_walls(const Vec3& p_world, const Vec3& dir,
                                             double tunnel_dimension_m,
                                             const mapping::DistanceField& field) const {
@@ -636,6 +657,9 @@ CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
       notes.add("wide spot passed straight", detail, line.waypoints_world.size() - 1);
       next = gradient_ascend(next.p_world, dir, field);
       if (!next.known) return finish(CenterLineStop::kMapFrontier, "next step lies in unknown space");
+    }
+    if (std::string why; sees_unobserved_space(next, dir, field, &why)) {
+      return finish(CenterLineStop::kMapFrontier, why);
     }
     const double length = line.length_m + (next.p_world - line.waypoints_world.back()).norm();
     if (length > plan_range) {

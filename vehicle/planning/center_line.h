@@ -130,6 +130,10 @@ class CenterLineExtractor {
 
  private:
   struct StepResult;
+  // True (with the reason) when part of the inscribed sphere of `at` (its cross-section ring at
+  // half its radius) is unobserved: the EDF there overestimates the distance to the walls.
+  bool sees_unobserved_space(const Ascent& at, const Vec3& dir, const mapping::DistanceField& field,
+                             std::string* why) const;
   // True when the ring a voxel beyond D/2 around p (normal to dir), where the tube's wall would
   // be, is observed and free: p is past the tunnel's end.
   bool outside_the_walls(const Vec3& p_world, const Vec3& dir, double tunnel_dimension_m,

@@ -147,11 +147,61 @@ TEST(TrajectoryServer, YawSmoothAtSmallHeadingChange) {
   EXPECT_NEAR(after_tau.yaw_rad, target * (1.0 - std::exp(-1.0)), 1e-6);
 }
 
+// Test edge: a horizontal circle of radius r flown at speed v (counter-clockwise).
+class Arc : public Trajectory {
+ public:
+  Arc(double r, double v, double duration) : r_(r), v_(v), duration_(duration) {}
+  double duration() const override { return duration_; }
+  FlatState sample(double t) const override {
+    const double a = v_ / r_ * std::clamp(t, 0.0, duration_);
+    FlatState s;
+    s.p = Vec3(r_ * std::sin(a), r_ * (1.0 - std::cos(a)), 1.0);
+    s.v = v_ * Vec3(std::cos(a), std::sin(a), 0.0);
+    return s;
+  }
+
+ private:
+  double r_, v_, duration_;
+};
+
+// Heading of the arc's velocity at t minus the reference yaw, after the filter has settled.
+double yaw_lag_in_a_bend(double preview_s) {
+  TrajectoryServerConfig config = default_config();
+  config.yaw_preview_s = preview_s;
+  TrajectoryServer server(config);
+  const Arc arc(1.6, 1.0, 20.0);  // a bend of the generated worlds at 1 m/s: 0.625 rad/s
+  server.set_trajectory(std::make_shared<Arc>(arc), 0.0);
+  const ReferenceState ref = run(server, 0.0, 4.0);
+  const Vec3 v = arc.sample(4.0).v;
+  return wrap_angle(std::atan2(v.y(), v.x()) - ref.yaw_rad);
+}
+
+TEST(TrajectoryServer, PreviewKeepsTheCameraOnTheWayAheadInABend) {
+  // The first-order filter alone trails a turning heading by omega * tau (0.25 rad here): the
+  // camera watches the outer wall. Reading the heading tau ahead cancels that lag.
+  const double tau = default_config().yaw_time_constant_s;
+  EXPECT_NEAR(yaw_lag_in_a_bend(0.0), 0.625 * tau, 0.02);
+  EXPECT_NEAR(yaw_lag_in_a_bend(tau), 0.0, 0.02);
+  EXPECT_LT(yaw_lag_in_a_bend(2.0 * tau), -0.2);  // a longer preview looks into the bend
+}
+
+TEST(TrajectoryServer, PreviewPastTheEndOfAStopFollowsTheVelocityNow) {
+  // The last 0.2 s of a line that ends (its velocity 0 past the end): no heading there to read.
+  TrajectoryServer server(default_config());
+  server.hold(Vec3::Zero(), 0.0);
+  server.set_trajectory(std::make_shared<Line>(Vec3::Zero(), Vec3(0, 1, 0), 3.0), 0.0);
+  const ReferenceState ref = run(server, 0.0, 2.9);
+  EXPECT_NEAR(ref.yaw_rad, std::numbers::pi / 2, 0.05);
+}
+
 TEST(TrajectoryServer, BadInputThrows) {
   TrajectoryServerConfig config = default_config();
   TrajectoryServer server(config);
   EXPECT_THROW(server.set_trajectory(nullptr, 0.0), std::invalid_argument);
   config.yaw_time_constant_s = 0.0;
+  EXPECT_THROW(TrajectoryServer bad(config), std::invalid_argument);
+  config = default_config();
+  config.yaw_preview_s = -0.1;
   EXPECT_THROW(TrajectoryServer bad(config), std::invalid_argument);
 }
 

@@ -256,6 +256,42 @@ TEST(CenterLine, GrowingDistanceNextToUnknownSpaceIsAFrontierNotTheExit) {
   for (const Vec3& w : line.waypoints_world) EXPECT_LT(std::abs(w.y()), kVoxel) << w.transpose();
 }
 
+// A square tube whose right wall (y = -0.3) is unobserved past x = 1, together with the band of
+// the section next to it (y < -0.15), as the inner wall just past a bend is before the camera has
+// looked into it. The EDF (distance to observed walls) there leans toward the unseen side: its
+// ridge past x = 1 is at y = -0.15, half-way to a wall that is really there. A line following it
+// runs into that wall; the search must end at the frontier, with its waypoints on the axis.
+class OneSideUnseen : public mapping::DistanceField {
+ public:
+  double distance(const Vec3& p) const override {
+    if (p.x() <= 1.0) return tube_.distance(p);
+    return std::min(0.3 - p.y(), 0.3 - std::abs(p.z()));
+  }
+  Vec3 gradient(const Vec3& p) const override {
+    if (p.x() <= 1.0) return tube_.gradient(p);
+    return 0.3 - p.y() < 0.3 - std::abs(p.z()) ? Vec3(0, -1, 0)
+                                                : Vec3(0, 0, p.z() > 0.0 ? -1.0 : 1.0);
+  }
+  bool is_known(const Vec3& p) const override {
+    return tube_.is_known(p) && !(p.x() > 1.0 && p.y() < -0.15);
+  }
+  double max_distance() const override { return tube_.max_distance(); }
+
+ private:
+  AnalyticTube tube_ = AnalyticTube::straight_square(-0.5, 6.0, 0.3);
+};
+
+TEST(CenterLine, AWallNotYetSeenEndsTheLineInsteadOfPullingItOffTheAxis) {
+  const OneSideUnseen field;
+  CenterLineExtractor extractor({});
+  const CenterLine line = extractor.extract(input_at(Vec3::Zero(), Vec3(1, 0, 0)), field);
+  EXPECT_EQ(line.stop, CenterLineStop::kMapFrontier) << line.detail;
+  EXPECT_NE(line.detail.find("unobserved"), std::string::npos) << line.detail;
+  for (const Vec3& w : line.waypoints_world) EXPECT_LT(std::abs(w.y()), kVoxel) << w.transpose();
+  EXPECT_LE(line.waypoints_world.back().x(), 1.0 + 0.05);
+  EXPECT_GT(line.waypoints_world.back().x(), 1.0 - 0.35);  // up to the unseen patch, not short of it
+}
+
 TEST(CenterLine, StartInUnknownSpaceIsAFrontier) {
   AnalyticTube tube = AnalyticTube::straight_square(-0.5, 6.0, 0.3);
   tube.set_frontier(Vec3(-0.1, 0, 0), Vec3::UnitX());
