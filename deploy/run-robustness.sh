@@ -2,7 +2,7 @@
 # The robustness matrices of docs/robustness.md, from a built tree (bash deploy/build.sh first).
 # Each writes robustness.md + robustness.csv (and failures/ with replayable artefacts) under
 # ${OUT:-out/robustness}/<matrix>/. About an hour on a 2-core machine; MATRICES picks some:
-#   MATRICES="generated catalogue speeds perturbation" bash deploy/run-robustness.sh
+#   MATRICES="generated fresh catalogue speeds perturbation" bash deploy/run-robustness.sh
 # BUILD_DIR selects the build to fly (the float-level check flies a second build configuration).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -17,6 +17,13 @@ mission=(--mode mission --open-world none --jobs "$jobs" --quiet)
 generated() {
   "$sweep" "${mission[@]}" --generate 300 --gen-seed "$gen_seed" --speeds 1.0 --seeds 1 \
     --out "$out/generated"
+}
+
+# A second evaluation set from a generator seed first flown in session 5: seed 31337's failures
+# have been looked at (and yaw_preview chosen on three of them), so this one is the unseen check.
+fresh() {
+  "$sweep" "${mission[@]}" --generate 150 --gen-seed 27182 --speeds 1.0 --seeds 1 \
+    --out "$out/fresh"
 }
 
 catalogue() {
@@ -46,7 +53,7 @@ perturbation() {
   done
 }
 
-for m in ${MATRICES:-generated catalogue speeds perturbation}; do
+for m in ${MATRICES:-generated fresh catalogue speeds perturbation}; do
   echo "run-robustness: $m -> $out"
   "$m"
 done

@@ -570,10 +570,21 @@ std::optional<CenterLineStop> CenterLineExtractor::follow_opening(
     const mapping::DistanceField& field, CenterLine* line, std::string* detail) const {
   const double exit_distance = 0.5 * tunnel_dimension_m + config_.exit_margin_m;
   const double first_edf = p->distance_m;
+  const Vec3 opening_start = p->p_world;
   for (;;) {
     if (outside_the_walls(p->p_world, dir, tunnel_dimension_m, field)) {
       *detail = describe("EDF", first_edf, "m > D/2 + margin " + std::to_string(exit_distance)) +
                 ", and the ring where the walls would be is observed free: the exit";
+      return CenterLineStop::kExitReached;
+    }
+    // Wider than the tunnel for a whole tunnel dimension along the way: no hole in a map's wall
+    // is that long, so this is the open space past the end even where the camera has not seen
+    // all round the wall ring (a climb's exit, the sky). Without this bound the line ran on
+    // through the open at the plan range and the vehicle flew away (gen_31337_26).
+    const double in_opening_m = (p->p_world - opening_start).norm();
+    if (in_opening_m > tunnel_dimension_m) {
+      *detail = describe("EDF", first_edf, "m > D/2 + margin " + std::to_string(exit_distance)) +
+                " for " + std::to_string(in_opening_m) + " m > D: open space, the exit";
       return CenterLineStop::kExitReached;
     }
     const double length = line->length_m + (p->p_world - line->waypoints_world.back()).norm();

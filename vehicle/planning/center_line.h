@@ -139,8 +139,8 @@ class CenterLineExtractor {
   bool outside_the_walls(const Vec3& p_world, const Vec3& dir, double tunnel_dimension_m,
                          const mapping::DistanceField& field) const;
   // From *p, where EDF > D/2 + margin: the exit when outside_the_walls(); otherwise straight steps
-  // along dir through known space (appended to *line) until it is (kExitReached), the space ahead
-  // is unobserved (kMapFrontier) or the range ends. Empty when the EDF falls back (a wide spot, or
+  // along dir through known space (appended to *line) until it is or the opening has lasted D
+  // (kExitReached), the space ahead is unobserved (kMapFrontier) or the range ends. Empty when the EDF falls back (a wide spot, or
   // a hole in the map's wall): *p is then the first point with walls again, to carry on from.
   std::optional<CenterLineStop> follow_opening(Ascent* p, const Vec3& dir,
                                                double tunnel_dimension_m, double plan_range_m,

@@ -153,6 +153,32 @@ TEST(CenterLine, ExitIsDetectedThoughTheSpaceBesideTheEndRimIsUnseen) {
   EXPECT_LT(line.waypoints_world.back().x(), 1.5 + 0.4);
 }
 
+// The end of a climb seen from inside: past the rim everything below the floor's level is hidden
+// by the floor, so the ring where the walls would be (a voxel beyond D/2) is never all observed,
+// while the EDF to the rim grows. Open space for a whole tunnel dimension is the exit; the line
+// must not run on through it to the plan range (the vehicle flew away that way, gen_31337_26).
+class FloorHidesWhatLiesBelowTheEnd : public mapping::DistanceField {
+ public:
+  double distance(const Vec3& p) const override { return tube_.distance(p); }
+  Vec3 gradient(const Vec3& p) const override { return tube_.gradient(p); }
+  bool is_known(const Vec3& p) const override { return !(p.x() > 1.0 && p.z() < -0.31); }
+  double max_distance() const override { return tube_.max_distance(); }
+
+ private:
+  AnalyticTube tube_ = AnalyticTube::straight_square(-0.5, 1.0, 0.3);
+};
+
+TEST(CenterLine, OpenSpaceForATunnelDimensionIsTheExitThoughItsWallRingIsUnseen) {
+  CenterLineExtractor extractor({});
+  CenterLineInput input = input_at(Vec3::Zero(), Vec3(1, 0, 0));
+  input.plan_range_m = 4.0;
+  const CenterLine line = extractor.extract(input, FloorHidesWhatLiesBelowTheEnd());
+  EXPECT_EQ(line.stop, CenterLineStop::kExitReached) << line.detail;
+  EXPECT_NE(line.detail.find("open space"), std::string::npos) << line.detail;
+  // D past where the EDF first exceeds D/2 + margin (0.2 m past the rim): far short of 4 m.
+  EXPECT_LT(line.waypoints_world.back().x(), 1.0 + 0.3 + 0.6 + 0.05) << line.detail;
+}
+
 // A stretch where the map lost a wall (grazing rays, or a hole the camera has not filled yet):
 // the EDF reads wider than the tunnel there, but the tube goes on, so the ring where its walls
 // would be is not free. The line passes it straight and carries on to the real exit.
