@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The robustness matrices of docs/robustness.md, from a built tree (bash deploy/build.sh first).
 # Each writes robustness.md + robustness.csv (and failures/ with replayable artefacts) under
-# ${OUT:-out/robustness}/<matrix>/. About an hour on a 2-core machine; MATRICES picks some:
-#   MATRICES="generated fresh catalogue speeds perturbation" bash deploy/run-robustness.sh
+# ${OUT:-out/robustness}/<matrix>/. About 1.5 hours on a 2-core machine; MATRICES picks some:
+#   MATRICES="generated fresh catalogue speeds perturbation floatlevel" bash deploy/run-robustness.sh
 # BUILD_DIR selects the build to fly (the float-level check flies a second build configuration).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -36,6 +36,14 @@ speeds() {
   "$sweep" "${mission[@]}" --world straight --speeds 0.5,1.5,2.0 --seeds 10 --out "$out/speeds"
 }
 
+# Float-level: the evaluation set again with Embree's kernels capped at SSE4.2, so every depth
+# ray's hit differs in its last bits (an outcome that flips here hinges on rounding).
+# FLOAT_COUNT worlds (default all 300).
+floatlevel() {
+  TUNNELFLY_EMBREE_ISA=sse4.2 "$sweep" "${mission[@]}" --generate "${FLOAT_COUNT:-300}" \
+    --gen-seed "$gen_seed" --speeds 1.0 --seeds 1 --out "$out/floatlevel_sse4.2"
+}
+
 # The first 30 worlds of the evaluation set again, each with one setting moved.
 perturbation() {
   local -A variants=(
@@ -53,7 +61,7 @@ perturbation() {
   done
 }
 
-for m in ${MATRICES:-generated fresh catalogue speeds perturbation}; do
+for m in ${MATRICES:-generated fresh catalogue speeds perturbation floatlevel}; do
   echo "run-robustness: $m -> $out"
   "$m"
 done

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
+#include <string>
 
 #include "vehicle/sim/sensors/camera_config.h"
 
@@ -91,6 +93,23 @@ TEST(RayScene, PinholePixelDirectionsFollowTheIntrinsics) {
 
 TEST(RayScene, EmptyMeshIsRejected) {
   EXPECT_THROW(RayScene(std::vector<Triangle>{}), std::invalid_argument);
+}
+
+// The float-level robustness check caps Embree's instruction set; the hit stays where it is (to
+// float rounding), and a name Embree does not know is refused with the variable named.
+TEST(RayScene, InstructionSetCapKeepsTheHitAndRefusesUnknownNames) {
+  ::setenv("TUNNELFLY_EMBREE_ISA", "sse4.2", 1);
+  const RayHit capped = RayScene(wall_at_x(2.0, 3)).cast(Vec3(0, 0.3, 0.1), Vec3(1, 0, 0), 10.0);
+  ::setenv("TUNNELFLY_EMBREE_ISA", "avx3", 1);
+  try {
+    RayScene bad(wall_at_x(2.0, 3));
+    ADD_FAILURE() << "an unknown instruction set was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("TUNNELFLY_EMBREE_ISA='avx3'"), std::string::npos);
+  }
+  ::unsetenv("TUNNELFLY_EMBREE_ISA");
+  ASSERT_TRUE(capped.hit());
+  EXPECT_NEAR(capped.t, 2.0, 1e-5);
 }
 
 }  // namespace

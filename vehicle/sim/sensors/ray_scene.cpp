@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -39,6 +40,22 @@ void init_ray(const Vec3& origin, const Vec3& dir, double t_max, RTCRayHit* rh) 
   rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
 }
 
+// Embree's device configuration. TUNNELFLY_EMBREE_ISA caps the instruction set Embree's kernels
+// use (its own "isa=" option): the ray hits then differ in their last bits, which is how the
+// robustness matrix checks that no flight's outcome hinges on float rounding
+// (docs/robustness.md, "Float-level"). Unset: Embree picks the best the CPU has.
+std::string device_config() {
+  std::string config = "threads=1";
+  const char* isa = std::getenv("TUNNELFLY_EMBREE_ISA");
+  if (isa == nullptr || *isa == '\0') return config;
+  static const char* const kAllowed[] = {"sse2", "sse4.2", "avx", "avx2", "avx512"};
+  for (const char* allowed : kAllowed) {
+    if (std::string(isa) == allowed) return config + ",isa=" + isa;
+  }
+  throw std::invalid_argument(std::string("TUNNELFLY_EMBREE_ISA='") + isa +
+                              "' is not one of sse2, sse4.2, avx, avx2, avx512");
+}
+
 RayHit to_hit(const RTCRayHit& rh) {
   RayHit h;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
@@ -68,7 +85,7 @@ struct RayScene::Impl {
   }
 
   void build() {
-    device = rtcNewDevice("threads=1");
+    device = rtcNewDevice(device_config().c_str());
     if (!device) throw std::runtime_error("Embree: rtcNewDevice failed");
     scene = rtcNewScene(device);
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
