@@ -159,7 +159,7 @@ class Mission {
   bool executing_reaches_further(const planning::PlanResult& planned, const MissionInputs& in,
                                  double t_s) const;
   void record_plan_time(const planning::PlanResult& result);
-  void note_exit(const planning::CenterLine& line);
+  void note_exit(const planning::CenterLine& line, double tunnel_dimension_m);
   bool exit_reached(const MissionInputs& in, std::string* why) const;
   void begin_exit(double t_s, const std::string& why);
   void safe_stop(double t_s, const std::string& why);
@@ -213,6 +213,7 @@ class Mission {
   double last_plan_start_s_ = 0.0;
   std::optional<planning::PlanResult> last_attempt_;
   std::optional<std::pair<Vec3, Vec3>> exit_point_dir_;  // where a centre line found the exit
+  Vec3 first_exit_world_ = Vec3::Zero();  // where the first one did (exit_point_dir_ stays near)
   std::string last_failure_;  // the last failed replan's status and detail
   bool governed_ = false;     // the last plan taken was slower than v_des
   bool map_stale_ = false;    // the watchdog has warned and the map has not updated since

@@ -62,7 +62,7 @@ bool Mission::replan(const MissionInputs& in) {
   }
   record_plan_time(result);
   if (result.center_line.stop == planning::CenterLineStop::kExitReached)
-    note_exit(result.center_line);
+    note_exit(result.center_line, in.tunnel_dimension_m);
   last_attempt_ = result;
 
   if (result.ok() && executing_reaches_further(result, in, t)) {
@@ -180,15 +180,20 @@ void Mission::record_plan_time(const planning::PlanResult& result) {
   }
 }
 
-void Mission::note_exit(const planning::CenterLine& line) {
+void Mission::note_exit(const planning::CenterLine& line, double tunnel_dimension_m) {
   if (line.waypoints_world.empty()) return;
+  const Vec3& p_exit = line.waypoints_world.back();
   if (!exit_point_dir_) {
     event(MissionEvent::Kind::kInfo, t_now_s_,
-          "centre line reached the exit at " + text::vec(line.waypoints_world.back()) + ": " +
-              line.detail);
+          "centre line reached the exit at " + text::vec(p_exit) + ": " + line.detail);
+    first_exit_world_ = p_exit;
+  } else if ((p_exit - first_exit_world_).norm() > tunnel_dimension_m) {
+    // Later lines refine the exit; one found a tunnel dimension beyond the first is a target
+    // moving with the vehicle (each line starting in the open finds the open a little further
+    // on), and following it flew the vehicle away (gen_31337_26 at 15 Hz mapping).
+    return;
   }
-  exit_point_dir_ =
-      std::make_pair(line.waypoints_world.back(), line.end_direction_world.normalized());
+  exit_point_dir_ = std::make_pair(p_exit, line.end_direction_world.normalized());
 }
 
 bool Mission::exit_reached(const MissionInputs& /*in*/, std::string* why) const {

@@ -146,6 +146,37 @@ TEST(MissionFlight, SameInputsGiveTheSameFlight) {
   for (size_t i = 0; i < a.first.size(); ++i) ASSERT_EQ(a.first[i], b.first[i]) << "tick " << i;
 }
 
+// Past the tube's end everything below its floor stays unobserved (the floor hides it, as at the
+// top of a climb), so the ring where walls would be is never all seen and each centre line finds
+// the exit as open space a tunnel dimension ahead of wherever it starts.
+class FloorHidesWhatLiesBelow : public mapping::DistanceField {
+ public:
+  explicit FloorHidesWhatLiesBelow(const testing::SquareTube* tube) : tube_(tube) {}
+  double distance(const Vec3& p) const override { return tube_->distance(p); }
+  Vec3 gradient(const Vec3& p) const override { return tube_->gradient(p); }
+  bool is_known(const Vec3& p) const override {
+    return !(p.x() > tube_->x1() && p.z() < -tube_->half_width() - 0.01);
+  }
+  double max_distance() const override { return tube_->max_distance(); }
+
+ private:
+  const testing::SquareTube* tube_;
+};
+
+TEST(MissionFlight, AnExitThatMovesOnWithTheVehicleIsNotFollowedAway) {
+  // GIVEN a 4 m tube whose far side below the floor is never seen
+  MissionRig rig;
+  const FloorHidesWhatLiesBelow field(&rig.tube);
+  rig.field.point_at(&field);
+  rig.mission.set_auto_confirm(true);
+  // THEN the vehicle exits and hovers within a tunnel dimension (plus the 1 m run-out) of the
+  // first exit found (D of open space past x = 4.2), instead of chasing later ones into the open
+  // (without the bound it hovered at x = 20.6, where the field's distance saturates)
+  ASSERT_TRUE(rig.run_until_state(MissionState::kHover, 60.0)) << rig.events_text();
+  EXPECT_LT(rig.vehicle.p_world_body.x(), 4.2 + 2.0 * MissionRig::kD + 1.0 + 0.1)
+      << rig.events_text();
+}
+
 TEST(MissionFlight, AWideReadingAtTheVehicleAloneIsNotTheExit) {
   // GIVEN an EDF reading at the vehicle wider than the tunnel's half width all along (as over a
   // hole in the map's wall), in a 6 m tunnel
