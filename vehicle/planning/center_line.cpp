@@ -544,7 +544,7 @@ bool CenterLineExtractor::sees_unobserved_space(const Ascent& at, const Vec3& di
   // waypoints 0.1-0.2 m off the axis of a 0.6 m tube). Such a point is the map's frontier.
   // Half the EDF: mid-way to the walls, where every ray to them passes. Nearer the walls small
   // unobserved pockets are normal (grazing rays, corners) and say nothing about a missing wall:
-  // a ring one voxel inside the EDF found one in 300 worlds and stopped the vehicle for good.
+  // a ring one voxel inside the EDF found one somewhere in 14 of 164 worlds, each then STUCK.
   const double radius = 0.5 * at.distance_m;
   if (radius < config_.voxel_size_m) return false;  // against a wall: the sphere is all but empty
   const int unknown = unknown_on_ring(at.p_world, dir, radius, field);
