@@ -40,6 +40,7 @@ if(TUNNELFLY_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)  # ASan and static Ceres: see below
 endif()
 
 # Sanitizer builds (deploy/run-sanitizers.sh): e.g. -DTUNNELFLY_SANITIZE=address,undefined or =thread.

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Fuzzes the world YAML loader, the parameter YAML loader and the strict command-line number parser
+# Fuzzes the world YAML loader, the parameter YAML loader, the strict command-line number parser,
+# the ground's WebSocket bytes, the map decoder and the vehicle's command handler
 # (tests/fuzz, libFuzzer + ASan + UBSan):
 # builds them with clang into build-fuzz, runs each for a bounded time over a working copy of the
 # committed seeds (tests/fuzz/corpus/<target>), and reports executions and crashes per target.
@@ -21,12 +22,13 @@ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   || { cat "$build/configure.log"; exit 2; }
 # corpus folder (tests/fuzz/corpus/<name>) -> fuzz target
 declare -A targets=([world]=fuzz_world_yaml [params]=fuzz_param_yaml [cli]=fuzz_cli_number
-                    [ws_command]=fuzz_ws_command [map_decoder]=fuzz_map_decoder)
+                    [ws_command]=fuzz_ws_command [map_decoder]=fuzz_map_decoder
+                    [vehicle_commands]=fuzz_vehicle_commands)
 cmake --build "$build" -j"$jobs" --target "${targets[@]}" || exit 2
 
 status=0
 summary=""
-for target in world params cli ws_command map_decoder; do
+for target in world params cli ws_command map_decoder vehicle_commands; do
   bin="$build/tests/fuzz/${targets[$target]}"
   work="$build/fuzz/$target"
   mkdir -p "$work/corpus" "$work/artifacts"

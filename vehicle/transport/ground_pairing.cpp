@@ -71,4 +71,19 @@ PairingVerdict GroundPairing::on_command(uint64_t session_id, std::string* reaso
   return v;
 }
 
+CommandAdmission admit_command(GroundPairing& pairing, uint64_t session_id, uint64_t command_id,
+                               uint8_t raw_kind, bool kind_valid) {
+  CommandAdmission a;
+  std::string refused;
+  a.pairing = pairing.on_command(session_id, &refused);
+  if (!a.pairing.accept) {
+    a.refusal = CommandAck{command_id, CommandResult::kRejected, refused};
+  } else if (!kind_valid) {
+    a.unknown_kind = true;
+    a.refusal = CommandAck{command_id, CommandResult::kRejected,
+                           "unknown command kind " + std::to_string(raw_kind)};
+  }
+  return a;
+}
+
 }  // namespace tunnelfly::transport

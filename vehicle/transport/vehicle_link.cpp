@@ -245,18 +245,13 @@ std::vector<OperatorCommand> VehicleLink::poll_commands() {
   for (messages::RawCommand& raw : messages::take_commands(m.command_reader)) {
     if (raw.sample.vehicle_id != m.config.vehicle_id) continue;
     ++m.stats.commands_received;
-    std::string refused;
-    const PairingVerdict v = m.pairing.on_command(raw.sample.session_id, &refused);
-    m.note(v);
-    if (!v.accept) {
-      ++m.stats.refused_commands;
-      ack({raw.sample.command.command_id, CommandResult::kRejected, refused});
-      continue;
-    }
-    if (!raw.kind_valid) {
-      ++m.stats.invalid_commands;
-      ack({raw.sample.command.command_id, CommandResult::kRejected,
-           "unknown command kind " + std::to_string(raw.raw_kind)});
+    const CommandAdmission a = admit_command(m.pairing, raw.sample.session_id,
+                                             raw.sample.command.command_id, raw.raw_kind,
+                                             raw.kind_valid);
+    m.note(a.pairing);
+    if (a.refusal) {
+      ++(a.unknown_kind ? m.stats.invalid_commands : m.stats.refused_commands);
+      ack(*a.refusal);
       continue;
     }
     out.push_back(std::move(raw.sample.command));

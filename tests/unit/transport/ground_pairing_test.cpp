@@ -75,5 +75,25 @@ TEST(GroundPairing, AFloodOfSessionIdsIsBounded) {
   EXPECT_EQ(*p.paired(), kGround);
 }
 
+// The command gate: the session is checked before the kind, so an intruder learns nothing about
+// the kinds, and the paired ground's unknown kind is refused with the octet named.
+TEST(AdmitCommand, TheSessionIsCheckedBeforeTheKind) {
+  GroundPairing p(kTimeoutS);
+  p.on_heartbeat(kGround, 0.0);
+  const CommandAdmission intruder = admit_command(p, kIntruder, 7, 200, false);
+  ASSERT_TRUE(intruder.refusal);
+  EXPECT_FALSE(intruder.unknown_kind);
+  EXPECT_EQ(intruder.refusal->command_id, 7u);
+  EXPECT_NE(intruder.refusal->reason.find("paired with session"), std::string::npos);
+
+  const CommandAdmission unknown = admit_command(p, kGround, 8, 200, false);
+  ASSERT_TRUE(unknown.refusal);
+  EXPECT_TRUE(unknown.unknown_kind);
+  EXPECT_EQ(unknown.refusal->result, CommandResult::kRejected);
+  EXPECT_EQ(unknown.refusal->reason, "unknown command kind 200");
+
+  EXPECT_FALSE(admit_command(p, kGround, 9, 1, true).refusal);
+}
+
 }  // namespace
 }  // namespace tunnelfly::transport
