@@ -1,8 +1,8 @@
 # unit/<module> holds GoogleTest suites labelled "unit"; integration/ multi-process and closed-loop
 # suites labelled "integration"; bench/ benchmarks, built but never run by ctest; fuzz/ libFuzzer
-# targets (TUNNELFLY_FUZZ, added by the top-level CMakeLists.txt).
+# targets (TUNNELFLY_FUZZ, added by the top-level CMakeLists.txt); lint/ source checks (include rules).
 set(TUNNELFLY_TEST_DIRS
-  unit/common unit/sim_world unit/sim_worldgen unit/sim_physics unit/sim_sensors unit/sim_faults
+  lint unit/common unit/sim_world unit/sim_worldgen unit/sim_physics unit/sim_sensors unit/sim_faults
   unit/control
   unit/estimation unit/mapping unit/planning unit/mission unit/transport unit/ground unit/app_sweep
   integration integration/flight integration/entrance integration/features
