@@ -1,6 +1,7 @@
 // Each bad world file is rejected with a message naming the file and the offending key.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <stdexcept>
 
@@ -109,6 +110,52 @@ TEST(WorldSpec, RejectsBadNumbersAndNames) {
   expect_rejected(replaced("texture_seed: 7", "texture_seed: -1"), {"'texture_seed'"});
   expect_rejected(replaced("texture_seed: 7", "texture_seed: 1.5"), {"'texture_seed'"});
   expect_rejected(replaced("yaw_deg: 0", "yaw_deg: .inf"), {"'start.yaw_deg'"});
+}
+
+// Rules no other test pinned (tests/mutation/world.rules: with each removed every test stayed
+// green). Names, the start's yaw, a near-vertical axis; and for specs made in code (the world
+// generator, the sweep), where the file reader's finiteness check never ran: NaN numbers and points.
+TEST(WorldSpec, RejectsEmptyAndOverlongNames) {
+  expect_rejected(replaced("name: test", "name: ''"), {"'name'", "must not be empty"});
+  expect_rejected(replaced("name: test", "name: " + std::string(101, 'n')),
+                  {"'name'", "101 characters, over the limit of 100"});
+  EXPECT_TRUE(error_of(replaced("name: test", "name: " + std::string(100, 'n'))).empty());
+}
+
+TEST(WorldSpec, RejectsAStartYawBeyondOneTurn) {
+  expect_rejected(replaced("yaw_deg: 0", "yaw_deg: 400"), {"'start.yaw_deg'", "[-360, 360] deg"});
+  expect_rejected(replaced("yaw_deg: 0", "yaw_deg: -361"), {"'start.yaw_deg'"});
+  EXPECT_TRUE(error_of(replaced("yaw_deg: 0", "yaw_deg: -360")).empty());
+}
+
+TEST(WorldSpec, RejectsAnAxisTooSteepForTheLevelSectionFrame) {
+  // 3 m up over 0.3 m along: ~84 deg.
+  expect_rejected(replaced("[6.0, 1.0, 0.50]", "[3.3, 0.0, 3.50]"), {"'centerline'", "too steep"});
+}
+
+TEST(WorldSpec, HandMadeSpecsWithNaNAreRefused) {
+  WorldSpec spec = parse_world_spec(kValid, "good.yaml");
+  spec.size_m = std::nan("");
+  EXPECT_THROW(World{spec}, std::invalid_argument);
+  // A NaN point is named as such (not as one coordinate out of range).
+  const auto error_building = [](const WorldSpec& s) -> std::string {
+    try {
+      World world{s};
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  spec = parse_world_spec(kValid, "good.yaml");
+  spec.centerline[1].y() = std::nan("");
+  std::string message = error_building(spec);
+  EXPECT_NE(message.find("'centerline[1]'"), std::string::npos) << message;
+  EXPECT_NE(message.find("non-finite point"), std::string::npos) << message;
+  spec = parse_world_spec(kValid, "good.yaml");
+  spec.start_position.z() = std::nan("");
+  message = error_building(spec);
+  EXPECT_NE(message.find("'start.position'"), std::string::npos) << message;
+  EXPECT_NE(message.find("non-finite point"), std::string::npos) << message;
 }
 
 TEST(WorldSpec, RejectsBadMarkers) {
