@@ -53,16 +53,22 @@ struct GroundStation::Impl {
     h.on_refused = [this](int id, const std::string& code, const std::string& msg) {
       with_core([&] { core.refuse_client_message(id, code, msg); });
     };
+    // The DDS write happens under the core's lock, so the browser's "sent" (or "send_failed")
+    // always precedes the vehicle's ack, which the DDS thread delivers through the same lock. A
+    // DDS write does not wait on any browser (it blocks at most the writer's max_blocking_time).
     h.on_text = [this](int id, std::string_view text) {
-      std::optional<messages::CommandSample> command;
-      with_core([&] { command = core.on_client_text(id, text, monotonic_s()); });
-      if (command) {
+      with_core([&] {
+        const std::optional<messages::CommandSample> command =
+            core.on_client_text(id, text, monotonic_s());
+        if (!command) return;
         std::string error;
         if (!link.send_command(*command, &error)) {
           log::warn("command " + std::to_string(command->command.command_id) +
                     " not published: " + error);
+          if (error.empty()) error = "write failed";
         }
-      }
+        core.on_command_published(*command, error);
+      });
     };
     server = std::make_unique<WebServer>(c.web, std::move(h), token);
   }

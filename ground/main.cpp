@@ -23,7 +23,8 @@ namespace {
 using tunnelfly::ground::GroundStation;
 using tunnelfly::ground::GroundStationConfig;
 
-constexpr int kExitBadInput = 2;
+constexpr int kExitBadInput = 2;       // the command line, a parameter, the token file
+constexpr int kExitInternalError = 3;  // anything else: a bug, or DDS, sockets, memory
 
 // "host:port" -> (host, port); throws std::invalid_argument naming the input.
 void parse_http(const std::string& text, GroundStationConfig* config) {
@@ -115,8 +116,11 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return run(argc, argv);
-  } catch (const std::exception& e) {
+  } catch (const std::invalid_argument& e) {  // every input check throws this, naming the input
     std::fprintf(stderr, "tunnelfly-ground: %s\n", e.what());
     return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tunnelfly-ground: internal error: %s\n", e.what());
+    return kExitInternalError;
   }
 }

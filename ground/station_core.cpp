@@ -402,13 +402,27 @@ std::optional<messages::CommandSample> StationCore::on_client_text(int client_id
   std::snprintf(issuer, sizeof(issuer), "ground:%016llx/client %d",
                 static_cast<unsigned long long>(session_id_), client_id);
   s.command.issuer = issuer;
-  push_one(client_id, json{{"type", "sent"},
-                           {"command_id", ground_id},
-                           {"client_command_id", c.client_command_id},
-                           {"kind", command_kind_name(c.kind)},
-                           {"value", c.value}}
-                          .dump());
   return s;
+}
+
+void StationCore::on_command_published(const messages::CommandSample& s, const std::string& error) {
+  const auto it = pending_.find(s.command.command_id);
+  if (it == pending_.end()) return;  // acked or timed out already (cannot be before the write)
+  const Pending p = it->second;
+  if (!error.empty()) {
+    pending_.erase(it);  // no ack will come: the browser hears it now, not at the ack timeout
+    push_one(p.client_id, error_json("send_failed",
+                                     "command " + std::to_string(s.command.command_id) +
+                                         " was not published on DDS: " + error,
+                                     p.client_command_id));
+    return;
+  }
+  push_one(p.client_id, json{{"type", "sent"},
+                             {"command_id", s.command.command_id},
+                             {"client_command_id", p.client_command_id},
+                             {"kind", command_kind_name(p.kind)},
+                             {"value", s.command.value}}
+                            .dump());
 }
 
 void StationCore::expire_pending(double now_s) {

@@ -74,8 +74,12 @@ class StationCore {
   void on_client_open(int client_id);
   void on_client_close(int client_id);
   // A complete text message; returns the command to publish on DDS, if it passed every check.
+  // The browser hears nothing of it until on_command_published() reports the write.
   std::optional<messages::CommandSample> on_client_text(int client_id, std::string_view text,
                                                         double now_s);
+  // The DDS write of a command on_client_text() returned: error empty, the browser is told "sent";
+  // otherwise an error "send_failed" with the reason, and no ack is awaited.
+  void on_command_published(const messages::CommandSample& command, const std::string& error);
   // A message the transport refused before parsing (e.g. larger than the limit).
   void refuse_client_message(int client_id, const std::string& code, const std::string& message);
 

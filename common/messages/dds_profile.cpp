@@ -36,8 +36,8 @@ bool has_security_section(const std::string& uri) {
 }
 
 void require_file(const std::string& path) {
-  if (!std::ifstream(path).good()) {
-    throw std::runtime_error(
+  if (!std::ifstream(path).good()) {  // a configuration error: bad input, not an internal one
+    throw std::invalid_argument(
         "DDS security: " + path +
         " is missing or unreadable (TUNNELFLY_DDS_SECURITY_DIR; make it with "
         "deploy/make-dds-identities.sh DIR, or set CYCLONEDDS_URI to "

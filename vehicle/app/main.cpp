@@ -1,5 +1,7 @@
 // tunnelfly-vehicle: the onboard executable. Until a real airframe is attached it flies the
-// simulated quadrotor. Exit status: 0 flight succeeded, 1 flight failed, 2 bad input.
+// simulated quadrotor. Exit status: 0 flight succeeded, 1 flight failed, 2 bad input (command
+// line, parameter or world file, certificates: the message names it), 3 internal error (anything
+// else that stopped the run: a bug, or the environment such as DDS, memory or the disk).
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
@@ -37,6 +39,7 @@ struct CliOptions {
 
 constexpr int kExitFlightFailed = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitInternalError = 3;
 
 void write_summary_file(const std::string& dir, const std::string& json) {
   std::ofstream out(dir + "/summary.json");
@@ -107,11 +110,14 @@ int main(int argc, char** argv) {
     std::cout << json << std::endl;
     if (!cli.flight.log_dir.empty()) write_summary_file(cli.flight.log_dir, json);
     return outcome == "success" ? 0 : kExitFlightFailed;
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::invalid_argument& e) {  // every input check throws this, naming the input
     std::cerr << "tunnelfly-vehicle: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {  // --log-dir cannot be made
+    std::cerr << "tunnelfly-vehicle: --log-dir: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "tunnelfly-vehicle: " << e.what() << "\n";
-    return kExitBadInput;
+    std::cerr << "tunnelfly-vehicle: internal error: " << e.what() << "\n";
+    return kExitInternalError;
   }
 }

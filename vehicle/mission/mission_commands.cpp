@@ -155,7 +155,12 @@ CommandAck Mission::resume(const OperatorCommand&, double t_s) {
       t_state_entered_s_ = t_s;  // settle / localisation timers restart
       break;
     case MissionState::kApproach:
-      start_approach(t_s);
+      try {
+        start_approach(t_s);
+      } catch (const std::invalid_argument& e) {  // as in confirm: the vehicle keeps holding
+        held_ = true;
+        return rejected(std::string("resume rejected: approach re-planning failed: ") + e.what());
+      }
       break;
     default:
       break;

@@ -1,5 +1,5 @@
 // The vehicle executable's contract as a separate process: the JSON summary line, the log files and
-// the exit status (0 success, 1 failed flight, 2 bad input); and the bad-input contract of every
+// the exit status (0 success, 1 failed flight, 2 bad input, 3 internal error); and the bad-input contract of every
 // tool's number options and input files (issue 10): exit status 2, a message naming the option and
 // the range, nothing crashes.
 #include <gtest/gtest.h>
@@ -115,6 +115,15 @@ TEST(VehicleCli, MalformedWorldFileIsRefusedWithReason) {
   const ProcessResult r = run("--world " + (dir / "bad.yaml").string() + " --reference");
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("size"), std::string::npos) << r.out;
+}
+
+// A log directory that cannot be made is the user's input (2), named, before any flight; not an
+// internal error (3).
+TEST(VehicleCli, UnwritableLogDirIsBadInput) {
+  const ProcessResult r = run("--reference --log-dir /proc/tunnelfly-no-such-place");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--log-dir"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("internal error"), std::string::npos) << r.out;
 }
 
 TEST(VehicleCli, OutOfRangeParameterNamesKeyAndLimit) {

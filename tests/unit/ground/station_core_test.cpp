@@ -86,6 +86,38 @@ TEST_F(StationCoreTest, CommandGoesOutWithAGroundIdAndItsAckComesBack) {
   EXPECT_TRUE(first_of(texts(core_.take_outgoing()), "ack").is_null());
 }
 
+// GIVEN a command that passed every check WHEN it has not been written to DDS yet THEN the browser
+// has been told nothing; after the write it hears "sent", and after a failed write an error with
+// the reason at once (not a timeout 3 s later), and no ack is awaited for it.
+TEST_F(StationCoreTest, TheBrowserHearsSentOnlyAfterTheWriteAndAFailedWriteAtOnce) {
+  core_.on_client_open(3);
+  core_.take_outgoing();
+  const auto sample = core_.on_client_text(3, cmd("hold", 21), 10.0);
+  ASSERT_TRUE(sample);
+  EXPECT_TRUE(texts(core_.take_outgoing()).empty());
+  core_.on_command_published(*sample, "");
+  const json sent = first_of(texts(core_.take_outgoing(), 3), "sent");
+  ASSERT_FALSE(sent.is_null());
+  EXPECT_EQ(sent["client_command_id"], 21);
+  EXPECT_EQ(sent["command_id"], 1000);
+  EXPECT_EQ(sent["kind"], "hold");
+
+  const auto failed = core_.on_client_text(3, cmd("abort", 22), 10.5);
+  ASSERT_TRUE(failed);
+  core_.on_command_published(*failed, "DDS_RETCODE_TIMEOUT");
+  const std::vector<json> out = texts(core_.take_outgoing(), 3);
+  EXPECT_TRUE(first_of(out, "sent").is_null());
+  const json error = first_of(out, "error");
+  ASSERT_FALSE(error.is_null());
+  EXPECT_EQ(error["code"], "send_failed");
+  EXPECT_EQ(error["client_command_id"], 22);
+  EXPECT_NE(error["message"].get<std::string>().find("DDS_RETCODE_TIMEOUT"), std::string::npos);
+  core_.tick(20.0);  // the failed command is not pending: no timeout ack for it
+  for (const json& j : texts(core_.take_outgoing(), 3)) {
+    EXPECT_FALSE(j.value("type", "") == "ack" && j.value("client_command_id", 0) == 22) << j;
+  }
+}
+
 TEST_F(StationCoreTest, UnansweredCommandTimesOut) {
   core_.on_client_open(1);
   ASSERT_TRUE(core_.on_client_text(1, cmd("hold", 5), 0.0));
