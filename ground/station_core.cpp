@@ -72,24 +72,24 @@ std::string error_json(const std::string& code, const std::string& message, uint
 }  // namespace
 
 void declare_params(ParamSet& params, StationConfig& c) {
-  params.add(&c.state_rate_hz, {"ground.state_rate_hz", 20.0, 1.0, 100.0, "Hz",
+  params.add(&c.state_rate_hz, {"ground.state_rate_hz", 1.0, 100.0, "Hz",
                                 "Most state pushes per second to each browser (display rate)"});
-  params.add(&c.map_rate_hz, {"ground.map_rate_hz", 5.0, 0.5, 30.0, "Hz",
+  params.add(&c.map_rate_hz, {"ground.map_rate_hz", 0.5, 30.0, "Hz",
                               "Most map delta frames per second (each costs a voxel diff)"});
   params.add(&c.link_rate_hz,
-             {"ground.link_rate_hz", 2.0, 0.2, 20.0, "Hz", "Link status pushes per second"});
-  params.add(&c.heartbeat_period_s, {"ground.heartbeat_period_s", 1.0, 0.1, 10.0, "s",
+             {"ground.link_rate_hz", 0.2, 20.0, "Hz", "Link status pushes per second"});
+  params.add(&c.heartbeat_period_s, {"ground.heartbeat_period_s", 0.1, 10.0, "s",
                                      "Ground heartbeat period (MAVLink convention 1 Hz)"});
   params.add(&c.link_loss_timeout_s,
-             {"ground.link_loss_timeout_s", 5.0, 1.0, 60.0, "s",
+             {"ground.link_loss_timeout_s", 1.0, 60.0, "s",
               "Vehicle heartbeat age after which the link is shown lost (4-5 missed at 1 Hz)"});
-  params.add(&c.ack_timeout_s, {"ground.ack_timeout_s", 3.0, 0.5, 30.0, "s",
+  params.add(&c.ack_timeout_s, {"ground.ack_timeout_s", 0.5, 30.0, "s",
                                 "A command not acked within this is reported as timed out"});
-  params.add(&c.command_rate_per_s, {"ground.command_rate_per_s", 5.0, 0.1, 100.0, "1/s",
+  params.add(&c.command_rate_per_s, {"ground.command_rate_per_s", 0.1, 100.0, "1/s",
                                      "Commands per second a browser may send on average"});
-  params.add(&c.command_burst, {"ground.command_burst", 10.0, 1.0, 100.0, "1",
+  params.add(&c.command_burst, {"ground.command_burst", 1.0, 100.0, "1",
                                 "Commands a browser may send in a burst"});
-  params.add_int(&c.history, {"ground.history", 50, 1, 10000, "1",
+  params.add_int(&c.history, {"ground.history", 1, 10000, "1",
                               "Events and acks replayed to a browser that connects", true});
 }
 

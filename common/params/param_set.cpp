@@ -75,21 +75,24 @@ double parse_number(const std::string& text, const std::string& key, const std::
 }  // namespace
 
 void ParamSet::add(double* field, ParamSpec spec) {
-  if (index_of(spec.key) >= 0) throw std::logic_error("parameter declared twice: " + spec.key);
-  if (!(spec.min_value <= spec.default_value && spec.default_value <= spec.max_value)) {
-    throw std::logic_error("default of " + spec.key + " outside its own range");
-  }
-  *field = spec.default_value;
-  specs_.push_back(std::move(spec));
-  bindings_.push_back({field, nullptr});
+  spec.default_value = *field;
+  declare(std::move(spec), {field, nullptr});
 }
 
 void ParamSet::add_int(int* field, ParamSpec spec) {
   spec.integer = true;
-  double scratch = 0.0;
-  add(&scratch, spec);
-  bindings_.back() = {nullptr, field};
-  *field = static_cast<int>(spec.default_value);
+  spec.default_value = *field;
+  declare(std::move(spec), {nullptr, field});
+}
+
+void ParamSet::declare(ParamSpec spec, Binding binding) {
+  if (index_of(spec.key) >= 0) throw std::logic_error("parameter declared twice: " + spec.key);
+  if (!(spec.min_value <= spec.default_value && spec.default_value <= spec.max_value)) {
+    throw std::logic_error("default of " + spec.key + " (" + format_number(spec.default_value) +
+                           ") outside its own range");
+  }
+  specs_.push_back(std::move(spec));
+  bindings_.push_back(binding);
 }
 
 int ParamSet::index_of(const std::string& key) const {

@@ -1,7 +1,8 @@
 #pragma once
-// One description per parameter: key, default, range, unit and description, bound to a field of a
-// plain config struct. The same table loads YAML, validates, applies --param overrides and prints
-// --help-params. Errors name the key, the value and the limit (std::invalid_argument).
+// One description per parameter: key, range, unit and description, bound to a field of a plain
+// config struct whose member initialiser is the default (the only place a default is written).
+// The same table loads YAML, validates, applies --param overrides and prints --help-params.
+// Errors name the key, the value and the limit (std::invalid_argument).
 #include <string>
 #include <vector>
 
@@ -9,17 +10,19 @@ namespace tunnelfly {
 
 struct ParamSpec {
   std::string key;          // dotted path, e.g. "physics.mass"
-  double default_value;
   double min_value;         // inclusive
   double max_value;         // inclusive
   std::string unit;         // SI, e.g. "kg", "m/s", "1" for dimensionless
   std::string description;  // one sentence, with the source or reasoning where it matters
   bool integer = false;     // value must be a whole number
+  double default_value = 0.0;  // not written by callers: add() takes the field's value
 };
 
 class ParamSet {
  public:
-  // Declares a parameter and sets *field to its default. Duplicate keys throw.
+  // Declares a parameter bound to *field. The field's value at this call is the default, so declare
+  // on a default-constructed config (its member initialisers). A duplicate key, or a default outside
+  // the range, throws std::logic_error (a programming error, not bad input).
   void add(double* field, ParamSpec spec);
   void add_int(int* field, ParamSpec spec);
 
@@ -44,6 +47,7 @@ class ParamSet {
     double* as_double = nullptr;
     int* as_int = nullptr;
   };
+  void declare(ParamSpec spec, Binding binding);
   int index_of(const std::string& key) const;
   void check(const ParamSpec& spec, double value, const std::string& source) const;
   void write(int index, double value);

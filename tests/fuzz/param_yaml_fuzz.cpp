@@ -18,9 +18,9 @@ struct Demo {
 
 tunnelfly::ParamSet declare(Demo* d) {
   tunnelfly::ParamSet ps;
-  ps.add(&d->mass, {"physics.mass", 1.0, 0.1, 10.0, "kg", "vehicle mass"});
-  ps.add(&d->gain, {"control.se3.kp_xy", 5.0, 0.0, 50.0, "1/s^2", "position gain"});
-  ps.add_int(&d->samples, {"planning.samples", 32, 8, 64, "1", "sphere samples"});
+  ps.add(&d->mass, {"physics.mass", 0.1, 10.0, "kg", "vehicle mass"});
+  ps.add(&d->gain, {"control.se3.kp_xy", 0.0, 50.0, "1/s^2", "position gain"});
+  ps.add_int(&d->samples, {"planning.samples", 8, 64, "1", "sphere samples"});
   return ps;
 }
 

@@ -24,19 +24,19 @@ messages::EventLevel level_of(mission::MissionEvent::Kind kind) {
 
 void declare_params(ParamSet& p, GroundBridgeConfig& c) {
   p.add(&c.state_rate_hz,
-        {"bridge.state_rate_hz", 20.0, 1.0, 100.0, "Hz",
+        {"bridge.state_rate_hz", 1.0, 100.0, "Hz",
          "vehicle state to the ground (best effort; the dashboard plots at this)"});
-  p.add(&c.map_rate_hz, {"bridge.map_rate_hz", 2.0, 0.2, 15.0, "Hz",
+  p.add(&c.map_rate_hz, {"bridge.map_rate_hz", 0.2, 15.0, "Hz",
                          "compressed map updates: region updates are ~0.5 KB, so 2 Hz keeps the "
                          "operator's map current at a few KB/s"});
-  p.add(&c.entrance_rate_hz, {"bridge.entrance_rate_hz", 2.0, 0.2, 30.0, "Hz",
+  p.add(&c.entrance_rate_hz, {"bridge.entrance_rate_hz", 0.2, 30.0, "Hz",
                               "markers and entrance estimate while localising"});
   p.add(&c.executed_sample_s,
-        {"bridge.executed_sample_s", 0.05, 0.01, 1.0, "s",
+        {"bridge.executed_sample_s", 0.01, 1.0, "s",
          "time between points of the executed trajectory sent to the ground"});
-  p.add(&c.service_rate_hz, {"bridge.service_rate_hz", 100.0, 10.0, 1000.0, "Hz",
+  p.add(&c.service_rate_hz, {"bridge.service_rate_hz", 10.0, 1000.0, "Hz",
                              "commands are read and telemetry sent this often (simulated time)"});
-  p.add(&c.linger_s, {"bridge.linger_s", 1.5, 0.0, 60.0, "s",
+  p.add(&c.linger_s, {"bridge.linger_s", 0.0, 60.0, "s",
                       "keep publishing after the flight so the last samples reach the ground "
                       "(a writer that exits at once may not deliver to late joiners)"});
 }

@@ -19,14 +19,37 @@ std::string text_num(double v) {
   return buf;
 }
 
+// The operator installed the markers, so their dictionary and ids are mission knowledge, not ground
+// truth; in simulation the world file is the record of that installation. The localiser looks for
+// those markers; estimation.entrance.dictionary and expected_id_* changed from their defaults to
+// something else are refused (bad input) rather than silently overwritten.
 estimation::EntranceLocalizerConfig with_world_markers(estimation::EntranceLocalizerConfig c,
                                                        const sim::World& world) {
-  // The operator installed the markers, so their dictionary and ids are mission knowledge, not
-  // ground truth.
-  if (world.spec().markers && world.spec().markers->ids.size() == 4) {
-    c.detector.dictionary = estimation::dictionary_from_name(world.spec().markers->dictionary);
-    for (int i = 0; i < 4; ++i) c.expected_ids[i] = world.spec().markers->ids[i];
+  if (!world.spec().markers || world.spec().markers->ids.size() != 4) return c;
+  const sim::MarkerSpec& m = *world.spec().markers;
+  const estimation::EntranceLocalizerConfig defaults;
+  const auto refuse = [&](const std::string& key, int set, int world_value) {
+    throw std::invalid_argument("estimation.entrance." + key + " = " + std::to_string(set) +
+                                " but world '" + world.spec().name + "' has " +
+                                std::to_string(world_value) + " (its markers: " + m.dictionary +
+                                "): in simulation the world's markers are the installed ones; "
+                                "drop the override or change the world");
+  };
+  const int dictionary = estimation::dictionary_from_name(m.dictionary);
+  if (c.detector.dictionary != defaults.detector.dictionary && c.detector.dictionary != dictionary)
+    refuse("dictionary", c.detector.dictionary, dictionary);
+  c.detector.dictionary = dictionary;
+  for (int i = 0; i < 4; ++i) {
+    if (c.expected_ids[i] != defaults.expected_ids[i] && c.expected_ids[i] != m.ids[i])
+      refuse("expected_id_" + std::to_string(i), c.expected_ids[i], m.ids[i]);
+    c.expected_ids[i] = m.ids[i];
   }
+  return c;
+}
+
+// The planner's voxel is the map's (one parameter, mapping.map.resolution_m).
+planning::PlannerConfig on_map(planning::PlannerConfig c, const mapping::MapperConfig& mapping) {
+  c.center_line.voxel_size_m = mapping.map.resolution_m;
   return c;
 }
 
@@ -61,7 +84,7 @@ MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& confi
       tracker_(config.features),
       controller_(config.se3),
       server_(config.trajectory),
-      planner_(config.planner),
+      planner_(on_map(config.planner, config.mapping)),
       mission_(with_speed(config.mission, options.flight.speed_mps), planner_, server_),
       faults_(config.faults, options.flight.seed * 15485863 + 3) {
   if (world.spec().cross_section == sim::CrossSection::kNone) {
@@ -73,7 +96,7 @@ MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& confi
   mission_.set_auto_confirm(options.auto_confirm);
   steps_per_control_ =
       std::max<int64_t>(1, std::llround(config.run.physics_rate_hz / config.run.control_rate_hz));
-  frame_period_ns_ = std::llround(1e9 / config.camera.depth.image.rate_hz);
+  frame_period_ns_ = std::llround(1e9 / config.camera.rate_hz);
   if (config.run.feature_rate_hz > 0.0) {
     feature_period_ns_ = std::llround(1e9 / config.run.feature_rate_hz);
   }

@@ -5,14 +5,14 @@
 namespace tunnelfly::app {
 
 void declare_params(ParamSet& p, TruthEstimatorConfig& c) {
-  p.add(&c.position_noise_m, {"estimator.truth.position_noise_m", 0.005, 0.0, 0.2, "m",
+  p.add(&c.position_noise_m, {"estimator.truth.position_noise_m", 0.0, 0.2, "m",
                               "std of the slowly varying position error (VIO-like, mm level)"});
-  p.add(&c.velocity_noise_mps, {"estimator.truth.velocity_noise_mps", 0.01, 0.0, 0.5, "m/s",
+  p.add(&c.velocity_noise_mps, {"estimator.truth.velocity_noise_mps", 0.0, 0.5, "m/s",
                                 "std of the slowly varying velocity error"});
-  p.add(&c.noise_time_constant_s, {"estimator.truth.noise_time_constant_s", 0.5, 0.01, 10.0, "s",
+  p.add(&c.noise_time_constant_s, {"estimator.truth.noise_time_constant_s", 0.01, 10.0, "s",
                                    "correlation time of the errors (a VIO's errors are smooth, "
                                    "not white at the control rate)"});
-  p.add(&c.drift_per_metre, {"estimator.truth.drift_per_metre", 0.003, 0.0, 0.1, "m/sqrt(m)",
+  p.add(&c.drift_per_metre, {"estimator.truth.drift_per_metre", 0.0, 0.1, "m/sqrt(m)",
                              "random-walk drift std per sqrt(metre flown): ~1 cm after 10 m"});
 }
 

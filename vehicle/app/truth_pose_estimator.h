@@ -12,10 +12,10 @@
 namespace tunnelfly::app {
 
 struct TruthEstimatorConfig {
-  double position_noise_m = 0.0;       // std of the Gauss-Markov position error
-  double velocity_noise_mps = 0.0;     // std of the Gauss-Markov velocity error
-  double noise_time_constant_s = 0.0;  // correlation time of both
-  double drift_per_metre = 0.0;        // random-walk position drift std per sqrt(metre flown)
+  double position_noise_m = 0.005;       // std of the Gauss-Markov position error
+  double velocity_noise_mps = 0.01;     // std of the Gauss-Markov velocity error
+  double noise_time_constant_s = 0.5;  // correlation time of both
+  double drift_per_metre = 0.003;        // random-walk position drift std per sqrt(metre flown)
 };
 void declare_params(ParamSet& params, TruthEstimatorConfig& config);
 

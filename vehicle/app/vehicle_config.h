@@ -26,13 +26,13 @@ namespace tunnelfly::app {
 
 // The scheduler's rates and the flight's time limits.
 struct RunConfig {
-  double physics_rate_hz = 0.0;  // rigid-body integration (RK4)
-  double control_rate_hz = 0.0;  // SE(3) controller + trajectory server sampling
-  double log_rate_hz = 0.0;      // per-step CSV rows
-  double settle_time_s = 0.0;    // hover after the trajectory ends before the flight is judged
-  double timeout_margin_s = 0.0; // extra time beyond the plan before a flight counts as timed out
-  double mission_time_limit_s = 0.0;  // autonomous mission: simulated time before a timeout
-  double stuck_window_s = 0.0;        // autonomous mission: no progress for this long = stuck
+  double physics_rate_hz = 1000.0;  // rigid-body integration (RK4)
+  double control_rate_hz = 200.0;  // SE(3) controller + trajectory server sampling
+  double log_rate_hz = 50.0;      // per-step CSV rows
+  double settle_time_s = 2.0;    // hover after the trajectory ends before the flight is judged
+  double timeout_margin_s = 15.0; // extra time beyond the plan before a flight counts as timed out
+  double mission_time_limit_s = 150.0;  // autonomous mission: simulated time before a timeout
+  double stuck_window_s = 8.0;        // autonomous mission: no progress for this long = stuck
   double feature_rate_hz = 0.0;       // VIO front-end tracking rate on grey frames (0 = off)
 };
 void declare_params(ParamSet& params, RunConfig& config);

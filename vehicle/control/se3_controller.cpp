@@ -46,53 +46,53 @@ void declare_params(ParamSet& params, Se3ControllerConfig& c) {
   const std::string p = "control.se3.";
   // Outer loop: natural frequency 2.2 rad/s horizontally, 3 rad/s vertically, damping ~0.95, well
   // below the ~8 rad/s attitude loop so the cascade stays separated.
-  params.add(&c.kp_xy, {p + "kp_xy", 5.0, 0.0, 100.0, "1/s^2",
+  params.add(&c.kp_xy, {p + "kp_xy", 0.0, 100.0, "1/s^2",
                         "Horizontal position gain (omega_n^2, omega_n ~2.2 rad/s)."});
   params.add(&c.kv_xy,
-             {p + "kv_xy", 4.2, 0.0, 50.0, "1/s",
+             {p + "kv_xy", 0.0, 50.0, "1/s",
               "Horizontal velocity gain (2 zeta omega_n, zeta ~0.95: no step overshoot)."});
   params.add(&c.ki_xy,
-             {p + "ki_xy", 1.0, 0.0, 20.0, "1/s^3",
+             {p + "ki_xy", 0.0, 20.0, "1/s^3",
               "Horizontal position integral gain. Drag is fed forward; what the integral is for "
               "is the tunnel's wall suction, a negative spring (5.6 N/m on the axis at 2 m/s "
               "against the 6.2 N/m of kp_xy) that amplifies any steady offset of the command, "
               "such as a centre line 2.5 cm (half a voxel) off, about tenfold: without it the "
               "straight tunnel at 2 m/s touched on 2 of 10 seeds, with it on none. Routh bound "
               "with the suction: ki < kv_xy (kp_xy - k_wall/m) = 1.9 at 2 m/s."});
-  params.add(&c.kp_z, {p + "kp_z", 9.0, 0.0, 100.0, "1/s^2",
+  params.add(&c.kp_z, {p + "kp_z", 0.0, 100.0, "1/s^2",
                        "Vertical position gain (omega_n^2, omega_n = 3 rad/s)."});
-  params.add(&c.kv_z, {p + "kv_z", 6.0, 0.0, 50.0, "1/s",
+  params.add(&c.kv_z, {p + "kv_z", 0.0, 50.0, "1/s",
                        "Vertical velocity gain (2 zeta omega_n, zeta = 1)."});
-  params.add(&c.ki_z, {p + "ki_z", 3.0, 0.0, 20.0, "1/s^3",
+  params.add(&c.ki_z, {p + "ki_z", 0.0, 20.0, "1/s^3",
                        "Vertical position integral gain: absorbs mass and thrust-constant errors; "
                        "must stay below kp_z*kv_z for stability (Routh)."});
-  params.add(&c.integral_limit_xy, {p + "integral_limit_xy", 1.0, 0.0, 5.0, "m/s^2",
+  params.add(&c.integral_limit_xy, {p + "integral_limit_xy", 0.0, 5.0, "m/s^2",
                                     "Anti-windup bound on the horizontal integral acceleration."});
-  params.add(&c.integral_limit_z, {p + "integral_limit_z", 1.5, 0.0, 5.0, "m/s^2",
+  params.add(&c.integral_limit_z, {p + "integral_limit_z", 0.0, 5.0, "m/s^2",
                                    "Anti-windup bound on the vertical integral acceleration "
                                    "(~15% of g covers thrust-constant errors)."});
   params.add(&c.integral_window_m,
-             {p + "integral_window", 0.1, 0.0, 10.0, "m",
+             {p + "integral_window", 0.0, 10.0, "m",
               "Per-axis position error beyond which the integral pauses: steady offsets are "
               "centimetres, a 1 m step would only wind it up and overshoot."});
-  params.add(&c.max_tilt_rad, {p + "max_tilt", 0.6, 0.05, 1.2, "rad",
+  params.add(&c.max_tilt_rad, {p + "max_tilt", 0.05, 1.2, "rad",
                                "Largest commanded tilt; 0.6 rad keeps 82% of thrust vertical."});
   params.add(&c.thrust_min_N,
-             {p + "thrust_min", 1.0, 0.0, 50.0, "N",
+             {p + "thrust_min", 0.0, 50.0, "N",
               "Smallest collective thrust: keeps the rotors spinning for authority."});
   params.add(&c.thrust_max_N,
-             {p + "thrust_max", 25.0, 1.0, 200.0, "N",
+             {p + "thrust_max", 1.0, 200.0, "N",
               "Largest collective thrust: ~90% of the 27.9 N the four rotors give at full speed, "
               "leaving headroom for attitude torque."});
   params.add(&c.mass_kg,
-             {p + "mass", 1.23, 0.05, 20.0, "kg", "Nominal vehicle mass (paper: 1.23 kg)."});
-  params.add(&c.drag_x, {p + "drag_x", 0.402, 0.0, 2.0, "1/s",
+             {p + "mass", 0.05, 20.0, "kg", "Nominal vehicle mass (paper: 1.23 kg)."});
+  params.add(&c.drag_x, {p + "drag_x", 0.0, 2.0, "1/s",
                          "Nominal mass-normalised rotor drag along body x: g*tan(0.041) from the "
                          "paper's 0.041 rad per m/s pitch slope (racing quads: 0.39-0.54)."});
-  params.add(&c.drag_y, {p + "drag_y", 0.402, 0.0, 2.0, "1/s",
+  params.add(&c.drag_y, {p + "drag_y", 0.0, 2.0, "1/s",
                          "Nominal mass-normalised rotor drag along body y (symmetric frame)."});
   params.add(&c.drag_z,
-             {p + "drag_z", 0.0, 0.0, 2.0, "1/s",
+             {p + "drag_z", 0.0, 2.0, "1/s",
               "Nominal mass-normalised drag along body z (identified ~0, Faessler 2018)."});
 }
 

@@ -16,25 +16,25 @@ namespace tunnelfly::control {
 
 struct Se3ControllerConfig {
   // Outer-loop gains, horizontal (x, y world) and vertical (z world).
-  double kp_xy = 0.0;  // [1/s^2]
-  double kv_xy = 0.0;  // [1/s]
-  double ki_xy = 0.0;  // [1/s^3]
-  double kp_z = 0.0;   // [1/s^2]
-  double kv_z = 0.0;   // [1/s]
-  double ki_z = 0.0;   // [1/s^3]
+  double kp_xy = 5.0;  // [1/s^2]
+  double kv_xy = 4.2;  // [1/s]
+  double ki_xy = 1.0;  // [1/s^3]
+  double kp_z = 9.0;   // [1/s^2]
+  double kv_z = 6.0;   // [1/s]
+  double ki_z = 3.0;   // [1/s^3]
   // Anti-windup: bound on the integral's acceleration contribution [m/s^2].
-  double integral_limit_xy = 0.0;
-  double integral_limit_z = 0.0;
+  double integral_limit_xy = 1.0;
+  double integral_limit_z = 1.5;
   // The integral only accumulates while an axis' position error is inside this window: it is for
   // steady offsets (mass, thrust constant), not for the transient of a large step [m].
-  double integral_window_m = 0.0;
-  double max_tilt_rad = 0.0;  // angle between body z and world z
-  double thrust_min_N = 0.0;
-  double thrust_max_N = 0.0;
-  double mass_kg = 0.0;
+  double integral_window_m = 0.1;
+  double max_tilt_rad = 0.6;  // angle between body z and world z
+  double thrust_min_N = 1.0;
+  double thrust_max_N = 25.0;
+  double mass_kg = 1.23;
   // Nominal mass-normalised linear rotor drag in body axes (Faessler 2018) [1/s].
-  double drag_x = 0.0;
-  double drag_y = 0.0;
+  double drag_x = 0.402;
+  double drag_y = 0.402;
   double drag_z = 0.0;
 };
 

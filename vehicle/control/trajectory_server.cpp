@@ -19,18 +19,18 @@ double wrap_angle(double angle_rad) {
 void declare_params(ParamSet& params, TrajectoryServerConfig& c) {
   const std::string p = "control.trajectory.";
   params.add(&c.yaw_follow_speed_m_s,
-             {p + "yaw_follow_speed", 0.3, 0.01, 5.0, "m/s",
+             {p + "yaw_follow_speed", 0.01, 5.0, "m/s",
               "Horizontal reference speed above which yaw follows the velocity; below it the "
               "heading is ill-defined (hover, climb) and the last yaw is held."});
   params.add(&c.yaw_time_constant_s,
-             {p + "yaw_time_constant", 0.4, 0.01, 5.0, "s",
+             {p + "yaw_time_constant", 0.01, 5.0, "s",
               "First-order smoothing of yaw towards the velocity heading: removes steps when the "
               "heading appears or the planner's path kinks."});
   params.add(&c.yaw_rate_max_rad_s,
-             {p + "yaw_rate_max", 1.0, 0.05, 6.0, "rad/s",
+             {p + "yaw_rate_max", 0.05, 6.0, "rad/s",
               "Reference yaw-rate limit: keeps camera motion blur and VIO feature loss bounded."});
   params.add(&c.yaw_preview_s,
-             {p + "yaw_preview", 0.6, 0.0, 2.0, "s",
+             {p + "yaw_preview", 0.0, 2.0, "s",
               "The heading is read from the reference velocity this far ahead on the trajectory. "
               "A first-order filter of time constant tau trails a turning heading by tau, so in a "
               "bend yaw lagged by omega * tau (about 14 deg at 1 m/s, r = 1.6 m) and the camera "

@@ -14,10 +14,10 @@
 namespace tunnelfly::control {
 
 struct TrajectoryServerConfig {
-  double yaw_follow_speed_m_s = 0.0;  // horizontal speed above which yaw follows the velocity
-  double yaw_time_constant_s = 0.0;   // first-order smoothing of yaw towards its target
-  double yaw_rate_max_rad_s = 0.0;    // rate limit on the reference yaw
-  double yaw_preview_s = 0.0;         // how far ahead on the trajectory the heading is read
+  double yaw_follow_speed_m_s = 0.3;  // horizontal speed above which yaw follows the velocity
+  double yaw_time_constant_s = 0.4;   // first-order smoothing of yaw towards its target
+  double yaw_rate_max_rad_s = 1.0;    // rate limit on the reference yaw
+  double yaw_preview_s = 0.6;         // how far ahead on the trajectory the heading is read
 };
 
 // Declares every field under "control.trajectory.*".

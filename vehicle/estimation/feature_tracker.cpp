@@ -58,38 +58,38 @@ struct Tracks {
 
 void declare_params(ParamSet& p, FeatureTrackerConfig& c) {
   const std::string k = "estimation.features.";
-  p.add_int(&c.max_features, {k + "max_features", 150, 8, 2000, "1",
+  p.add_int(&c.max_features, {k + "max_features", 8, 2000, "1",
                               "Features kept per frame; VINS-Mono max_cnt 150. At least 8 so the "
                               "fundamental-matrix RANSAC can run."});
   p.add(&c.min_distance_ref_px,
-        {k + "min_distance", 30.0, 1.0, 200.0, "px",
+        {k + "min_distance", 1.0, 200.0, "px",
          "Minimum spacing of features at a 752 px wide image (VINS-Mono min_dist 30 for its "
          "752x480 camera); scaled by processed width / 752 (25.5 px at 640, 12.8 px at 320)."});
-  p.add_int(&c.klt_window_px, {k + "klt_window", 21, 5, 61, "px",
+  p.add_int(&c.klt_window_px, {k + "klt_window", 5, 61, "px",
                                "Side of the pyramidal KLT window, odd; VINS-Mono uses 21x21."});
   p.add_int(&c.pyramid_levels,
-            {k + "pyramid_levels", 3, 0, 6, "1",
+            {k + "pyramid_levels", 0, 6, "1",
              "KLT max pyramid level (VINS-Mono 3): reaches ~2^3 x half-window = 80 px of motion."});
   p.add(&c.corner_quality,
-        {k + "corner_quality", 0.01, 1e-4, 0.5, "1",
+        {k + "corner_quality", 1e-4, 0.5, "1",
          "goodFeaturesToTrack quality level, fraction of the best corner's min eigenvalue "
          "(VINS-Mono 0.01): low enough to keep weak wall texture in a dim tunnel."});
   p.add(&c.ransac_threshold_px,
-        {k + "ransac_threshold", 1.0, 0.1, 10.0, "px",
+        {k + "ransac_threshold", 0.1, 10.0, "px",
          "Fundamental-matrix RANSAC inlier distance in a 460 px focal virtual camera "
          "(VINS-Mono F_THRESHOLD 1.0), independent of the real lens and resolution."});
   p.add(&c.ransac_confidence,
-        {k + "ransac_confidence", 0.99, 0.5, 0.9999, "1", "RANSAC confidence (VINS-Mono 0.99)."});
-  p.add_int(&c.flow_back, {k + "flow_back", 1, 0, 1, "1",
+        {k + "ransac_confidence", 0.5, 0.9999, "1", "RANSAC confidence (VINS-Mono 0.99)."});
+  p.add_int(&c.flow_back, {k + "flow_back", 0, 1, "1",
                            "1: forward-backward KLT check (VINS-Fusion flow_back; VINS-Mono has "
                            "none): rejects tracks on blur, noise and unrelated texture."});
-  p.add(&c.flow_back_max_px, {k + "flow_back_max", 0.5, 0.05, 5.0, "px",
+  p.add(&c.flow_back_max_px, {k + "flow_back_max", 0.05, 5.0, "px",
                               "Largest forward-backward round-trip error kept, full-resolution "
                               "pixels (VINS-Fusion 0.5)."});
-  p.add_int(&c.equalize, {k + "equalize", 1, 0, 1, "1",
+  p.add_int(&c.equalize, {k + "equalize", 0, 1, "1",
                           "1: CLAHE (clip 3, 8x8 tiles) before tracking, as VINS-Mono's equalize "
                           "option; evens out the LED hot spot and the dark far tunnel."});
-  p.add_int(&c.downscale, {k + "downscale", 1, 1, 4, "1",
+  p.add_int(&c.downscale, {k + "downscale", 1, 4, "1",
                            "Track on the image shrunk by this integer factor (INTER_AREA) to save "
                            "CPU; positions and flow are reported at full resolution."});
 }

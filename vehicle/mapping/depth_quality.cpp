@@ -17,7 +17,7 @@ bool valid(float z) { return z > 0.0f && std::isfinite(z); }
 
 void declare_params(ParamSet& p, DepthQualityConfig& c) {
   p.add(&c.max_roughness,
-        {"mapping.depth_quality.max_roughness", 0.2, 0.0, 10.0, "1",
+        {"mapping.depth_quality.max_roughness", 0.0, 10.0, "1",
          "a depth frame whose median relative second difference along rows exceeds this is not "
          "mapped (a working L515 gives ~0.004; 0.2 is ~50x its noise, where the depth no longer "
          "describes a surface); 0 maps every frame"});

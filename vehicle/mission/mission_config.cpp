@@ -1,28 +1,20 @@
 #include "vehicle/mission/mission_config.h"
 
-#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "common/params/param_table.h"
+
 namespace tunnelfly::mission {
 namespace {
 
 using C = MissionConfig;
+using Field = ParamField<MissionConfig>;
 
-// One row per field: written once, used to declare the ParamSet and to validate a struct built in
-// code. The default is the member initialiser.
-struct Field {
-  double C::*as_double = nullptr;
-  int C::*as_int = nullptr;
-  const char* key = "";
-  double min_value = 0.0;
-  double max_value = 0.0;
-  const char* unit = "1";
-  const char* description = "";
-};
-
+// One row per field (common/params/param_table.h): written once, used to declare the ParamSet and
+// to validate a struct built in code. The default is the member initialiser.
 const std::vector<Field>& table() {
   static const std::vector<Field> fields = {
       {&C::takeoff_settle_s, nullptr, "takeoff_settle_time", 0.0, 30.0, "s",
@@ -34,9 +26,6 @@ const std::vector<Field>& table() {
       {&C::min_entrance_confidence, nullptr, "min_entrance_confidence", 0.0, 1.0, "1",
        "EntranceEstimate confidence needed to offer the entrance to the operator; below it the "
        "mission keeps localising until the timeout."},
-      {&C::speed_default_mps, nullptr, "speed.default", 0.1, 2.5, "m/s",
-       "Desired speed in the tunnel until the operator sets one: 1.0 m/s, where the paper's "
-       "curved tunnels show their lowest lateral and vertical errors (Sec. IV)."},
       {&C::speed_min_mps, nullptr, "speed.min", 0.05, 2.5, "m/s",
        "Lowest SetSpeed accepted: 0.1 m/s, the slowest speed the paper tested (Sec. III-C-2)."},
       {&C::speed_max_mps, nullptr, "speed.max", 0.1, 3.0, "m/s",
@@ -114,38 +103,14 @@ const std::vector<Field>& table() {
   return fields;
 }
 
-double value_of(const C& config, const Field& field) {
-  return field.as_double ? config.*field.as_double : static_cast<double>(config.*field.as_int);
-}
-
-std::string full_key(const Field& field) { return std::string("mission.") + field.key; }
-
 }  // namespace
 
 void declare_params(ParamSet& params, MissionConfig& config) {
-  static const MissionConfig defaults{};
-  for (const Field& field : table()) {
-    ParamSpec spec{full_key(field), value_of(defaults, field), field.min_value, field.max_value,
-                   field.unit,      field.description};
-    if (field.as_double) {
-      params.add(&(config.*field.as_double), spec);
-    } else {
-      spec.integer = true;
-      params.add_int(&(config.*field.as_int), spec);
-    }
-  }
+  declare_fields(params, config, "mission", table());
 }
 
 void validate(const MissionConfig& config) {
-  for (const Field& field : table()) {
-    const double value = value_of(config, field);
-    if (!std::isfinite(value) || value < field.min_value || value > field.max_value) {
-      std::ostringstream os;
-      os << full_key(field) << " = " << value << " outside [" << field.min_value << ", "
-         << field.max_value << "] " << field.unit;
-      throw std::invalid_argument(os.str());
-    }
-  }
+  validate_fields(config, "mission", table());
   if (!(config.speed_min_mps < config.speed_max_mps)) {
     std::ostringstream os;
     os << "mission.speed.min = " << config.speed_min_mps
@@ -155,7 +120,8 @@ void validate(const MissionConfig& config) {
   if (config.speed_default_mps < config.speed_min_mps ||
       config.speed_default_mps > config.speed_max_mps) {
     std::ostringstream os;
-    os << "mission.speed.default = " << config.speed_default_mps << " outside [mission.speed.min, "
+    os << "initial speed (the vehicle's --speed) " << config.speed_default_mps
+       << " m/s outside [mission.speed.min, "
        << "mission.speed.max] = [" << config.speed_min_mps << ", " << config.speed_max_mps
        << "] m/s";
     throw std::invalid_argument(os.str());

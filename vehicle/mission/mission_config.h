@@ -11,7 +11,9 @@ struct MissionConfig {
   double takeoff_settle_s = 2.0;         // hover this long before looking for the entrance
   double localisation_timeout_s = 20.0;  // no confident entrance by then -> ABORT (hold)
   double min_entrance_confidence = 0.7;  // EntranceEstimate::confidence needed to proceed
-  double speed_default_mps = 1.0;        // v_des until the operator sets one
+  // v_des until the operator sets one. Not a parameter: the vehicle's --speed (default 1.0 m/s,
+  // where the paper's curved tunnels show their lowest errors, Sec. IV) is the one place to set it.
+  double speed_default_mps = 1.0;
   double speed_min_mps = 0.1;            // accepted SetSpeed range (the paper's tested range)
   double speed_max_mps = 2.5;
   double approach_standoff_m = 1.0;      // the approach passes this far out on the entrance axis

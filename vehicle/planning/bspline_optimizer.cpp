@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "vehicle/planning/param_table.h"
+#include "common/params/param_table.h"
 
 namespace tunnelfly::planning {
 namespace {

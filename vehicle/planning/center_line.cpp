@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "common/math/plane_fit.h"
-#include "vehicle/planning/param_table.h"
+#include "common/params/param_table.h"
 
 namespace tunnelfly::planning {
 namespace {
@@ -26,8 +26,6 @@ const std::vector<ParamField<C>>& table() {
       {&C::plan_range_m, nullptr, "plan_range", 0.2, 5.0, "m",
        "Plan range R_p: the search stops after this much centre line; 1.8-2.0 m in the follow-up "
        "system, inside its ~3 m local EDF box."},
-      {&C::voxel_size_m, nullptr, "voxel_size", 0.005, 0.5, "m",
-       "Map voxel size: the first gradient-ascent step (one voxel, as in the follow-up system)."},
       {&C::ascent_min_step_m, nullptr, "ascent_min_step", 1e-5, 0.01, "m",
        "Gradient ascent stops once its halved step falls below this (~4e-4 m in the follow-up "
        "system): far below the voxel, so the centre is as good as the map allows."},
@@ -184,6 +182,11 @@ void declare_params(ParamSet& params, CenterLineConfig& config, const std::strin
 
 void validate(const CenterLineConfig& config, const std::string& prefix) {
   validate_fields(config, prefix, table());
+  // Not a parameter: the map's voxel size (mapping.map.resolution_m), wired by the app.
+  if (!(config.voxel_size_m >= 0.005 && config.voxel_size_m <= 0.5)) {
+    throw std::invalid_argument(prefix + ".voxel_size_m = " + std::to_string(config.voxel_size_m) +
+                                " outside [0.005, 0.5] m (the map's voxel size)");
+  }
 }
 
 const char* to_string(CenterLineStop stop) {

@@ -19,7 +19,10 @@ namespace tunnelfly::planning {
 struct CenterLineConfig {
   double step_length_m = 0.05;      // S
   double plan_range_m = 1.9;        // R_p
-  double voxel_size_m = 0.05;       // first ascent step
+  // The map's voxel size, the first ascent step (one voxel, as in the follow-up system). Not a
+  // parameter of its own: whoever builds the planner sets it from the map it plans on (the app:
+  // mapping.map.resolution_m).
+  double voxel_size_m = 0.05;
   double ascent_min_step_m = 4e-4;  // ascent stops when its step halves below this
   int ascent_max_iterations = 100;
   int min_samples = 32;               // sphere samples drawn, 8 (one per octant) per round

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "vehicle/planning/param_table.h"
+#include "common/params/param_table.h"
 
 namespace tunnelfly::planning {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vehicle/planning/param_table.h"
+#include "common/params/param_table.h"
 
 namespace tunnelfly::planning {
 namespace {

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "vehicle/planning/param_table.h"
+#include "common/params/param_table.h"
 #include "vehicle/planning/time_allocation.h"
 
 namespace tunnelfly::planning {

@@ -17,16 +17,16 @@ namespace tunnelfly::transport {
 using messages::Topic;
 
 void declare_params(ParamSet& params, VehicleLinkConfig& config) {
-  params.add_int(&config.domain_id, {"transport.link.domain_id", 0, 0, 230, "1",
+  params.add_int(&config.domain_id, {"transport.link.domain_id", 0, 230, "1",
                                      "DDS domain id shared with the ground station", true});
-  params.add(&config.heartbeat_period_s, {"transport.link.heartbeat_period_s", 1.0, 0.1, 10.0, "s",
+  params.add(&config.heartbeat_period_s, {"transport.link.heartbeat_period_s", 0.1, 10.0, "s",
                                           "Vehicle heartbeat period; MAVLink convention is 1 Hz"});
   params.add(&config.link_loss_timeout_s,
-             {"transport.link.link_loss_timeout_s", 5.0, 1.0, 60.0, "s",
+             {"transport.link.link_loss_timeout_s", 1.0, 60.0, "s",
               "Ground heartbeat age after which the link counts as lost (MAVLink: 4-5 missed "
               "1 Hz heartbeats)"});
   params.add(&config.map_cache_max_bytes,
-             {"transport.link.map_cache_max_bytes", 16e6, 1e5, 1e9, "B",
+             {"transport.link.map_cache_max_bytes", 1e5, 1e9, "B",
               "Region updates kept since the last full snapshot for replay to a new ground; past "
               "this the app is asked for a fresh full snapshot"});
 }

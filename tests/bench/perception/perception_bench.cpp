@@ -90,9 +90,9 @@ void run() {
   const sim::World world(sim::resolve_world("straight"));
   const app::VehicleConfig config = default_vehicle_config();
   const std::vector<RigidBodyState> states =
-      reference_body_states(world, 1.0, config.reference, config.camera.depth.image.rate_hz);
+      reference_body_states(world, 1.0, config.reference, config.camera.rate_hz);
   std::printf("straight: %zu frames at %.0f Hz over %.1f s, camera.threads=%d, default blur %d\n",
-              states.size(), config.camera.depth.image.rate_hz, states.back().t_s,
+              states.size(), config.camera.rate_hz, states.back().t_s,
               config.camera.threads, config.camera.grey.blur_subframes);
 
   // Depth render and map insert over the whole flight (the same frames feed the map).

@@ -111,7 +111,7 @@ void run_world(const std::string& name, const std::vector<std::string>& override
   planning::TunnelPlanner planner(config.planner);
   const double v_des = 1.0, dimension = world.spec().size_m;
   const double approach_m = (world.spec().start_position - world.entrance_center()).norm();
-  const double frame_m = v_des / config.camera.depth.image.rate_hz;
+  const double frame_m = v_des / config.camera.rate_hz;
   const double probe_every_m = 0.1, commit_m = v_des * planner.config().commit_time_s;
   // (left, up) offsets of the start point [m].
   const std::vector<std::pair<double, double>> offsets = {
@@ -123,7 +123,7 @@ void run_world(const std::string& name, const std::vector<std::string>& override
   for (double s = -approach_m; s < end_s; s += frame_m, ++frame) {
     const Pose pose = path_at(world, s);
     RigidBodyState body;
-    body.t_s = frame / config.camera.depth.image.rate_hz;
+    body.t_s = frame / config.camera.rate_hz;
     body.p_world_body = pose.p;
     body.v_world = v_des * pose.tangent;
     body.q_world_body = yaw_towards(pose.tangent);

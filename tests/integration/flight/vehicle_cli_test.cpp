@@ -117,6 +117,17 @@ TEST(VehicleCli, MalformedWorldFileIsRefusedWithReason) {
   EXPECT_NE(r.out.find("size"), std::string::npos) << r.out;
 }
 
+// In simulation the world's markers are the installed ones: a marker parameter that contradicts
+// them is refused naming both, not silently overwritten (it used to be).
+TEST(VehicleCli, MarkerParameterContradictingTheWorldIsBadInput) {
+  const ProcessResult r =
+      run("--world curved_2 --no-dds --auto-confirm --param estimation.entrance.expected_id_0=7");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("estimation.entrance.expected_id_0 = 7 but world 'curved_2' has 0"),
+            std::string::npos)
+      << r.out;
+}
+
 // A log directory that cannot be made is the user's input (2), named, before any flight; not an
 // internal error (3).
 TEST(VehicleCli, UnwritableLogDirIsBadInput) {

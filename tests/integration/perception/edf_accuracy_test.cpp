@@ -37,7 +37,7 @@ TEST_P(EdfAccuracy, EdfMatchesExactDistanceWithinOneVoxelRms) {
   const app::VehicleConfig config = default_vehicle_config();
   ASSERT_DOUBLE_EQ(config.mapping.map.resolution_m, kVoxelM);
   const std::vector<RigidBodyState> states =
-      reference_body_states(world, kSpeedMps, config.reference, config.camera.depth.image.rate_hz);
+      reference_body_states(world, kSpeedMps, config.reference, config.camera.rate_hz);
   sim::RgbdCamera camera(world, config.camera, 7);
   mapping::Mapper mapper(config.mapping);
 

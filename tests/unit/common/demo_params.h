@@ -9,17 +9,17 @@
 
 namespace tunnelfly::testing {
 
-struct Demo {
-  double mass = 0.0;
-  double speed = 0.0;
-  int count = 0;
+struct Demo {  // the member initialisers are the parameters' defaults
+  double mass = 1.23;
+  double speed = 1.0;
+  int count = 32;
 };
 
 inline ParamSet make(Demo* d) {
   ParamSet ps;
-  ps.add(&d->mass, {"physics.mass", 1.23, 0.1, 10.0, "kg", "vehicle mass"});
-  ps.add(&d->speed, {"mission.speed", 1.0, 0.1, 2.5, "m/s", "desired speed"});
-  ps.add_int(&d->count, {"planning.samples", 32, 8, 64, "1", "sphere samples"});
+  ps.add(&d->mass, {"physics.mass", 0.1, 10.0, "kg", "vehicle mass"});
+  ps.add(&d->speed, {"mission.speed", 0.1, 2.5, "m/s", "desired speed"});
+  ps.add_int(&d->count, {"planning.samples", 8, 64, "1", "sphere samples"});
   return ps;
 }
 

@@ -15,12 +15,23 @@ using testing::Demo;
 using testing::error_of;
 using testing::make;
 
-TEST(ParamSet, DeclarationSetsDefaults) {
+// The member initialiser is the default, written nowhere else: the ParamSet reports it, the field
+// keeps it, and a default outside its own range is a programming error naming the key.
+TEST(ParamSet, TheMemberInitialiserIsTheDefault) {
   Demo d;
   ParamSet ps = make(&d);
   EXPECT_DOUBLE_EQ(d.mass, 1.23);
-  EXPECT_DOUBLE_EQ(d.speed, 1.0);
   EXPECT_EQ(d.count, 32);
+  EXPECT_DOUBLE_EQ(ps.get("physics.mass"), 1.23);
+  EXPECT_DOUBLE_EQ(ps.specs()[1].default_value, 1.0);
+  EXPECT_DOUBLE_EQ(ps.specs()[2].default_value, 32.0);
+  double out_of_range = 20.0;
+  try {
+    ps.add(&out_of_range, {"physics.arm", 0.1, 1.0, "m", "arm length"});
+    ADD_FAILURE() << "a default outside its range was accepted";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("physics.arm (20)"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ParamSet, NestedYamlSetsFields) {
@@ -90,7 +101,7 @@ TEST(ParamSet, HelpTableListsEveryParameterWithUnitAndRange) {
 TEST(ParamSet, DuplicateDeclarationIsAProgrammingError) {
   Demo d;
   ParamSet ps = make(&d);
-  EXPECT_THROW(ps.add(&d.mass, {"physics.mass", 1.0, 0.0, 2.0, "kg", "again"}), std::logic_error);
+  EXPECT_THROW(ps.add(&d.mass, {"physics.mass", 0.0, 2.0, "kg", "again"}), std::logic_error);
 }
 
 }  // namespace

@@ -21,10 +21,9 @@ std::string error_of(const EntranceLocalizerConfig& config) {
 
 TEST(EntranceConfig, DeclaresEveryKeyUnderEstimationEntrance) {
   ParamSet params;
-  EntranceLocalizerConfig config;
-  config.min_detections_per_marker = 99;  // declare_params resets fields to their defaults
+  EntranceLocalizerConfig config;  // its member initialisers are the defaults
   declare_params(params, config);
-  EXPECT_EQ(config.min_detections_per_marker, 5);
+  EXPECT_DOUBLE_EQ(params.get("estimation.entrance.min_detections"), 5);
   EXPECT_GE(params.specs().size(), 25u);
   for (const auto& spec : params.specs()) {
     EXPECT_EQ(spec.key.rfind("estimation.entrance.", 0), 0u) << spec.key;

@@ -287,10 +287,9 @@ std::string config_error(const FeatureTrackerConfig& config) {
 
 TEST(FeatureTrackerConfig, DeclaresEveryKeyAndRejectsOutOfRange) {
   ParamSet params;
-  FeatureTrackerConfig config;
-  config.max_features = 3;
+  FeatureTrackerConfig config;  // its member initialisers are the defaults
   declare_params(params, config);
-  EXPECT_EQ(config.max_features, 150);
+  EXPECT_EQ(params.get("estimation.features.max_features"), 150.0);
   for (const auto& spec : params.specs()) {
     EXPECT_EQ(spec.key.rfind("estimation.features.", 0), 0u) << spec.key;
     EXPECT_FALSE(spec.description.empty()) << spec.key;

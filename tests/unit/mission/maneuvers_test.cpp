@@ -115,12 +115,10 @@ TEST(PathAhead, ExtendsStraightPastTheEndOfThePath) {
 
 TEST(MissionParams, DeclaredOnceWithDefaultsUnitsAndReasons) {
   ParamSet params;
-  MissionConfig config;
-  config.replan_period_s = 0.5;  // declare_params resets to the declared default
+  MissionConfig config;  // its member initialisers are the defaults
   declare_params(params, config);
-  EXPECT_DOUBLE_EQ(config.replan_period_s, 0.1);
   EXPECT_DOUBLE_EQ(params.get("mission.replan_period"), 0.1);
-  EXPECT_DOUBLE_EQ(params.get("mission.speed.default"), 1.0);
+  EXPECT_THROW(params.get("mission.speed.default"), std::invalid_argument);  // that is --speed
   EXPECT_DOUBLE_EQ(params.get("mission.speed.min"), 0.1);
   EXPECT_DOUBLE_EQ(params.get("mission.speed.max"), 2.5);
   EXPECT_DOUBLE_EQ(params.get("mission.recovery.timeout"), 20.0);
@@ -144,7 +142,8 @@ TEST(MissionParams, ValidateNamesTheBadFieldAndTheLimit) {
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("mission.speed.default = 2.4"), std::string::npos) << what;
+    EXPECT_NE(what.find("initial speed (the vehicle's --speed) 2.4 m/s"), std::string::npos)
+        << what;
     EXPECT_NE(what.find("2"), std::string::npos) << what;
   }
   config = MissionConfig{};

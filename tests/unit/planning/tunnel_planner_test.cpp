@@ -142,11 +142,8 @@ TEST(TunnelPlanner, BadSpeedOrDimensionThrows) {
 
 TEST(PlannerParams, EveryParameterDeclaredOnceWithItsDefault) {
   ParamSet params;
-  PlannerConfig config;
-  config.center_line.step_length_m = 0.123;  // declare_params resets to the declared default
+  PlannerConfig config;  // its member initialisers are the defaults
   declare_params(params, config);
-  const PlannerConfig defaults;
-  EXPECT_DOUBLE_EQ(config.center_line.step_length_m, defaults.center_line.step_length_m);
   EXPECT_DOUBLE_EQ(params.get("planning.center_line.step_length"), 0.05);
   EXPECT_DOUBLE_EQ(params.get("planning.center_line.plan_range"), 1.9);
   EXPECT_DOUBLE_EQ(params.get("planning.optimizer.weight.waypoint"), 4.0);

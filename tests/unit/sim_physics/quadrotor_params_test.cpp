@@ -52,8 +52,7 @@ TEST(QuadrotorParams, AllocationMatrixHasTheExpectedSigns) {
 
 TEST(QuadrotorParams, DeclareParamsSetsDefaultsAndRejectsOutOfRange) {
   ParamSet set;
-  QuadrotorParams p;
-  p.mass_kg = 99.0;
+  QuadrotorParams p;  // its member initialisers are the defaults
   declare_params(set, p);
   EXPECT_DOUBLE_EQ(p.mass_kg, 1.23);
   EXPECT_DOUBLE_EQ(p.drag_x_per_s, 0.402);

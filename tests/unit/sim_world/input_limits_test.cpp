@@ -126,10 +126,9 @@ TEST(WorldInputLimits, NonWorldFilesAreNotEchoed) {
   const std::string secrets = error_parsing("DB_PASSWORD: hunter2\nAPI_KEY: abc123\n");
   EXPECT_NE(secrets.find("not a YAML world file"), std::string::npos) << secrets;
   EXPECT_EQ(secrets.find("PASSWORD"), std::string::npos) << secrets;
-  const std::string binary =
-      error_parsing(std::string("\x7f"
-                                "ELF\x02\x01\x01\0\0\0[{\"",
-                                15));
+  // An ELF header with NULs inside: the length is the literal's (ASan caught a read past it).
+  constexpr char kElf[] = "\x7f" "ELF\x02\x01\x01\0\0\0[{\"";
+  const std::string binary = error_parsing(std::string(kElf, sizeof kElf - 1));
   EXPECT_NE(binary.find("attack.yaml"), std::string::npos) << binary;
   EXPECT_EQ(binary.find("ELF"), std::string::npos) << binary;
   const std::string scalar = error_parsing("just some text line\n");

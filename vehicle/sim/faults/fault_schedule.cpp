@@ -8,9 +8,9 @@ namespace {
 
 void declare_window(ParamSet& p, const std::string& name, FaultWindow& w, const char* what) {
   const std::string k = "sim.fault." + name;
-  p.add(&w.start_s, {k + "_start_s", -1.0, -1.0, 3600.0, "s",
+  p.add(&w.start_s, {k + "_start_s", -1.0, 3600.0, "s",
                      std::string("simulated time ") + what + " begins; -1 = never (default off)"});
-  p.add(&w.duration_s, {k + "_duration_s", 0.0, 0.0, 60.0, "s",
+  p.add(&w.duration_s, {k + "_duration_s", 0.0, 60.0, "s",
                         std::string("how long ") + what + " lasts"});
 }
 
@@ -21,14 +21,14 @@ void declare_params(ParamSet& p, FaultConfig& c) {
                  "the RGB-D driver delivers no depth or grey frame (a USB/firmware dropout)");
   declare_window(p, "depth_noise", c.depth_noise,
                  "depth noise is multiplied (sunlight, dust or a wet wall in front of the LiDAR)");
-  p.add(&c.depth_noise_factor, {"sim.fault.depth_noise_factor", 10.0, 1.0, 100.0, "1",
+  p.add(&c.depth_noise_factor, {"sim.fault.depth_noise_factor", 1.0, 100.0, "1",
                                 "range-noise std multiplier during the burst (10: ~2.5 cm at 1 m)"});
   declare_window(p, "imu_spike", c.imu_spike,
                  "IMU samples carry an outlier (a shock or a saturated MEMS sample)");
-  p.add(&c.imu_spike_accel_mps2, {"sim.fault.imu_spike_accel_mps2", 150.0, 0.0, 2000.0, "m/s^2",
+  p.add(&c.imu_spike_accel_mps2, {"sim.fault.imu_spike_accel_mps2", 0.0, 2000.0, "m/s^2",
                                   "added to every accelerometer axis during the spike (a 16 g "
                                   "MEMS range is ~157 m/s^2)"});
-  p.add(&c.imu_spike_gyro_radps, {"sim.fault.imu_spike_gyro_radps", 30.0, 0.0, 100.0, "rad/s",
+  p.add(&c.imu_spike_gyro_radps, {"sim.fault.imu_spike_gyro_radps", 0.0, 100.0, "rad/s",
                                   "added to every gyro axis during the spike (2000 deg/s ~ 35)"});
   declare_window(p, "mapping_stall", c.mapping_stall,
                  "the mapping worker hands over no frame (a stalled thread: the map freezes)");

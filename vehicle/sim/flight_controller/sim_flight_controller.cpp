@@ -46,38 +46,38 @@ void require_positive(double value, const char* name) {
 
 void declare_params(ParamSet& params, SimFlightControllerConfig& c) {
   const std::string p = "sim.flight_controller.";
-  params.add(&c.rate_hz, {p + "rate_hz", 500.0, 50.0, 4000.0, "Hz",
+  params.add(&c.rate_hz, {p + "rate_hz", 50.0, 4000.0, "Hz",
                           "Inner-loop rate; hobby and DJI flight controllers run attitude/rate at "
                           "400-1000 Hz."});
   params.add(&c.att_gain_rp,
-             {p + "att_gain_rp", 8.0, 0.0, 50.0, "1/s",
+             {p + "att_gain_rp", 0.0, 50.0, "1/s",
               "Roll/pitch attitude-error to rate gain: ~8 rad/s attitude bandwidth, "
               "3-4x the position loop."});
   params.add(&c.att_gain_yaw,
-             {p + "att_gain_yaw", 3.0, 0.0, 50.0, "1/s",
+             {p + "att_gain_yaw", 0.0, 50.0, "1/s",
               "Yaw attitude gain, lower because yaw authority (drag torque) is small."});
   params.add(&c.rate_kp_rp,
-             {p + "rate_kp_rp", 25.0, 0.0, 200.0, "1/s",
+             {p + "rate_kp_rp", 0.0, 200.0, "1/s",
               "Roll/pitch rate gain (times inertia): below 1/tau of a 20-35 ms motor."});
   params.add(&c.rate_ki_rp,
-             {p + "rate_ki_rp", 10.0, 0.0, 500.0, "1/s^2",
+             {p + "rate_ki_rp", 0.0, 500.0, "1/s^2",
               "Roll/pitch rate integral: removes torque offsets (CoM, motor mismatch)."});
-  params.add(&c.rate_kd_rp, {p + "rate_kd_rp", 0.0, 0.0, 5.0, "1",
+  params.add(&c.rate_kd_rp, {p + "rate_kd_rp", 0.0, 5.0, "1",
                              "Roll/pitch rate derivative on the measurement; off by default."});
   params.add(&c.rate_kp_yaw,
-             {p + "rate_kp_yaw", 10.0, 0.0, 200.0, "1/s", "Yaw rate gain (times inertia)."});
+             {p + "rate_kp_yaw", 0.0, 200.0, "1/s", "Yaw rate gain (times inertia)."});
   params.add(&c.rate_ki_yaw,
-             {p + "rate_ki_yaw", 3.0, 0.0, 500.0, "1/s^2", "Yaw rate integral gain."});
+             {p + "rate_ki_yaw", 0.0, 500.0, "1/s^2", "Yaw rate integral gain."});
   params.add(&c.rate_integral_limit,
-             {p + "rate_integral_limit", 20.0, 0.0, 500.0, "rad/s^2",
+             {p + "rate_integral_limit", 0.0, 500.0, "rad/s^2",
               "Anti-windup bound on the rate integral's angular acceleration."});
   params.add(&c.d_cutoff_hz,
-             {p + "d_cutoff_hz", 40.0, 1.0, 500.0, "Hz",
+             {p + "d_cutoff_hz", 1.0, 500.0, "Hz",
               "Low-pass cutoff on the measured angular acceleration of the D term."});
-  params.add(&c.max_rate_rp, {p + "max_rate_rp", 6.0, 0.1, 30.0, "rad/s",
+  params.add(&c.max_rate_rp, {p + "max_rate_rp", 0.1, 30.0, "rad/s",
                               "Roll/pitch rate limit of the attitude loop."});
   params.add(&c.max_rate_yaw,
-             {p + "max_rate_yaw", 3.0, 0.1, 30.0, "rad/s", "Yaw rate limit of the attitude loop."});
+             {p + "max_rate_yaw", 0.1, 30.0, "rad/s", "Yaw rate limit of the attitude loop."});
 }
 
 MixerGeometry mixer_geometry(const QuadrotorParams& params) {

@@ -14,18 +14,18 @@
 namespace tunnelfly::sim {
 
 struct SimFlightControllerConfig {
-  double rate_hz = 0.0;       // inner-loop rate
-  double att_gain_rp = 0.0;   // attitude error -> roll/pitch rate [1/s]
-  double att_gain_yaw = 0.0;  // attitude error -> yaw rate [1/s]
-  double rate_kp_rp = 0.0;    // rate error -> angular acceleration [1/s]
-  double rate_ki_rp = 0.0;    // [1/s^2]
+  double rate_hz = 500.0;     // inner-loop rate
+  double att_gain_rp = 8.0;   // attitude error -> roll/pitch rate [1/s]
+  double att_gain_yaw = 3.0;  // attitude error -> yaw rate [1/s]
+  double rate_kp_rp = 25.0;    // rate error -> angular acceleration [1/s]
+  double rate_ki_rp = 10.0;    // [1/s^2]
   double rate_kd_rp = 0.0;    // [1], on the measured rate, low-passed
-  double rate_kp_yaw = 0.0;
-  double rate_ki_yaw = 0.0;
-  double rate_integral_limit = 0.0;  // bound on the integral's angular acceleration [rad/s^2]
-  double d_cutoff_hz = 0.0;          // low-pass on the rate derivative
-  double max_rate_rp = 0.0;          // [rad/s]
-  double max_rate_yaw = 0.0;         // [rad/s]
+  double rate_kp_yaw = 10.0;
+  double rate_ki_yaw = 3.0;
+  double rate_integral_limit = 20.0;  // bound on the integral's angular acceleration [rad/s^2]
+  double d_cutoff_hz = 40.0;          // low-pass on the rate derivative
+  double max_rate_rp = 6.0;          // [rad/s]
+  double max_rate_yaw = 3.0;         // [rad/s]
 };
 
 // Declares every field under "sim.flight_controller.*".

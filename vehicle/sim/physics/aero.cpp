@@ -35,36 +35,35 @@ double confinement_from_section(const WorldSpec& spec, const SectionQuery& sec,
 }  // namespace
 
 void declare_params(ParamSet& params, AeroParams& c) {
-  const AeroParams d{};
   const std::string p = "aero.";
-  params.add_int(&c.enabled, {p + "enabled", static_cast<double>(d.enabled), 0, 1, "1",
+  params.add_int(&c.enabled, {p + "enabled", 0, 1, "1",
                               "1 simulates proximity effects and turbulence, 0 flies in still "
                               "free air (for comparisons with open-air flights).",
                               true});
   params.add(&c.min_clearance_m,
-             {p + "min_clearance", d.min_clearance_m, 0.005, 0.2, "m",
+             {p + "min_clearance", 0.005, 0.2, "m",
               "Clearances below this (~R/2) are clamped in the proximity formulas: Cheeseman-"
               "Bennett diverges at z = R/4 and measured gains saturate near the surface."});
   params.add(&c.cutoff_m,
-             {p + "cutoff", d.cutoff_m, 0.1, 100.0, "m",
+             {p + "cutoff", 0.1, 100.0, "m",
               "Surfaces farther than this have no steady effect (the formulas give < 0.01% of "
               "thrust there), so open air is exactly free of proximity forces."});
   params.add(&c.ceiling_k,
-             {p + "ceiling_k", d.ceiling_k, 1.0, 1000.0, "1",
+             {p + "ceiling_k", 1.0, 1000.0, "1",
               "Ceiling effect T/T0 = 1/(1 - (1/k)(R/(z+c))^2), the Conyers et al. 2019 form; k=8 "
               "with c=R/4 gives +9% at z=R, +0.5% at the centre of a 0.6 m tunnel, in the range "
               "measured for small rotors (Powers 2013, Conyers 2019)."});
   params.add(&c.ceiling_offset_over_R,
-             {p + "ceiling_offset_over_R", d.ceiling_offset_over_R, 0.0, 5.0, "1",
+             {p + "ceiling_offset_over_R", 0.0, 5.0, "1",
               "Offset c/R of the ceiling-effect fit: keeps the gain finite (+31% at 3 cm) "
               "when the prop nearly touches."});
   params.add(&c.wall_k,
-             {p + "wall_k", d.wall_k, 0.0, 1.0, "1",
+             {p + "wall_k", 0.0, 1.0, "1",
               "Near-wall attraction per rotor = k T (R/d)^2 toward each side wall (net of both): "
               "3% of the rotor thrust with the hub one radius from the wall, the few-percent "
               "lateral pull reported near walls (Conyers 2019, Wang 2021)."});
   params.add(&c.wall_blockage_speed_mps,
-             {p + "wall_blockage_speed", d.wall_blockage_speed_mps, 0.05, 100.0, "m/s",
+             {p + "wall_blockage_speed", 0.05, 100.0, "m/s",
               "The wall pull grows as 1 + (|v|/this)^n with the axial airflow (n = "
               "wall_blockage_exponent): the bypass flow through the rotor-wall gap is faster "
               "than v because the vehicle and its wake block most of the section. Calibrated "
@@ -75,14 +74,14 @@ void declare_params(ParamSet& params, AeroParams& c) {
               "(k - 6.2)/5.7 1/s within the ~2.5 s in the tunnel: the paper's divert-then-"
               "contact failures above 2.0 m/s (Sec. IV-B, Table I)."});
   params.add(&c.wall_blockage_exponent,
-             {p + "wall_blockage_exponent", d.wall_blockage_exponent, 0.0, 8.0, "1",
+             {p + "wall_blockage_exponent", 0.0, 8.0, "1",
               "n in the airflow factor: 2 for the gap flow's dynamic pressure times 2 for the "
               "blocked fraction of the gap growing linearly with the wake skew v/v_i (the wake "
               "swept aft spreads toward the walls), squared in the suction. With n = 2 the "
               "stiffness that makes 2.5 m/s fail would already destabilise 1.5 m/s, and the fail "
               "rate became flat in speed (tunnelfly-sweep, docs/speed-selection.md)."});
   params.add(&c.wall_unsteady_intensity,
-             {p + "wall_unsteady_intensity", d.wall_unsteady_intensity, 0.0, 2.0, "1",
+             {p + "wall_unsteady_intensity", 0.0, 2.0, "1",
               "Standard deviation of each side wall's airflow-driven gap suction relative to "
               "its mean, the two sides independent: the wake swept aft at speed impinges on the "
               "wall and the gap flow separates and reattaches. Grows with speed and toward the "
@@ -90,7 +89,7 @@ void declare_params(ParamSet& params, AeroParams& c) {
               "bandwidth at high speed (paper Sec. IV-B). Calibrated: 0.1 keeps 2.0 m/s "
               "contact-free over 10 seeds; 0.15 already touches once at 2.0 m/s."});
   params.add(&c.wall_unsteady_length_over_D,
-             {p + "wall_unsteady_length_over_D", d.wall_unsteady_length_over_D, 0.05, 10.0, "1",
+             {p + "wall_unsteady_length_over_D", 0.05, 10.0, "1",
               "Correlation length of the gap-flow fluctuation relative to the tunnel size, "
               "convected at the airspeed: tau = L/|v| = 0.3 s at 2 m/s in 0.6 m, a 0.5 Hz "
               "disturbance within the ~0.35 Hz position loop's reach to feel it but not "

@@ -15,35 +15,34 @@ Vec3 saturate(const Vec3& v, double range) {
 }  // namespace
 
 void declare_params(ParamSet& params, ImuParams& c) {
-  const ImuParams d{};
   const std::string p = "imu.";
-  params.add(&c.rate_hz, {p + "rate_hz", d.rate_hz, 200.0, 2000.0, "Hz",
+  params.add(&c.rate_hz, {p + "rate_hz", 200.0, 2000.0, "Hz",
                           "IMU output rate fed to the estimator; BMI088 ODR choices include "
                           "400 Hz, VINS-Mono runs with 200-400 Hz."});
   params.add(&c.accel_noise_density,
-             {p + "accel_noise_density", d.accel_noise_density, 0.0, 0.1, "m/s^2/sqrt(Hz)",
+             {p + "accel_noise_density", 0.0, 0.1, "m/s^2/sqrt(Hz)",
               "BMI088 datasheet accelerometer noise density, ~175 ug/sqrt(Hz) = 1.7e-3."});
   params.add(&c.gyro_noise_density,
-             {p + "gyro_noise_density", d.gyro_noise_density, 0.0, 0.01, "rad/s/sqrt(Hz)",
+             {p + "gyro_noise_density", 0.0, 0.01, "rad/s/sqrt(Hz)",
               "BMI088 datasheet gyro rate noise density 0.014 deg/s/sqrt(Hz) = 2.44e-4."});
   params.add(&c.accel_bias_random_walk,
-             {p + "accel_bias_random_walk", d.accel_bias_random_walk, 0.0, 0.1, "m/s^3/sqrt(Hz)",
+             {p + "accel_bias_random_walk", 0.0, 0.1, "m/s^3/sqrt(Hz)",
               "Accelerometer bias random walk; not in the datasheet, order of Allan-variance "
               "fits of BMI088-class parts in Kalibr/VINS configs (1e-4..4e-4)."});
   params.add(&c.gyro_bias_random_walk,
-             {p + "gyro_bias_random_walk", d.gyro_bias_random_walk, 0.0, 0.01, "rad/s^2/sqrt(Hz)",
+             {p + "gyro_bias_random_walk", 0.0, 0.01, "rad/s^2/sqrt(Hz)",
               "Gyro bias random walk, order of Allan-variance fits of BMI088-class parts "
               "(1e-5..4e-5)."});
   params.add(&c.accel_bias_initial_std,
-             {p + "accel_bias_initial_std", d.accel_bias_initial_std, 0.0, 1.0, "m/s^2",
+             {p + "accel_bias_initial_std", 0.0, 1.0, "m/s^2",
               "Residual accelerometer offset per axis after factory/level calibration (~2 mg)."});
   params.add(&c.gyro_bias_initial_std,
-             {p + "gyro_bias_initial_std", d.gyro_bias_initial_std, 0.0, 0.1, "rad/s",
+             {p + "gyro_bias_initial_std", 0.0, 0.1, "rad/s",
               "Residual gyro offset after the at-rest start-up calibration (datasheet raw "
               "offset is +-1 deg/s = 0.017 rad/s before it)."});
-  params.add(&c.accel_range, {p + "accel_range", d.accel_range, 20.0, 500.0, "m/s^2",
+  params.add(&c.accel_range, {p + "accel_range", 20.0, 500.0, "m/s^2",
                               "Accelerometer saturation: BMI088 +-24 g range."});
-  params.add(&c.gyro_range, {p + "gyro_range", d.gyro_range, 1.0, 100.0, "rad/s",
+  params.add(&c.gyro_range, {p + "gyro_range", 1.0, 100.0, "rad/s",
                              "Gyro saturation: BMI088 +-2000 deg/s range."});
 }
 

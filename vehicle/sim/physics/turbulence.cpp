@@ -29,32 +29,31 @@ double interpolate_speed(const std::array<double, 4>& table, double v) {
 }  // namespace
 
 void declare_params(ParamSet& params, TurbulenceParams& c) {
-  const TurbulenceParams d{};
   const std::string p = "aero.turbulence.";
   params.add(&c.force_ref_over_weight,
-             {p + "force_ref_over_weight", d.force_ref_over_weight, 0.0, 1.0, "1",
+             {p + "force_ref_over_weight", 0.0, 1.0, "1",
               "Force std per unit normalised disturbance, as a fraction of the weight: 0.06 "
               "gives 0.53 N std at 0.2 m/s in the 0.6 m tunnel, ~3 cm lateral RMS under a "
               "5 1/s^2 position loop (the paper's visible low-speed shaking) without wall "
               "contact (sim_physics_tunnel_calib)."});
   params.add(&c.torque_arm_m,
-             {p + "torque_arm", d.torque_arm_m, 0.0, 0.2, "m",
+             {p + "torque_arm", 0.0, 0.2, "m",
               "Torque std = force std times this arm: the disturbance acts unevenly on the four "
               "rotors (~15% of the arm length of imbalance)."});
   params.add(&c.length_scale_over_D,
-             {p + "length_scale_over_D", d.length_scale_over_D, 0.05, 10.0, "1",
+             {p + "length_scale_over_D", 0.05, 10.0, "1",
               "Correlation length of the recirculating eddies relative to the tunnel size D: "
               "the largest eddies fill the cross-section."});
   params.add(&c.recirculation_speed_mps,
-             {p + "recirculation_speed", d.recirculation_speed_mps, 0.1, 20.0, "m/s",
+             {p + "recirculation_speed", 0.1, 20.0, "m/s",
               "Speed of the downwash returning to the rotors after hitting the floor and walls, "
               "~25% of the 9.8 m/s hover induced velocity; sets tau = L/(v + this) ~ 0.2 s."});
   params.add(&c.outside_decay_over_D,
-             {p + "outside_decay_over_D", d.outside_decay_over_D, 0.01, 10.0, "1",
+             {p + "outside_decay_over_D", 0.01, 10.0, "1",
               "Confinement falls smoothly from 1 at the tunnel mouth to 0 this many diameters "
               "outside it (the wake escapes freely in the open)."});
   params.add(&c.large_tunnel_decay_m,
-             {p + "large_tunnel_decay", d.large_tunnel_decay_m, 0.01, 10.0, "m",
+             {p + "large_tunnel_decay", 0.01, 10.0, "m",
               "For tunnels wider than the 0.7 m CFD case the disturbance decays as "
               "exp(-(D-0.7)/this): a 1.3 m tunnel keeps ~14% of the 0.7 m value."});
 }

@@ -10,25 +10,22 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 void declare_image(ParamSet& p, const std::string& prefix, PinholeConfig& c, const char* why) {
-  p.add_int(&c.width, {prefix + "width", double(c.width), 16, 2048, "px",
+  p.add_int(&c.width, {prefix + "width", 16, 2048, "px",
                        std::string("image width; ") + why, true});
-  p.add_int(&c.height, {prefix + "height", double(c.height), 12, 1536, "px",
+  p.add_int(&c.height, {prefix + "height", 12, 1536, "px",
                         std::string("image height; ") + why, true});
-  p.add(&c.hfov_rad, {prefix + "hfov", c.hfov_rad, 10 * kDeg, 150 * kDeg, "rad",
+  p.add(&c.hfov_rad, {prefix + "hfov", 10 * kDeg, 150 * kDeg, "rad",
                       "horizontal field of view; L515 depth and RGB are both ~70 deg wide"});
-  p.add(&c.vfov_rad, {prefix + "vfov", c.vfov_rad, 10 * kDeg, 120 * kDeg, "rad",
+  p.add(&c.vfov_rad, {prefix + "vfov", 10 * kDeg, 120 * kDeg, "rad",
                       "vertical field of view; L515 depth is ~55 deg tall (4:3 at 70 deg)"});
-  p.add(&c.rate_hz,
-        {prefix + "rate", c.rate_hz, 1.0, 120.0, "Hz",
-         "frame rate the scheduler renders at; L515 streams depth and colour at 30 Hz"});
 }
 
 void declare_mount(ParamSet& p, const std::string& prefix, CameraMountConfig& c) {
-  p.add(&c.x_m, {prefix + "mount_x", c.x_m, -0.5, 0.5, "m",
+  p.add(&c.x_m, {prefix + "mount_x", -0.5, 0.5, "m",
                  "camera origin along body x (forward); front of a 5-inch frame ~0.10 m"});
-  p.add(&c.y_m, {prefix + "mount_y", c.y_m, -0.5, 0.5, "m", "camera origin along body y (left)"});
-  p.add(&c.z_m, {prefix + "mount_z", c.z_m, -0.5, 0.5, "m", "camera origin along body z (up)"});
-  p.add(&c.pitch_down_rad, {prefix + "mount_pitch_down", c.pitch_down_rad, -0.8, 0.8, "rad",
+  p.add(&c.y_m, {prefix + "mount_y", -0.5, 0.5, "m", "camera origin along body y (left)"});
+  p.add(&c.z_m, {prefix + "mount_z", -0.5, 0.5, "m", "camera origin along body z (up)"});
+  p.add(&c.pitch_down_rad, {prefix + "mount_pitch_down", -0.8, 0.8, "rad",
                             "optical axis tilt below body x; 0 looks straight ahead"});
 }
 
@@ -36,72 +33,72 @@ void declare_depth(ParamSet& p, DepthCameraConfig& c) {
   const std::string k = "camera.depth.";
   declare_image(p, k, c.image, "L515 offers up to 1024x768; 320x240 keeps ray casting ~4 ms");
   declare_mount(p, k, c.mount);
-  p.add(&c.min_range_m, {k + "min_range", c.min_range_m, 0.0, 2.0, "m",
+  p.add(&c.min_range_m, {k + "min_range", 0.0, 2.0, "m",
                          "closer returns are invalid (0); L515 minimum range is 0.25 m"});
-  p.add(&c.max_range_m, {k + "max_range", c.max_range_m, 0.5, 40.0, "m",
+  p.add(&c.max_range_m, {k + "max_range", 0.5, 40.0, "m",
                          "farther returns are invalid (0); L515 reaches ~9 m at 95% reflectivity"});
   p.add(&c.noise_sigma_1m_m,
-        {k + "noise_sigma_1m", c.noise_sigma_1m_m, 0.0, 0.05, "m",
+        {k + "noise_sigma_1m", 0.0, 0.05, "m",
          "1-sigma range noise at 1 m; L515 datasheet precision 2.5 mm at 1 m"});
   p.add(
       &c.noise_range_exponent,
-      {k + "noise_range_exponent", c.noise_range_exponent, 0.0, 2.0, "1",
+      {k + "noise_range_exponent", 0.0, 2.0, "1",
        "sigma grows as (range/1 m)^exponent; 0.8 gives ~14 mm at 9 m, the datasheet's far figure"});
 }
 
 void declare_grey_lighting(ParamSet& p, const std::string& k, GreyCameraConfig& c) {
   p.add(&c.led_intensity_cd,
-        {k + "led_intensity", c.led_intensity_cd, 0.0, 10000.0, "cd",
+        {k + "led_intensity", 0.0, 10000.0, "cd",
          "onboard LED on-axis intensity; ~100 cd is a 1-2 W white LED with a "
          "wide lens (the paper's drone carries LEDs for VIO in the dark tunnel)"});
   p.add(&c.led_beam_exponent,
-        {k + "led_beam_exponent", c.led_beam_exponent, 0.0, 20.0, "1",
+        {k + "led_beam_exponent", 0.0, 20.0, "1",
          "LED intensity falls as cos(off-axis angle)^n; 1 = Lambertian emitter"});
   p.add(&c.ambient_lux,
-        {k + "ambient", c.ambient_lux, 0.0, 100000.0, "lx",
+        {k + "ambient", 0.0, 100000.0, "lx",
          "ambient illuminance on an upward surface outside; ~500 lx is a lit hall"});
   p.add(&c.ambient_penetration_m,
-        {k + "ambient_penetration", c.ambient_penetration_m, 0.0, 5.0, "m",
+        {k + "ambient_penetration", 0.0, 5.0, "m",
          "ambient fades to zero over this depth into the tunnel from an open end (abrupt "
          "entrance lighting change; the paper: tunnels lack external illumination)"});
-  p.add(&c.ground_albedo, {k + "ground_albedo", c.ground_albedo, 0.0, 1.0, "1",
+  p.add(&c.ground_albedo, {k + "ground_albedo", 0.0, 1.0, "1",
                            "mean ground albedo (concrete ~0.35), modulated by a seeded texture"});
-  p.add(&c.face_albedo, {k + "face_albedo", c.face_albedo, 0.0, 1.0, "1",
+  p.add(&c.face_albedo, {k + "face_albedo", 0.0, 1.0, "1",
                          "mean albedo of the entrance face around the markers (painted board)"});
-  p.add(&c.marker_black_albedo, {k + "marker_black_albedo", c.marker_black_albedo, 0.0, 1.0, "1",
+  p.add(&c.marker_black_albedo, {k + "marker_black_albedo", 0.0, 1.0, "1",
                                  "printed black of the ArUco markers (matte toner ~0.04)"});
-  p.add(&c.marker_white_albedo, {k + "marker_white_albedo", c.marker_white_albedo, 0.0, 1.0, "1",
+  p.add(&c.marker_white_albedo, {k + "marker_white_albedo", 0.0, 1.0, "1",
                                  "white paper of the markers and their quiet zone (~0.9)"});
-  p.add(&c.marker_quiet_zone, {k + "marker_quiet_zone", c.marker_quiet_zone, 0.0, 1.0, "1",
+  p.add(&c.marker_quiet_zone, {k + "marker_quiet_zone", 0.0, 1.0, "1",
                                "white margin around each marker as a fraction of its side; ArUco "
                                "needs >= 1 bit (1/6 of a 4x4 marker's side)"});
-  p.add(&c.wall_texel_m, {k + "wall_texel", c.wall_texel_m, 0.0, 0.05, "m",
+  p.add(&c.wall_texel_m, {k + "wall_texel", 0.0, 0.05, "m",
                           "texel of the cached wall albedo (World::wall_albedo sampled once per "
                           "texel: ~140 ms a frame saved); 0 evaluates it per ray (exact, slow)"});
 }
 
 void declare_grey_sensor(ParamSet& p, const std::string& k, GreyCameraConfig& c) {
-  p.add_int(&c.auto_exposure, {k + "auto_exposure", double(c.auto_exposure), 0, 1, "1",
+  p.add_int(&c.auto_exposure, {k + "auto_exposure", 0, 1, "1",
                                "1: exposure follows the previous frame's mean; 0: fixed", true});
-  p.add(&c.exposure_initial_s, {k + "exposure_initial", c.exposure_initial_s, 1e-5, 0.1, "s",
+  p.add(&c.exposure_initial_s, {k + "exposure_initial", 1e-5, 0.1, "s",
                                 "first frame's exposure (the fixed exposure if AE is off)"});
-  p.add(&c.exposure_min_s, {k + "exposure_min", c.exposure_min_s, 1e-5, 0.1, "s",
+  p.add(&c.exposure_min_s, {k + "exposure_min", 1e-5, 0.1, "s",
                             "shortest auto exposure (rolling-shutter sensors reach ~0.1 ms)"});
-  p.add(&c.exposure_max_s, {k + "exposure_max", c.exposure_max_s, 1e-5, 0.1, "s",
+  p.add(&c.exposure_max_s, {k + "exposure_max", 1e-5, 0.1, "s",
                             "longest auto exposure; below the 33 ms frame period at 30 Hz"});
-  p.add(&c.ae_target_dn, {k + "ae_target", c.ae_target_dn, 10, 245, "DN",
+  p.add(&c.ae_target_dn, {k + "ae_target", 10, 245, "DN",
                           "auto exposure aims the image mean at this 8-bit level"});
-  p.add(&c.ae_gain, {k + "ae_gain", c.ae_gain, 0.0, 1.0, "1",
+  p.add(&c.ae_gain, {k + "ae_gain", 0.0, 1.0, "1",
                      "fraction of the log-brightness error the AE corrects each frame"});
   p.add(&c.sensitivity_e_per_lux_s,
-        {k + "sensitivity", c.sensitivity_e_per_lux_s, 1.0, 1e6, "e-/(lx*s)",
+        {k + "sensitivity", 1.0, 1e6, "e-/(lx*s)",
          "electrons per pixel per lux-second on an albedo-1 Lambertian surface (lens included); "
          "1200 puts 500 lx on albedo 0.5 at 8 ms near mid-scale"});
-  p.add(&c.full_well_e, {k + "full_well", c.full_well_e, 100, 1e6, "e-",
+  p.add(&c.full_well_e, {k + "full_well", 100, 1e6, "e-",
                          "electrons at 255 DN; ~6000 e- for a 1.4 um pixel"});
-  p.add(&c.read_noise_e, {k + "read_noise", c.read_noise_e, 0.0, 100.0, "e-",
+  p.add(&c.read_noise_e, {k + "read_noise", 0.0, 100.0, "e-",
                           "1-sigma read noise; small CMOS sensors ~2-5 e-"});
-  p.add_int(&c.blur_subframes, {k + "blur_subframes", double(c.blur_subframes), 1, 32, "1",
+  p.add_int(&c.blur_subframes, {k + "blur_subframes", 1, 32, "1",
                                 "ray passes averaged across the exposure for motion blur; cost "
                                 "scales linearly, 1 disables blur",
                                 true});
@@ -116,8 +113,12 @@ void declare_params(ParamSet& params, RgbdCameraConfig& config) {
   declare_mount(params, k, config.grey.mount);
   declare_grey_lighting(params, k, config.grey);
   declare_grey_sensor(params, k, config.grey);
+  params.add(&config.rate_hz,
+             {"camera.rate", 1.0, 120.0, "Hz",
+              "capture rate of the RGB-D camera: each capture is a depth and a grey frame of the "
+              "same instant; the L515 streams depth and colour at 30 Hz"});
   params.add_int(&config.threads,
-                 {"camera.threads", double(config.threads), 1, 16, "1",
+                 {"camera.threads", 1, 16, "1",
                   "threads splitting image rows; output is identical for any count", true});
 }
 

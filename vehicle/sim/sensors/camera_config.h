@@ -7,13 +7,12 @@
 
 namespace tunnelfly::sim {
 
-// Pinhole image geometry and frame rate.
+// Pinhole image geometry.
 struct PinholeConfig {
   int width = 320;
   int height = 240;
   double hfov_rad = 1.2217;  // 70 deg
   double vfov_rad = 0.9599;  // 55 deg
-  double rate_hz = 30.0;
 };
 
 // Rigid mount on the body (body x forward, y left, z up). The optical frame (z forward, x right,
@@ -35,7 +34,7 @@ struct DepthCameraConfig {
 };
 
 struct GreyCameraConfig {
-  PinholeConfig image{640, 480, 1.2217, 0.9599, 30.0};
+  PinholeConfig image{640, 480, 1.2217, 0.9599};
   CameraMountConfig mount;
   // Lighting.
   double led_intensity_cd = 100.0;     // onboard LED luminous intensity on its axis
@@ -65,6 +64,7 @@ struct GreyCameraConfig {
 struct RgbdCameraConfig {
   DepthCameraConfig depth;
   GreyCameraConfig grey;
+  double rate_hz = 30.0;  // one device: the depth and the grey frame of a capture come together
   int threads = 1;  // rows split over this many threads; results do not depend on it
 };
 

@@ -1,7 +1,8 @@
 #pragma once
 // One table per config struct: the key, range, unit and reason of each field, written once and used
-// both to declare the fields in a ParamSet and to validate a struct built in code. The default is
-// the struct's own member initialiser, so it is written once too.
+// both to declare the fields in a ParamSet and to validate a struct built in code (a config made in
+// code never went through the ParamSet's checks). The default is the struct's own member
+// initialiser, so it is written once too.
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -10,7 +11,7 @@
 
 #include "common/params/param_set.h"
 
-namespace tunnelfly::planning {
+namespace tunnelfly {
 
 template <class Config>
 struct ParamField {
@@ -29,16 +30,13 @@ double field_value(const Config& config, const ParamField<Config>& field) {
   return static_cast<double>(config.*field.as_int);
 }
 
+// Declares each field under prefix + "." + key; its value in `config` is the default, so pass a
+// default-constructed config (ParamSet::add).
 template <class Config>
 void declare_fields(ParamSet& params, Config& config, const std::string& prefix,
                     const std::vector<ParamField<Config>>& table) {
-  static const Config defaults{};  // the member initialisers are the defaults
   for (const auto& field : table) {
-    ParamSpec spec{prefix + "." + field.key,
-                   field_value(defaults, field),
-                   field.min_value,
-                   field.max_value,
-                   field.unit,
+    ParamSpec spec{prefix + "." + field.key, field.min_value, field.max_value, field.unit,
                    field.description};
     if (field.as_double) {
       params.add(&(config.*field.as_double), spec);
@@ -63,4 +61,4 @@ void validate_fields(const Config& config, const std::string& prefix,
   }
 }
 
-}  // namespace tunnelfly::planning
+}  // namespace tunnelfly
