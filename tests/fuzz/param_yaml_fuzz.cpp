@@ -11,9 +11,9 @@
 
 namespace {
 
-struct Demo {
-  double mass = 0.0, gain = 0.0;
-  int samples = 0;
+struct Demo {  // the member initialisers are the defaults
+  double mass = 1.23, gain = 5.0;
+  int samples = 32;
 };
 
 tunnelfly::ParamSet declare(Demo* d) {
