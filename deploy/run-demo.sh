@@ -4,7 +4,7 @@
 # URL and waits: the vehicle localises the entrance and holds until the operator confirms it in the
 # browser. Ctrl-C stops both.
 #   WORLD=curved_2 SPEED=1.2 HTTP=127.0.0.1:8080 bash deploy/run-demo.sh
-#   MODE=reference bash deploy/run-demo.sh      # issue 2's reference flight only, no ground station
+#   MODE=reference bash deploy/run-demo.sh      # the reference flight only, no ground station
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${BUILD_DIR:-$here/build}"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sanitizer runs (issue 10): the unit tests under ASan + UBSan, the threaded code (the mapping
+# Sanitizer runs (docs/security.md, section 4): the unit tests under ASan + UBSan, the threaded code (the mapping
 # pipeline's worker, the ground station's web/DDS/push threads) under TSan. 0 findings is the bar:
 # any report fails its test (abort/halt on error) and this script exits 1.
 #   deploy/run-sanitizers.sh [asan|tsan|all]        (default all)

@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 10 item 6): the world YAML loader, the parameter YAML loader, the strict
+# libFuzzer targets (docs/security.md, section 4): the world YAML loader, the parameter YAML loader, the strict
 # command-line number parser, the vehicle's command handler, and (CMakeLists_ground.cmake) the ground's WebSocket bytes and the
 # map decoder. Built only with -DTUNNELFLY_FUZZ=ON (clang; the top-level CMakeLists.txt instruments
 # every target with ASan + UBSan and fuzzer coverage); never in ctest. deploy/run-fuzz.sh builds

@@ -1,5 +1,5 @@
 // ATTACKER at the edge of the security tests, not part of the product: a third process on the DDS
-// domain that tries what issue 10 found working before DDS Security. With whatever identity and
+// domain that tries the attacks of docs/security.md that worked before DDS Security. With whatever identity and
 // profile its environment gives it (none, the observer's, a rogue CA's) it tries to publish, for
 // --duration seconds at 20 Hz: set_speed 2.5 and confirm_entrance to the vehicle (with a made-up
 // and with a guessed ground session), a fake vehicle heartbeat and state at (100, 100, 100)

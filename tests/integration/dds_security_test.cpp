@@ -1,4 +1,4 @@
-// DDS Security end to end (issue 10): the REAL tunnelfly-vehicle and tunnelfly-ground on the
+// DDS Security end to end (docs/security.md): the REAL tunnelfly-vehicle and tunnelfly-ground on the
 // secure profile, the WebSocket client playing the operator, and dds_intruder (a test ATTACKER)
 // trying as a third process what worked before: commanding the vehicle and faking its telemetry.
 // Three attackers: no security at all, a valid identity without publish rights (observer), and a

@@ -1,5 +1,5 @@
 #pragma once
-// The thin adapter between the onboard stack and the DDS link (issue 5): publishes telemetry from
+// The thin adapter between the onboard stack and the DDS link: publishes telemetry from
 // a running MissionFlight at bounded rates, feeds operator commands into the mission's one inbox and
 // sends their acks, and applies the link-loss policy. Single threaded: call service() between
 // physics steps.

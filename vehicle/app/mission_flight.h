@@ -1,5 +1,5 @@
 #pragma once
-// The autonomous mission in simulation (issue 4): simulated sensors -> mapping -> planning ->
+// The autonomous mission in simulation: simulated sensors -> mapping -> planning ->
 // control -> physics, with the mission state machine deciding. One physics step per step() call,
 // so the app can interleave transport work (DDS) between steps. The other threads (the mapping
 // worker, vehicle/mapping/mapping_pipeline.h, and the camera's row workers) change nothing on

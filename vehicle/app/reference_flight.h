@@ -1,5 +1,5 @@
 #pragma once
-// Issue 2's flight: the true state drives the SE(3) controller along the reference mini-jerk (see
+// The reference flight: the true state drives the SE(3) controller along the reference mini-jerk (see
 // reference_trajectory.h). Returns the figures the summary line reports.
 #include <cstdint>
 #include <string>

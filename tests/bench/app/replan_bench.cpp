@@ -1,4 +1,4 @@
-// Replanning cost on recorded maps (issue 4): fly the simulated camera along the reference line of a
+// Replanning cost on recorded maps: fly the simulated camera along the reference line of a
 // tunnel into the real Mapper; at arc lengths s = 1, 2.5 and 4 m freeze that map and time
 // TunnelPlanner::plan() from the reference state there, many times. Prints p50/p99 per stage.
 // Usage: replan_bench [repetitions per place]   (default 100)

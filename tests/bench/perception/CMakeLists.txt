@@ -1,4 +1,4 @@
-# Perception figures of issue 3 (render, map insert + EDF, marker detection, compressed map) on the
+# Perception figures (docs/perception.md) (render, map insert + EDF, marker detection, compressed map) on the
 # `straight` reference flight. A plain binary printing p50/p99; never run by ctest. Uses the flight
 # helper of tests/integration/perception.
 if(TARGET tunnelfly_perception_flight)

@@ -1,4 +1,4 @@
-// Perception figures of issue 3 on the `straight` world, vehicle defaults, the reference line at
+// Perception figures (docs/perception.md) on the `straight` world, vehicle defaults, the reference line at
 // 1 m/s sampled at 30 Hz (true pose, level, yaw along the velocity):
 //   depth render 320x240 and grey render 640x480 (blur_subframes = default and 1) per frame,
 //   Mapper::insert (lift, filter, OctoMap, EDF) per frame over the whole flight,

@@ -1,4 +1,4 @@
-// Issue 2's acceptance flights: the true-state reference line through the simulated tunnels, with the
+// The reference flight's acceptance flights: the true-state reference line through the simulated tunnels, with the
 // confined-space aerodynamics on. Each test states the physical behaviour it expects.
 #include <gtest/gtest.h>
 

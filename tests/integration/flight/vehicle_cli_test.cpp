@@ -1,6 +1,6 @@
 // The vehicle executable's contract as a separate process: the JSON summary line, the log files and
 // the exit status (0 success, 1 failed flight, 2 bad input, 3 internal error); and the bad-input contract of every
-// tool's number options and input files (issue 10): exit status 2, a message naming the option and
+// tool's number options and input files (docs/security.md): exit status 2, a message naming the option and
 // the range, nothing crashes.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-# Perception acceptance (issue 3, label "integration"): the simulated RGB-D camera flown along the
+# Perception acceptance (docs/perception.md, label "integration"): the simulated RGB-D camera flown along the
 # reference line into the real Mapper, its EDF checked against the world's exact distance. The
 # helper library is shared with tests/bench/perception.
 if(TARGET tunnelfly::app)

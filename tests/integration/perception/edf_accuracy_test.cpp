@@ -21,7 +21,7 @@ namespace tunnelfly::perception_testing {
 namespace {
 
 constexpr double kSpeedMps = 1.0;          // the reference flight's default cruise speed
-constexpr double kVoxelM = 0.05;           // the acceptance bound of issue 3: one voxel
+constexpr double kVoxelM = 0.05;           // the perception acceptance bound: one voxel
 constexpr std::size_t kMinSamples = 1000;  // a window of tunnel interior holds several thousand
 constexpr std::array<double, 3> kCheckpointsS = {1.0, 3.0, 5.0};
 

@@ -33,7 +33,7 @@ struct EdfError {
 
 // EDF against World::signed_distance at the centres of the EDF window's voxels that the map holds
 // as known and free and whose exact distance lies in (0, max_distance), in three sets:
-//   all:          every such voxel (issue 3's set as written);
+//   all:          every such voxel (the acceptance set as written);
 //   seen_surface: those whose nearest solid surface point lies inside the EDF window and was
 //                 itself observed (an occupied map voxel within half a voxel of it along the
 //                 surface normal). A free voxel whose nearest wall was never seen (the back of the

@@ -1,5 +1,5 @@
 // tunnelfly-sweep --speeds: what it accepts, and the bad input it refuses with the limit named
-// before any list is built (issue 10: "0.05:3:1e-9" asked for 3e9 speeds).
+// before any list is built ("0.05:3:1e-9" once asked for 3e9 speeds; docs/security.md).
 #include "vehicle/app/sweep/speed_list.h"
 
 #include <gtest/gtest.h>

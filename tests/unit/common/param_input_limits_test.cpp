@@ -1,4 +1,4 @@
-// Issue 10, "World and parameter files", for --params: every attack file of attacks/ is refused
+// docs/security.md, "World and parameter files", for --params: every attack file of attacks/ is refused
 // with the file, the key and the rule, before a YAML node tree is built; nothing is changed.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Issue 10, "World and parameter files": each attack file of worlds/attacks/ is refused with an
+// docs/security.md, "World and parameter files": each attack file of worlds/attacks/ is refused with an
 // error naming the file, the key and the limit, before any geometry is built (the giant sizes used
 // to crash check_self_intersection), and no error quotes the content of a file that is not a world.
 #include <gtest/gtest.h>

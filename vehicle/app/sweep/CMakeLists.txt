@@ -2,7 +2,7 @@
 # line (or, --mode mission, the whole autonomous mission) at every speed x seed in a tunnel world
 # and in the open world, writes one CSV row per flight
 # and prints fail rate and median RMSE per axis per speed. In mission mode it also flies folders of
-# worlds or generated ones and writes the robustness report (issue 9).
+# worlds or generated ones and writes the robustness report (docs/robustness.md).
 find_package(CLI11 REQUIRED)
 
 tunnelfly_module(app_sweep

@@ -3,7 +3,7 @@
 // (the broad-area comparison); writes every flight to CSV and prints per speed the fail rate and
 // the median RMSE per axis in the tunnel, in the open and their difference.
 // --mode mission flies whole autonomous missions over one world, a folder of worlds or generated
-// ones (issue 9's robustness sweep) and, with --out, writes robustness.csv / robustness.md and
+// ones (the robustness sweep of docs/robustness.md) and, with --out, writes robustness.csv / robustness.md and
 // keeps each failed flight's artefacts (flight_artefacts.h). Exit status: 0 sweep ran (whatever the
 // flights' outcomes), 1 with --require-success when a flight was not a success, 2 bad input.
 #include <CLI/CLI.hpp>

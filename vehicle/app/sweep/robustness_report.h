@@ -1,5 +1,5 @@
 #pragma once
-// What a mission sweep over many tunnels reports (issue 9): robustness.csv, one row per flight, and
+// What a mission sweep over many tunnels reports (docs/robustness.md): robustness.csv, one row per flight, and
 // robustness.md: success rate, wall contacts, the minimum-clearance and lowest in-tunnel speed
 // distributions, outcomes and failure reasons counted, and the failed flights with the folder of
 // their kept artefacts.

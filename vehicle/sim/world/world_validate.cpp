@@ -113,7 +113,7 @@ void check_self_intersection(const WorldSpec& spec, const WorldGeometry& g,
   for (int i = 0; i <= n; ++i) p[i] = g.axis.point(g.axis.length() * i / n);
   const double ds = g.axis.length() / n;
   // In double: the limits keep window / ds small, but a cast of a huge ratio to int is undefined
-  // (it was the SIGSEGV of issue 10 before the limits existed).
+  // (without the limits a size of 5e7 crashed here; docs/security.md).
   const double skip_steps = std::ceil(window / ds);
   if (skip_steps >= n) return;  // nothing is farther apart along the axis than the window
   const int skip = static_cast<int>(skip_steps);

@@ -1,4 +1,4 @@
-# The world generator (issue 9): random, validated tunnel worlds for robustness sweeps, and the
+# The world generator: random, validated tunnel worlds for robustness sweeps, and the
 # tunnelfly-worldgen tool that writes them as world files.
 find_package(CLI11 REQUIRED)
 

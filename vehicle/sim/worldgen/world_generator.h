@@ -1,5 +1,5 @@
 #pragma once
-// Random tunnel worlds spanning what users fly (issue 9): square or round sections of 0.6-1.0 m,
+// Random tunnel worlds spanning what users fly (docs/robustness.md): square or round sections of 0.6-1.0 m,
 // 1-4 bends (yaw bends, S-bends, climbs and descents), 4-15 m of axis. Each candidate is written as
 // world YAML and read back through the real validator (sim::parse_world_spec, sim::World); refused
 // candidates are counted by the validator's key and reason, kept ones are returned in memory.
