@@ -12,7 +12,7 @@
 namespace {
 
 struct Demo {  // the member initialisers are the defaults
-  double mass = 1.23, gain = 5.0;
+  double mass = 1.0, gain = 5.0;
   int samples = 32;
 };
 
