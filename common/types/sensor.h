@@ -1,6 +1,8 @@
 #pragma once
 // Sensor frames at the seam between drivers (sim today, a RealSense L515 driver tomorrow) and the
-// onboard modules. Images are plain row-major buffers so public headers stay free of OpenCV.
+// onboard modules. Images are plain row-major buffers so public headers stay free of OpenCV. What
+// a real driver delivers and nothing more: no ground truth travels inside a frame (the simulator
+// gives it beside, sim::camera_pose).
 #include <cstdint>
 #include <vector>
 
@@ -25,9 +27,6 @@ struct DepthFrame {
   CameraIntrinsics intrinsics;
   CameraExtrinsics extrinsics;
   std::vector<float> depth_m;     // width*height, z-depth [m]; 0 or NaN = invalid
-  // Ground truth for tests and logs only; onboard modules never read it.
-  Vec3 truth_p_world_cam = Vec3::Zero();
-  Quat truth_q_world_cam = Quat::Identity();
 };
 
 struct GreyFrame {
@@ -36,8 +35,6 @@ struct GreyFrame {
   CameraExtrinsics extrinsics;
   std::vector<uint8_t> pixels;    // width*height, 8-bit grey
   double exposure_s = 0.0;
-  Vec3 truth_p_world_cam = Vec3::Zero();
-  Quat truth_q_world_cam = Quat::Identity();
 };
 
 }  // namespace tunnelfly

@@ -88,8 +88,6 @@ inline DepthFrame render_depth(const std::vector<PlanePatch>& scene, const Camer
         frame.depth_m[static_cast<std::size_t>(v) * k.width + u] = static_cast<float>(t);
     }
   }
-  frame.truth_p_world_cam = p_world_cam;
-  frame.truth_q_world_cam = Quat(R_world_cam);
   return frame;
 }
 

@@ -23,11 +23,11 @@ RgbdCameraConfig fixed_exposure(double exposure_s, int subframes = 1) {
 }
 
 // Per-pixel hits of the frame's own rays, to classify pixels by what they see.
-std::vector<RayHit> hits_of(const RgbdCamera& camera, const GreyFrame& f) {
+std::vector<RayHit> hits_of(const RgbdCamera& camera, const GreyFrame& f, const CameraPose& truth) {
   const CameraIntrinsics& k = f.intrinsics;
   std::vector<RayHit> hits(size_t(k.width) * k.height);
-  camera.scene().cast_pinhole_rows(f.truth_p_world_cam, f.truth_q_world_cam.toRotationMatrix(), k,
-                                   0, k.height, 1e4, hits.data());
+  camera.scene().cast_pinhole_rows(truth.p_world_cam, truth.R_world_cam, k, 0, k.height, 1e4,
+                                   hits.data());
   return hits;
 }
 
@@ -41,8 +41,9 @@ struct Mean {
 TEST(GreyCamera, LedLitWallsAreBrighterNearThanFar) {
   const World& world = straight_world();
   RgbdCamera camera(world, fixed_exposure(0.02), 1);
-  const GreyFrame f = camera.render_grey({body_at(world.axis_point(2.5))}, 0.0);
-  const std::vector<RayHit> hits = hits_of(camera, f);
+  const RigidBodyState body = body_at(world.axis_point(2.5));
+  const GreyFrame f = camera.render_grey({body}, 0.0);
+  const std::vector<RayHit> hits = hits_of(camera, f, camera_pose(body, f.extrinsics));
   Mean near, far;
   for (size_t i = 0; i < hits.size(); ++i) {
     if (!hits[i].hit() || camera.scene().triangles()[hits[i].triangle].surface != 1) continue;
@@ -80,16 +81,18 @@ TEST(GreyCamera, EntranceShowsAnAbruptLightingChange) {
   RgbdCameraConfig config = fixed_exposure(0.008);
   config.grey.led_intensity_cd = 0.0;  // ambient only: the contrast is the world's, not the LED's
   RgbdCamera camera(world, config, 2);
-  const GreyFrame f = camera.render_grey({body_at(world.spec().start_position)}, 0.0);
-  const std::vector<RayHit> hits = hits_of(camera, f);
+  const RigidBodyState body = body_at(world.spec().start_position);
+  const GreyFrame f = camera.render_grey({body}, 0.0);
+  const CameraPose truth = camera_pose(body, f.extrinsics);
+  const std::vector<RayHit> hits = hits_of(camera, f, truth);
   Mean face, mouth, deep;
   for (size_t i = 0; i < hits.size(); ++i) {
     if (!hits[i].hit()) continue;
     const int surface = camera.scene().triangles()[hits[i].triangle].surface;
     const int col = int(i % f.intrinsics.width), row = int(i / f.intrinsics.width);
     const Vec3 p =
-        f.truth_p_world_cam +
-        double(hits[i].t) * test::pixel_ray_world(f.intrinsics, f.truth_q_world_cam, col, row);
+        truth.p_world_cam +
+        double(hits[i].t) * test::pixel_ray_world(f.intrinsics, Quat(truth.R_world_cam), col, row);
     if (surface == 3) face.add(f.pixels[i]);
     if (surface == 1 && p.x() < 0.1) mouth.add(f.pixels[i]);
     if (surface == 1 && p.x() > 1.0 && p.x() < 5.0) deep.add(f.pixels[i]);
@@ -120,13 +123,14 @@ TEST(GreyCamera, ArucoMarkersAreDetectedAtTheirTrueCorners) {
   const std::vector<int>& expected_ids = world.spec().markers->ids;
   ASSERT_EQ(ids.size(), expected_ids.size());
   const auto truth = world.marker_corners();
-  const Mat3 R_cam_world = f.truth_q_world_cam.toRotationMatrix().transpose();
+  const CameraPose pose = camera_pose(start, f.extrinsics);
+  const Mat3 R_cam_world = pose.R_world_cam.transpose();
   for (size_t m = 0; m < expected_ids.size(); ++m) {
     const auto found = std::find(ids.begin(), ids.end(), expected_ids[m]);
     ASSERT_NE(found, ids.end()) << "marker id " << expected_ids[m] << " not detected";
     const auto& detected = corners[size_t(found - ids.begin())];
     for (int c = 0; c < 4; ++c) {
-      const Vec3 p_cam = R_cam_world * (truth[m][c] - f.truth_p_world_cam);
+      const Vec3 p_cam = R_cam_world * (truth[m][c] - pose.p_world_cam);
       const double u = k.fx * p_cam.x() / p_cam.z() + k.cx;
       const double v = k.fy * p_cam.y() / p_cam.z() + k.cy;
       EXPECT_NEAR(detected[c].x, u, 1.0) << "id " << expected_ids[m] << " corner " << c;

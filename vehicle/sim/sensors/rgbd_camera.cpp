@@ -9,6 +9,12 @@
 #include "vehicle/sim/sensors/scene_appearance.h"
 
 namespace tunnelfly::sim {
+
+CameraPose camera_pose(const RigidBodyState& body, const CameraExtrinsics& e) {
+  const Mat3 R_world_body = body.q_world_body.normalized().toRotationMatrix();
+  return {body.p_world_body + R_world_body * e.p_body_cam, R_world_body * e.R_body_cam};
+}
+
 namespace {
 
 constexpr uint64_t kDepthStream = 1, kGreyStream = 2;
@@ -23,15 +29,6 @@ double beam_power(double c, double n) {
   return std::pow(c, n);
 }
 
-struct CameraPose {
-  Vec3 p_world_cam;
-  Mat3 R_world_cam;
-};
-
-CameraPose camera_pose(const RigidBodyState& body, const CameraExtrinsics& e) {
-  const Mat3 R_world_body = body.q_world_body.normalized().toRotationMatrix();
-  return {body.p_world_body + R_world_body * e.p_body_cam, R_world_body * e.R_body_cam};
-}
 
 // Length of the camera-frame ray direction ((u-cx)/fx, (v-cy)/fy, 1).
 double ray_length(const CameraIntrinsics& k, int col, int row) {
@@ -90,8 +87,6 @@ DepthFrame RgbdCamera::Impl::render_depth(const RigidBodyState& body, double t_s
   frame.t_s = t_s;
   frame.intrinsics = depth_k;
   frame.extrinsics = depth_e;
-  frame.truth_p_world_cam = cam.p_world_cam;
-  frame.truth_q_world_cam = Quat(cam.R_world_cam).normalized();
   frame.depth_m.assign(size_t(depth_k.width) * depth_k.height, 0.0f);
   for_row_blocks(depth_k.height, config.threads, [&](int row0, int row1) {
     depth_rows(cam, noise, row0, row1, frame.depth_m.data());
@@ -216,9 +211,6 @@ GreyFrame RgbdCamera::Impl::render_grey(const PoseAtTime& pose_at, double t_s) {
   frame.intrinsics = grey_k;
   frame.extrinsics = grey_e;
   frame.exposure_s = exposure;
-  const CameraPose mid = camera_pose(pose_at(t_s), grey_e);
-  frame.truth_p_world_cam = mid.p_world_cam;
-  frame.truth_q_world_cam = Quat(mid.R_world_cam).normalized();
   frame.pixels.assign(size_t(w) * h, 0);
   std::vector<double> row_sums(size_t(h), 0.0);
   const PixelNoise noise(seed, kGreyStream, grey_frames++);

@@ -16,6 +16,15 @@
 
 namespace tunnelfly::sim {
 
+// Where a camera mounted with e is when the body is at `body`: the ground truth of a frame. It
+// travels beside the seam (for tests and metrics, from the body state the frame was rendered at;
+// mid-exposure for a grey frame), never inside DepthFrame or GreyFrame.
+struct CameraPose {
+  Vec3 p_world_cam;
+  Mat3 R_world_cam;
+};
+CameraPose camera_pose(const RigidBodyState& body, const CameraExtrinsics& e);
+
 class RgbdCamera {
  public:
   // world must outlive the camera. Throws std::invalid_argument for an invalid config.
