@@ -7,6 +7,8 @@
 #include <string>
 #include <utility>
 
+#include "common/types/aruco_dictionaries.h"
+
 namespace tunnelfly::estimation {
 namespace {
 
@@ -14,29 +16,12 @@ namespace {
 
 std::string num(double v) { return format_value(v); }
 
-const std::pair<const char*, int> kDictionaries[] = {
-    {"DICT_4X4_50", cv::aruco::DICT_4X4_50},
-    {"DICT_4X4_100", cv::aruco::DICT_4X4_100},
-    {"DICT_4X4_250", cv::aruco::DICT_4X4_250},
-    {"DICT_4X4_1000", cv::aruco::DICT_4X4_1000},
-    {"DICT_5X5_50", cv::aruco::DICT_5X5_50},
-    {"DICT_5X5_100", cv::aruco::DICT_5X5_100},
-    {"DICT_5X5_250", cv::aruco::DICT_5X5_250},
-    {"DICT_5X5_1000", cv::aruco::DICT_5X5_1000},
-    {"DICT_6X6_50", cv::aruco::DICT_6X6_50},
-    {"DICT_6X6_100", cv::aruco::DICT_6X6_100},
-    {"DICT_6X6_250", cv::aruco::DICT_6X6_250},
-    {"DICT_6X6_1000", cv::aruco::DICT_6X6_1000},
-    {"DICT_7X7_50", cv::aruco::DICT_7X7_50},
-    {"DICT_7X7_100", cv::aruco::DICT_7X7_100},
-    {"DICT_7X7_250", cv::aruco::DICT_7X7_250},
-    {"DICT_7X7_1000", cv::aruco::DICT_7X7_1000},
-    {"DICT_ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL},
-    {"DICT_APRILTAG_16h5", cv::aruco::DICT_APRILTAG_16h5},
-    {"DICT_APRILTAG_25h9", cv::aruco::DICT_APRILTAG_25h9},
-    {"DICT_APRILTAG_36h10", cv::aruco::DICT_APRILTAG_36h10},
-    {"DICT_APRILTAG_36h11", cv::aruco::DICT_APRILTAG_36h11},
-};
+// The shared table (common/types/aruco_dictionaries.h) holds OpenCV's enum values as plain ints.
+static_assert(find_aruco_dictionary("DICT_4X4_50")->opencv_id == cv::aruco::DICT_4X4_50);
+static_assert(find_aruco_dictionary("DICT_ARUCO_ORIGINAL")->opencv_id ==
+              cv::aruco::DICT_ARUCO_ORIGINAL);
+static_assert(find_aruco_dictionary("DICT_APRILTAG_36h11")->opencv_id ==
+              cv::aruco::DICT_APRILTAG_36h11);
 
 void declare_detector(ParamSet& p, MarkerDetectorConfig& c) {
   const std::string k = "estimation.entrance.";
@@ -198,9 +183,7 @@ void validate(const EntranceLocalizerConfig& config) {
 }
 
 int dictionary_from_name(const std::string& name) {
-  for (const auto& [known, value] : kDictionaries) {
-    if (name == known) return value;
-  }
+  if (const ArucoDictionary* d = find_aruco_dictionary(name)) return d->opencv_id;
   fail("unknown ArUco dictionary '" + name + "' (expected e.g. DICT_4X4_50)");
 }
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/types/aruco_dictionaries.h"
 #include "vehicle/estimation/entrance_localizer.h"
 
 namespace tunnelfly::estimation {
@@ -67,6 +68,15 @@ TEST(EntranceConfig, DictionaryNames) {
     EXPECT_NE(std::string(e.what()).find("DICT_9X9_1"), std::string::npos);
   }
   EXPECT_THROW(dictionary_size(99), std::invalid_argument);
+}
+
+// The one dictionary table (common/types/aruco_dictionaries.h) agrees with OpenCV: each entry's
+// enum value names a dictionary of that many markers, and names resolve to it.
+TEST(EntranceConfig, TheSharedDictionaryTableIsOpenCvs) {
+  for (const ArucoDictionary& d : kArucoDictionaries) {
+    EXPECT_EQ(dictionary_size(d.opencv_id), d.markers) << d.name;
+    EXPECT_EQ(dictionary_from_name(std::string(d.name)), d.opencv_id) << d.name;
+  }
 }
 
 }  // namespace

@@ -2,11 +2,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "common/types/aruco_dictionaries.h"
 #include "common/yaml/yaml_guard.h"
 #include "vehicle/sim/world/world_geometry.h"
 #include "vehicle/sim/world/world_limits.h"
@@ -30,19 +30,6 @@ std::string vec(const Vec3& v) {
   return out.str();
 }
 
-// Number of markers in each predefined OpenCV dictionary (ids must be below it).
-const std::map<std::string, int>& dictionary_sizes() {
-  static const std::map<std::string, int> sizes = {
-      {"DICT_4X4_50", 50},        {"DICT_4X4_100", 100},         {"DICT_4X4_250", 250},
-      {"DICT_4X4_1000", 1000},    {"DICT_5X5_50", 50},           {"DICT_5X5_100", 100},
-      {"DICT_5X5_250", 250},      {"DICT_5X5_1000", 1000},       {"DICT_6X6_50", 50},
-      {"DICT_6X6_100", 100},      {"DICT_6X6_250", 250},         {"DICT_6X6_1000", 1000},
-      {"DICT_7X7_50", 50},        {"DICT_7X7_100", 100},         {"DICT_7X7_250", 250},
-      {"DICT_7X7_1000", 1000},    {"DICT_ARUCO_ORIGINAL", 1024}, {"DICT_APRILTAG_16h5", 30},
-      {"DICT_APRILTAG_25h9", 35}, {"DICT_APRILTAG_36h10", 2320}, {"DICT_APRILTAG_36h11", 587}};
-  return sizes;
-}
-
 // "<key>: 5e+07 m is outside [0.3, 5] m": the limits of world_limits.h, named in the error.
 void check_range(double value, double min, double max, const std::string& source,
                  const std::string& key, const std::string& unit) {
@@ -54,13 +41,13 @@ void check_range(double value, double min, double max, const std::string& source
 
 // The number of markers in the dictionary, or the error naming it.
 int dictionary_size(const std::string& dictionary, const std::string& source) {
-  const auto dict = dictionary_sizes().find(dictionary);
-  if (dict == dictionary_sizes().end()) {
+  const ArucoDictionary* dict = find_aruco_dictionary(dictionary);
+  if (!dict) {
     fail(source, "markers.dictionary",
          "unknown ArUco dictionary '" + yaml::echo_safe(dictionary) +
              "' (expected an OpenCV predefined name such as DICT_4X4_50)");
   }
-  return dict->second;
+  return dict->markers;
 }
 
 void validate_markers(const MarkerSpec& m, const std::string& source) {
