@@ -98,6 +98,8 @@ std::string issuer(uint8_t sel) {
   }
 }
 
+// The oracle's own reading of mission.h ("inside" = IN_TUNNEL, RECOVER, STUCK, EXIT), on purpose
+// not mission::inside_tunnel(): a wrong product definition must not pass its own check.
 bool inside_tunnel(MissionState s) {
   return s == MissionState::kInTunnel || s == MissionState::kRecover ||
          s == MissionState::kStuck || s == MissionState::kExit;

@@ -9,12 +9,6 @@
 namespace tunnelfly::app {
 namespace {
 
-bool pre_tunnel(MissionState s) {
-  return s == MissionState::kInit || s == MissionState::kTakeoffHover ||
-         s == MissionState::kLocaliseEntrance || s == MissionState::kAwaitOperator ||
-         s == MissionState::kApproach;
-}
-
 messages::EventLevel level_of(mission::MissionEvent::Kind kind) {
   return kind == mission::MissionEvent::Kind::kWarning ? messages::EventLevel::kWarning
                                                        : messages::EventLevel::kInfo;
@@ -176,7 +170,7 @@ void GroundBridge::watch_link(MissionFlight& flight, double t) {
   e.level = lost ? messages::EventLevel::kWarning : messages::EventLevel::kInfo;
   if (!lost) {
     e.text = "ground link restored";
-  } else if (pre_tunnel(s)) {
+  } else if (mission::pre_tunnel(s)) {
     e.text = "ground link lost before the tunnel: holding";
     if (s == MissionState::kApproach) {
       OperatorCommand hold;

@@ -273,16 +273,20 @@ void Mission::start_approach(double t_s) {
   execute_trajectory(std::make_shared<const RunOnTrajectory>(approach, run_in_s), t_s);
 }
 
-bool Mission::pre_tunnel() const {
-  return state_ == MissionState::kInit || state_ == MissionState::kTakeoffHover ||
-         state_ == MissionState::kLocaliseEntrance || state_ == MissionState::kAwaitOperator ||
-         state_ == MissionState::kApproach;
+bool pre_tunnel(MissionState s) {
+  return s == MissionState::kInit || s == MissionState::kTakeoffHover ||
+         s == MissionState::kLocaliseEntrance || s == MissionState::kAwaitOperator ||
+         s == MissionState::kApproach;
 }
 
-bool Mission::inside_tunnel() const {
-  return state_ == MissionState::kInTunnel || state_ == MissionState::kRecover ||
-         state_ == MissionState::kStuck || state_ == MissionState::kExit;
+bool inside_tunnel(MissionState s) {
+  return s == MissionState::kInTunnel || s == MissionState::kRecover ||
+         s == MissionState::kStuck || s == MissionState::kExit;
 }
+
+bool Mission::pre_tunnel() const { return mission::pre_tunnel(state_); }
+
+bool Mission::inside_tunnel() const { return mission::inside_tunnel(state_); }
 
 // ---- Events and stats ----
 

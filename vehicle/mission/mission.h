@@ -69,6 +69,11 @@ struct MissionEvent {
 };
 const char* to_string(MissionEvent::Kind kind);
 
+// Before the vehicle enters (INIT .. APPROACH), and inside (IN_TUNNEL, RECOVER, STUCK, EXIT): the
+// two sides of the operator policy (hold is refused inside) and of the link-loss policy.
+bool pre_tunnel(MissionState s);
+bool inside_tunnel(MissionState s);
+
 struct MissionStats {
   int replans = 0;  // intra-tunnel replans attempted
   int replans_ok = 0;
