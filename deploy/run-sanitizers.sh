@@ -76,6 +76,9 @@ run_tsan() {
   local regex; regex="^($(IFS='|'; echo "${tsan_tests[*]}"))(_.*)?$"
   # (If TSan aborts with "unexpected memory mapping" on a kernel with vm.mmap_rnd_bits > 28, run
   # this script under `setarch "$(uname -m)" -R`.)
+  # TSan slows everything ~10x: the integration test's wall-clock bounds scale with it
+  # (tests/integration/ground_test_support.h, timing_scale); ctest and CI run them at 1.
+  TUNNELFLY_TIMING_SCALE=10 \
   TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp" \
     run_ctest "$dir" -R "$regex"
   local rc=$?

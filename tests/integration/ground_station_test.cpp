@@ -156,8 +156,8 @@ TEST_F(GroundStationTest, BrowserThatStopsReadingDoesNotStopTheGround) {
       "[measure] real ground, stuck browser: operator %.1f Hz state, worst ack %.0f ms "
       "over %.1f s; operator map %zu frame bytes\n",
       rate_hz, 1e3 * worst_ack_s, t1 - t0, op.ws().map_bytes());
-  EXPECT_GE(rate_hz, 15.0);
-  EXPECT_LT(worst_ack_s, 1.0);
+  EXPECT_GE(rate_hz, 15.0 / timing_scale());
+  EXPECT_LT(worst_ack_s, 1.0 * timing_scale());
   EXPECT_EQ(vehicle_->output().find("ground link lost"), std::string::npos) << vehicle_->output();
   EXPECT_TRUE(slow.wait_closed(10.0)) << "the stuck browser was not dropped";
 }

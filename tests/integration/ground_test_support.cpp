@@ -13,6 +13,18 @@ using nlohmann::json;
 
 const std::string kTestToken = "0123456789abcdef0123456789abcdef";
 
+double timing_scale() {
+  const char* text = std::getenv("TUNNELFLY_TIMING_SCALE");
+  if (!text || !*text) return 1.0;
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (*end != '\0' || !(v >= 1.0 && v <= 100.0)) {
+    std::fprintf(stderr, "TUNNELFLY_TIMING_SCALE='%s' is not a number in [1, 100]\n", text);
+    std::abort();
+  }
+  return v;
+}
+
 Isolation::Isolation() {
   std::mt19937_64 rng(static_cast<uint64_t>(getpid()) * 7919u + std::random_device{}());
   domain = 1 + static_cast<int>(rng() % 200);

@@ -17,6 +17,12 @@ namespace tunnelfly::testing {
 
 extern const std::string kTestToken;
 
+// Wall-clock bounds in these tests are the product's (acks within 1 s, state at 15 Hz or more)
+// when this is 1 (ctest, CI). Under a sanitizer everything runs 5-15x slower, so
+// deploy/run-sanitizers.sh sets TUNNELFLY_TIMING_SCALE (10 for TSan): the bounds then still catch
+// a stall, which is what a sanitizer run can judge. Read from the environment, 1 to 100.
+double timing_scale();
+
 // A DDS domain and vehicle id of our own, so parallel tests on this machine never see each other.
 struct Isolation {
   Isolation();
