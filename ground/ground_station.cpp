@@ -96,24 +96,32 @@ struct GroundStation::Impl {
       wait_s = std::min(wait_s, core.next_due_s(monotonic_s()));
     }
     GroundInbox in = link.wait_and_take(wait_s);
-    std::optional<messages::HeartbeatSample> hb;
     with_core([&] {
       const double now = monotonic_s();
       for (const auto& h : in.heartbeats) core.on_vehicle_heartbeat(h, now);
       for (const auto& s : in.states) core.on_state(s.vehicle_id, s.sample, now, s.source_wall_s);
-      for (const auto& m : in.maps) core.on_map(m.vehicle_id, m.sample, now);
+      for (const auto& m : in.maps) {
+        core.on_map(m.vehicle_id, m.sample, now);
+        // Decoding a burst of map updates (a replay after a restart: megabytes) can take seconds
+        // on a slow or loaded machine; the vehicle's link-loss watchdog must not wait for it.
+        send_heartbeat_if_due();
+      }
       for (const auto& t : in.trajectories) core.on_trajectory(t.vehicle_id, t.sample);
       for (const auto& m : in.markers) core.on_markers(m.vehicle_id, m.sample);
       for (const auto& e : in.entrances) core.on_entrance(e.vehicle_id, e.sample);
       for (const auto& e : in.events) core.on_event(e.vehicle_id, e.sample);
       for (const auto& a : in.acks) core.on_ack(a, now);
       core.tick(now);
-      hb = core.heartbeat_due(now);
+      send_heartbeat_if_due();
     });
-    if (hb) {
-      std::string error;
-      if (!link.send_heartbeat(*hb, &error)) log::warn("ground heartbeat not sent: " + error);
-    }
+  }
+
+  // Under the core's lock (with_core); a DDS write does not wait on any browser.
+  void send_heartbeat_if_due() {
+    const std::optional<messages::HeartbeatSample> hb = core.heartbeat_due(monotonic_s());
+    if (!hb) return;
+    std::string error;
+    if (!link.send_heartbeat(*hb, &error)) log::warn("ground heartbeat not sent: " + error);
   }
 
   GroundStationConfig config;
