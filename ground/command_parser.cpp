@@ -44,21 +44,8 @@ std::string utf8_prefix(const std::string& s, std::size_t max_bytes) {
 
 }  // namespace
 
-std::string_view command_kind_name(CommandKind kind) {
-  switch (kind) {
-    case CommandKind::kConfirmEntrance:
-      return "confirm_entrance";
-    case CommandKind::kSetSpeed:
-      return "set_speed";
-    case CommandKind::kHold:
-      return "hold";
-    case CommandKind::kAbort:
-      return "abort";
-    case CommandKind::kResume:
-      return "resume";
-  }
-  return "unknown";
-}
+// The names are common/types/mission.h's (the vehicle's logs and events use the same).
+std::string_view command_kind_name(CommandKind kind) { return to_string(kind); }
 
 std::optional<CommandKind> parse_command_kind(std::string_view name) {
   for (CommandKind k : {CommandKind::kConfirmEntrance, CommandKind::kSetSpeed, CommandKind::kHold,
