@@ -411,6 +411,9 @@ void StationCore::on_command_published(const messages::CommandSample& s, const s
   const Pending p = it->second;
   if (!error.empty()) {
     pending_.erase(it);  // no ack will come: the browser hears it now, not at the ack timeout
+    // Nothing went out, so the browser may send the same command id again.
+    if (const auto client = clients_.find(p.client_id); client != clients_.end())
+      client->second.client_to_ground_id.erase(p.client_command_id);
     push_one(p.client_id, error_json("send_failed",
                                      "command " + std::to_string(s.command.command_id) +
                                          " was not published on DDS: " + error,

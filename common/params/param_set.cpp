@@ -93,6 +93,13 @@ void ParamSet::declare(ParamSpec spec, Binding binding) {
   }
   specs_.push_back(std::move(spec));
   bindings_.push_back(binding);
+  set_.push_back(false);
+}
+
+bool ParamSet::was_set(const std::string& key) const {
+  const int i = index_of(key);
+  if (i < 0) throw std::invalid_argument("unknown parameter '" + key + "'");
+  return set_[static_cast<std::size_t>(i)];
 }
 
 int ParamSet::index_of(const std::string& key) const {
@@ -116,6 +123,7 @@ void ParamSet::check(const ParamSpec& spec, double value, const std::string& sou
 
 void ParamSet::write(int index, double value) {
   const Binding& b = bindings_[static_cast<std::size_t>(index)];
+  set_[static_cast<std::size_t>(index)] = true;
   if (b.as_int) {
     *b.as_int = static_cast<int>(value);
   } else {

@@ -37,6 +37,8 @@ class ParamSet {
   void apply_override(const std::string& key_equals_value);
   void set(const std::string& key, double value);
   double get(const std::string& key) const;
+  // True once a file, an override or set() gave the key a value (even its default's).
+  bool was_set(const std::string& key) const;
 
   const std::vector<ParamSpec>& specs() const { return specs_; }
   // Fixed-width table: key, default, current, range, unit, description.
@@ -53,6 +55,7 @@ class ParamSet {
   void write(int index, double value);
   std::vector<ParamSpec> specs_;
   std::vector<Binding> bindings_;
+  std::vector<bool> set_;
 };
 
 }  // namespace tunnelfly

@@ -62,6 +62,15 @@ constexpr std::string_view to_string(CommandKind k) {
   return "unknown";
 }
 
+// Issuers of the commands the vehicle gives itself (--auto-confirm; the hold on a link loss before
+// the tunnel). A command from the network may not carry them: duplicates are told apart by
+// (issuer, id), so a forged "link-loss" #1 would make the vehicle's own later hold a duplicate.
+inline constexpr std::string_view kIssuerAutoConfirm = "auto-confirm";
+inline constexpr std::string_view kIssuerLinkLoss = "link-loss";
+constexpr bool is_internal_issuer(std::string_view issuer) {
+  return issuer == kIssuerAutoConfirm || issuer == kIssuerLinkLoss;
+}
+
 enum class CommandResult : uint8_t { kAccepted = 0, kRejected = 1, kInProgress = 2 };
 
 struct OperatorCommand {

@@ -7,7 +7,8 @@
 // and kind checks (transport::admit_command), then Mission::handle, on the mission test rig (a real
 // planner and trajectory server, a vehicle that follows the reference, an analytic tunnel).
 // After every step the policy of mission.h is checked, so a rule that breaks is a crash report:
-// - a refused command never reaches the mission; an admitted one is acked with its own id and a
+// - only the paired session's commands of a known kind and not under the vehicle's own issuers
+//   ("auto-confirm", "link-loss") are admitted; an admitted one is acked with its own id and a
 //   reason, and a repeated (issuer, id) gets the first ack's result;
 // - confirm is accepted only in AWAIT_OPERATOR, not held, estimate healthy, and starts APPROACH;
 // - a speed is taken only if finite and inside [speed_min, speed_max], the set point never leaves it;
@@ -153,18 +154,16 @@ class Harness {
     const bool kind_valid = raw_kind <= static_cast<uint8_t>(CommandKind::kResume);
     if (kind_valid) c.kind = static_cast<CommandKind>(raw_kind);
 
-    const tunnelfly::mission::MissionStats stats_before = rig_.mission.stats();
     const auto admission =
-        tunnelfly::transport::admit_command(pairing_, session, id, raw_kind, kind_valid);
+        tunnelfly::transport::admit_command(pairing_, session, c, raw_kind, kind_valid);
     if (admission.refusal) {
       require(admission.refusal->command_id == id && !admission.refusal->reason.empty());
       require(admission.refusal->result == CommandResult::kRejected);
-      const auto stats_after = rig_.mission.stats();
-      require(stats_after.commands_accepted == stats_before.commands_accepted &&
-              stats_after.commands_rejected == stats_before.commands_rejected);
       return;
     }
-    require(pairing_.paired() && *pairing_.paired() == session);
+    // Admitted: from the paired session, a known kind, not under the vehicle's own issuers.
+    require(pairing_.paired() && *pairing_.paired() == session && kind_valid);
+    require(c.issuer != "auto-confirm" && c.issuer != "link-loss");
     deliver(c);
   }
 

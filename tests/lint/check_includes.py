@@ -43,7 +43,12 @@ ALLOWED = {
     "vehicle/app": ("common/", "vehicle/"),
     "ground": ("common/", "ground/"),
 }
-HEAVY = re.compile(r"^(pcl|ceres|opencv2|embree3|dds|civetweb|octomap|yaml-cpp|spdlog|nlohmann)\b")
+HEAVY = re.compile(r"^(pcl|ceres|opencv2|embree3|dds|civetweb|octomap|yaml-cpp|spdlog|nlohmann)\b"
+                   r"|^tunnelfly_msgs\.h$")
+# Never in an onboard library, not even in a .cpp: the transport, the web server, the simulator's
+# ray caster (the generated DDS types too).
+ONBOARD_NEVER = re.compile(r"^(dds|civetweb|embree3)\b|^tunnelfly_msgs\.h$")
+MIN_FILES = 150  # far fewer means a wrong root: fail rather than pass on nothing
 # Public headers allowed a heavy include, each with its reason.
 HEAVY_HEADER_EXCEPTIONS = {
     "common/messages/wire.h": "the DDS adapter's own header; linked privately by transport/ground",
@@ -61,6 +66,15 @@ def module_of(rel):
     return best
 
 
+def resolve(root, path, inc):
+    """A quoted include relative to the including file, as a path from the root (or None)."""
+    candidate = (path.parent / inc).resolve()
+    try:
+        return candidate.relative_to(root).as_posix() if candidate.is_file() else None
+    except ValueError:
+        return None
+
+
 def check_file(root, path, module):
     rel = path.relative_to(root).as_posix()
     allowed = (module + "/",) + tuple(a if a.endswith("/") else a + "/" for a in ALLOWED[module])
@@ -70,7 +84,12 @@ def check_file(root, path, module):
         if not m:
             continue
         inc = m.group(1)
-        if inc.startswith(PROJECT_ROOTS):
+        if not inc.startswith(PROJECT_ROOTS) and '"' in line:
+            inc = resolve(root, path, inc) or inc  # "../sim/world/world.h" is vehicle/sim/...
+        if module in ONBOARD and ONBOARD_NEVER.match(inc):
+            problems.append(f"{rel}:{n}: onboard library {module} includes <{inc}>: no DDS, web "
+                            "server or simulator code onboard (the app wires them)")
+        elif inc.startswith(PROJECT_ROOTS):
             if not inc.startswith(allowed):
                 problems.append(f"{rel}:{n}: {module} may not include \"{inc}\" "
                                 f"(allowed: {', '.join(sorted(allowed))})")
@@ -98,6 +117,9 @@ def main():
     for p in problems:
         print(p)
     print(f"check_includes: {files} files, {len(problems)} forbidden includes")
+    if files < MIN_FILES:
+        print(f"check_includes: only {files} source files under {root} (expected >= {MIN_FILES})")
+        return 2
     return 1 if problems else 0
 
 

@@ -176,7 +176,7 @@ void GroundBridge::watch_link(MissionFlight& flight, double t) {
       OperatorCommand hold;
       hold.command_id = ++link_command_id_;
       hold.kind = CommandKind::kHold;
-      hold.issuer = "link-loss";
+      hold.issuer = std::string(kIssuerLinkLoss);
       flight.handle_command(hold);
     }
   } else {

@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
     if (!cli.params_file.empty()) params.apply_yaml_file(cli.params_file);
     for (const auto& kv : cli.overrides) params.apply_override(kv);
     const sim::World world(sim::resolve_world(cli.world));
+    if (!cli.reference) app::check_marker_overrides(params, world.spec());
     if (!cli.flight.log_dir.empty()) std::filesystem::create_directories(cli.flight.log_dir);
     log::info(std::string(cli.reference ? "reference flight" : "mission") + " in '" +
               world.spec().name + "' at " + std::to_string(cli.flight.speed_mps) + " m/s, seed " +

@@ -20,30 +20,13 @@ std::string text_num(double v) {
 }
 
 // The operator installed the markers, so their dictionary and ids are mission knowledge, not ground
-// truth; in simulation the world file is the record of that installation. The localiser looks for
-// those markers; estimation.entrance.dictionary and expected_id_* changed from their defaults to
-// something else are refused (bad input) rather than silently overwritten.
+// truth; in simulation the world file is the record of that installation, and the localiser looks
+// for those markers (check_marker_overrides refuses a contradicting estimation.entrance.* value).
 estimation::EntranceLocalizerConfig with_world_markers(estimation::EntranceLocalizerConfig c,
                                                        const sim::World& world) {
   if (!world.spec().markers || world.spec().markers->ids.size() != 4) return c;
-  const sim::MarkerSpec& m = *world.spec().markers;
-  const estimation::EntranceLocalizerConfig defaults;
-  const auto refuse = [&](const std::string& key, int set, int world_value) {
-    throw std::invalid_argument("estimation.entrance." + key + " = " + std::to_string(set) +
-                                " but world '" + world.spec().name + "' has " +
-                                std::to_string(world_value) + " (its markers: " + m.dictionary +
-                                "): in simulation the world's markers are the installed ones; "
-                                "drop the override or change the world");
-  };
-  const int dictionary = estimation::dictionary_from_name(m.dictionary);
-  if (c.detector.dictionary != defaults.detector.dictionary && c.detector.dictionary != dictionary)
-    refuse("dictionary", c.detector.dictionary, dictionary);
-  c.detector.dictionary = dictionary;
-  for (int i = 0; i < 4; ++i) {
-    if (c.expected_ids[i] != defaults.expected_ids[i] && c.expected_ids[i] != m.ids[i])
-      refuse("expected_id_" + std::to_string(i), c.expected_ids[i], m.ids[i]);
-    c.expected_ids[i] = m.ids[i];
-  }
+  c.detector.dictionary = estimation::dictionary_from_name(world.spec().markers->dictionary);
+  for (int i = 0; i < 4; ++i) c.expected_ids[i] = world.spec().markers->ids[i];
   return c;
 }
 
@@ -70,6 +53,23 @@ TunnelFrame frame_at(const sim::World& world, const Vec3& p_cmd) {
 }
 
 }  // namespace
+
+void check_marker_overrides(const ParamSet& params, const sim::WorldSpec& world) {
+  if (!world.markers || world.markers->ids.size() != 4) return;
+  const sim::MarkerSpec& m = *world.markers;
+  const auto refuse_if_set = [&](const std::string& key, int world_value) {
+    const std::string full = "estimation.entrance." + key;
+    const double set = params.get(full);
+    if (!params.was_set(full) || set == world_value) return;
+    throw std::invalid_argument(full + " = " + std::to_string(static_cast<int>(set)) +
+                                " but world '" + world.name + "' has " +
+                                std::to_string(world_value) + " (its markers: " + m.dictionary +
+                                "): in simulation the world's markers are the installed ones; "
+                                "drop the override or change the world");
+  };
+  refuse_if_set("dictionary", estimation::dictionary_from_name(m.dictionary));
+  for (int i = 0; i < 4; ++i) refuse_if_set("expected_id_" + std::to_string(i), m.ids[i]);
+}
 
 MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& config,
                              const MissionOptions& options)

@@ -32,6 +32,12 @@
 
 namespace tunnelfly::app {
 
+// In simulation the world file records the entrance markers the operator installed, and the
+// mission's localiser is configured from it. An estimation.entrance.dictionary or expected_id_*
+// the user set (file or --param) that contradicts the world is bad input: std::invalid_argument
+// naming both, before any flight, instead of being silently replaced.
+void check_marker_overrides(const ParamSet& params, const sim::WorldSpec& world);
+
 struct MissionOptions {
   FlightOptions flight;
   bool auto_confirm = false;

@@ -90,7 +90,8 @@ void Mission::update(const MissionInputs& in) {
       break;
   }
   if (state_ == MissionState::kAwaitOperator && auto_confirm_ && !held_) {
-    handle({++auto_command_id_, CommandKind::kConfirmEntrance, 0.0, "auto-confirm"}, in.t_s);
+    handle({++auto_command_id_, CommandKind::kConfirmEntrance, 0.0, std::string(kIssuerAutoConfirm)},
+           in.t_s);
   }
 }
 

@@ -71,17 +71,21 @@ PairingVerdict GroundPairing::on_command(uint64_t session_id, std::string* reaso
   return v;
 }
 
-CommandAdmission admit_command(GroundPairing& pairing, uint64_t session_id, uint64_t command_id,
-                               uint8_t raw_kind, bool kind_valid) {
+CommandAdmission admit_command(GroundPairing& pairing, uint64_t session_id,
+                               const OperatorCommand& command, uint8_t raw_kind, bool kind_valid) {
   CommandAdmission a;
   std::string refused;
+  const uint64_t id = command.command_id;
   a.pairing = pairing.on_command(session_id, &refused);
   if (!a.pairing.accept) {
-    a.refusal = CommandAck{command_id, CommandResult::kRejected, refused};
+    a.refusal = CommandAck{id, CommandResult::kRejected, refused};
   } else if (!kind_valid) {
     a.unknown_kind = true;
-    a.refusal = CommandAck{command_id, CommandResult::kRejected,
+    a.refusal = CommandAck{id, CommandResult::kRejected,
                            "unknown command kind " + std::to_string(raw_kind)};
+  } else if (is_internal_issuer(command.issuer)) {
+    a.refusal = CommandAck{id, CommandResult::kRejected,
+                           "issuer '" + command.issuer + "' is the vehicle's own"};
   }
   return a;
 }

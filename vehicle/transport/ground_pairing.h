@@ -40,15 +40,16 @@ class GroundPairing {
 
 std::string session_text(uint64_t session_id);  // 16 hex digits, as the ground prints it
 
-// The vehicle's two checks on a received command, before the mission's policy (Mission::handle):
-// it must come from the paired ground session, and name a command kind this vehicle knows
-// (kind_valid; raw_kind is the octet as received, for the refusal's reason).
+// The vehicle's checks on a received command, before the mission's policy (Mission::handle): it
+// must come from the paired ground session, name a command kind this vehicle knows (kind_valid;
+// raw_kind is the octet as received, for the refusal's reason) and not carry one of the vehicle's
+// own issuers (is_internal_issuer).
 struct CommandAdmission {
   PairingVerdict pairing;             // its event, if any, is for the operator
   std::optional<CommandAck> refusal;  // set: ack this and do not hand the command on
   bool unknown_kind = false;          // refused for the kind (the session was the paired one)
 };
-CommandAdmission admit_command(GroundPairing& pairing, uint64_t session_id, uint64_t command_id,
-                               uint8_t raw_kind, bool kind_valid);
+CommandAdmission admit_command(GroundPairing& pairing, uint64_t session_id,
+                               const OperatorCommand& command, uint8_t raw_kind, bool kind_valid);
 
 }  // namespace tunnelfly::transport

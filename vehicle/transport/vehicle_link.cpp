@@ -245,9 +245,8 @@ std::vector<OperatorCommand> VehicleLink::poll_commands() {
   for (messages::RawCommand& raw : messages::take_commands(m.command_reader)) {
     if (raw.sample.vehicle_id != m.config.vehicle_id) continue;
     ++m.stats.commands_received;
-    const CommandAdmission a = admit_command(m.pairing, raw.sample.session_id,
-                                             raw.sample.command.command_id, raw.raw_kind,
-                                             raw.kind_valid);
+    const CommandAdmission a = admit_command(m.pairing, raw.sample.session_id, raw.sample.command,
+                                             raw.raw_kind, raw.kind_valid);
     m.note(a.pairing);
     if (a.refusal) {
       ++(a.unknown_kind ? m.stats.invalid_commands : m.stats.refused_commands);

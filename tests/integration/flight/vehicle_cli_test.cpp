@@ -126,6 +126,10 @@ TEST(VehicleCli, MarkerParameterContradictingTheWorldIsBadInput) {
   EXPECT_NE(r.out.find("estimation.entrance.expected_id_0 = 7 but world 'curved_2' has 0"),
             std::string::npos)
       << r.out;
+  // Set to what the world has: agreed, flies (the check compares, it does not forbid the key).
+  const ProcessResult same = run("--world curved_2 --no-dds --auto-confirm --seed 2 "
+                                 "--param estimation.entrance.expected_id_0=0");
+  EXPECT_EQ(same.status, 0) << same.out;
 }
 
 // A log directory that cannot be made is the user's input (2), named, before any flight; not an

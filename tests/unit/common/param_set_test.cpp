@@ -34,6 +34,20 @@ TEST(ParamSet, TheMemberInitialiserIsTheDefault) {
   }
 }
 
+// A key given a value by a file, an override or set() is known as set, even to its default's value
+// (the app refuses a set marker parameter that contradicts the world, not an unset default).
+TEST(ParamSet, KnowsWhichKeysWereGivenAValue) {
+  Demo d;
+  ParamSet ps = make(&d);
+  EXPECT_FALSE(ps.was_set("physics.mass"));
+  ps.apply_override("physics.mass=1.23");  // its default
+  EXPECT_TRUE(ps.was_set("physics.mass"));
+  EXPECT_FALSE(ps.was_set("mission.speed"));
+  ps.apply_yaml_text("mission:\n  speed: 2.0\n", "t.yaml");
+  EXPECT_TRUE(ps.was_set("mission.speed"));
+  EXPECT_THROW(ps.was_set("no.such.key"), std::invalid_argument);
+}
+
 TEST(ParamSet, NestedYamlSetsFields) {
   Demo d;
   ParamSet ps = make(&d);

@@ -116,6 +116,7 @@ TEST_F(StationCoreTest, TheBrowserHearsSentOnlyAfterTheWriteAndAFailedWriteAtOnc
   for (const json& j : texts(core_.take_outgoing(), 3)) {
     EXPECT_FALSE(j.value("type", "") == "ack" && j.value("client_command_id", 0) == 22) << j;
   }
+  EXPECT_TRUE(core_.on_client_text(3, cmd("abort", 22), 21.0));  // nothing went out: retry
 }
 
 TEST_F(StationCoreTest, UnansweredCommandTimesOut) {

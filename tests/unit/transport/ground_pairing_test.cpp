@@ -11,6 +11,10 @@ namespace {
 constexpr double kTimeoutS = 5.0;
 constexpr uint64_t kGround = 0x1111, kIntruder = 0x2222, kRestarted = 0x3333;
 
+OperatorCommand command(uint64_t id, const std::string& issuer = "ground:1111/client 1") {
+  return {id, CommandKind::kHold, 0.0, issuer};
+}
+
 TEST(GroundPairing, CommandsBeforeAnyHeartbeatAreRefused) {
   GroundPairing p(kTimeoutS);
   std::string reason;
@@ -80,19 +84,32 @@ TEST(GroundPairing, AFloodOfSessionIdsIsBounded) {
 TEST(AdmitCommand, TheSessionIsCheckedBeforeTheKind) {
   GroundPairing p(kTimeoutS);
   p.on_heartbeat(kGround, 0.0);
-  const CommandAdmission intruder = admit_command(p, kIntruder, 7, 200, false);
+  const CommandAdmission intruder = admit_command(p, kIntruder, command(7), 200, false);
   ASSERT_TRUE(intruder.refusal);
   EXPECT_FALSE(intruder.unknown_kind);
   EXPECT_EQ(intruder.refusal->command_id, 7u);
   EXPECT_NE(intruder.refusal->reason.find("paired with session"), std::string::npos);
 
-  const CommandAdmission unknown = admit_command(p, kGround, 8, 200, false);
+  const CommandAdmission unknown = admit_command(p, kGround, command(8), 200, false);
   ASSERT_TRUE(unknown.refusal);
   EXPECT_TRUE(unknown.unknown_kind);
   EXPECT_EQ(unknown.refusal->result, CommandResult::kRejected);
   EXPECT_EQ(unknown.refusal->reason, "unknown command kind 200");
 
-  EXPECT_FALSE(admit_command(p, kGround, 9, 1, true).refusal);
+  EXPECT_FALSE(admit_command(p, kGround, command(9), 1, true).refusal);
+}
+
+// The vehicle's own issuers are not the network's: a forged "link-loss" #1 would shadow the
+// vehicle's own link-loss hold as a duplicate.
+TEST(AdmitCommand, TheVehiclesOwnIssuersAreRefusedFromTheNetwork) {
+  GroundPairing p(kTimeoutS);
+  p.on_heartbeat(kGround, 0.0);
+  for (const std::string issuer : {"link-loss", "auto-confirm"}) {
+    const CommandAdmission a = admit_command(p, kGround, command(1, issuer), 2, true);
+    ASSERT_TRUE(a.refusal) << issuer;
+    EXPECT_NE(a.refusal->reason.find("the vehicle's own"), std::string::npos) << a.refusal->reason;
+  }
+  EXPECT_FALSE(admit_command(p, kGround, command(1, "ground:00ab/client 3"), 2, true).refusal);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 
 #include "common/cli/cli_number_option.h"
 #include "common/log/log.h"
+#include "vehicle/app/mission_flight.h"
 #include "vehicle/app/sweep/flight_artefacts.h"
 #include "vehicle/app/sweep/robustness_report.h"
 #include "vehicle/app/sweep/speed_list.h"
@@ -223,6 +224,7 @@ int main(int argc, char** argv) {
     for (const auto& kv : cli.overrides) params.apply_override(kv);
 
     const app::SweepPlan plan = make_plan(cli);
+    for (const app::SweepWorld& w : plan.mission_worlds) app::check_marker_overrides(params, w.spec);
     // Dozens of missions' state logs would bury the progress lines; warnings still show.
     log::set_level(log::Level::kWarn);
     if (!cli.out_dir.empty()) fs::create_directories(cli.out_dir);
