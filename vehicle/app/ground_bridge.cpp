@@ -41,9 +41,13 @@ GroundBridge::GroundBridge(const GroundBridgeConfig& config, transport::VehicleL
 
 void GroundBridge::service(MissionFlight& flight) {
   const double t = flight.now_s();
+  // The link is judged before this tick's heartbeats are read: a restarted ground's first
+  // heartbeat after the timeout re-pairs at once, and read first it would hide the loss (no hold
+  // before the tunnel, no event). Both use the same timeout, so a re-pair always follows a loss
+  // seen here.
+  watch_link(flight, t);
   link_.heartbeat(t);
   take_commands(flight);
-  watch_link(flight, t);
   publish_events(flight);
   if (t >= next_state_s_) publish_state(flight, t);
   if (t >= next_map_s_) publish_map(flight, t);
