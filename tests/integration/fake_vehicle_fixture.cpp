@@ -269,6 +269,8 @@ class FakeVehicle {
         break;
       case MissionState::kHover:
       case MissionState::kAbort:
+      case MissionState::kRecover:  // the fake never stops in the tunnel; here only for -Wswitch
+      case MissionState::kStuck:
         speed_now_ = 0.0;
         break;
     }

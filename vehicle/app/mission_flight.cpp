@@ -30,12 +30,6 @@ estimation::EntranceLocalizerConfig with_world_markers(estimation::EntranceLocal
   return c;
 }
 
-// The planner's voxel is the map's (one parameter, mapping.map.resolution_m).
-planning::PlannerConfig on_map(planning::PlannerConfig c, const mapping::MapperConfig& mapping) {
-  c.center_line.voxel_size_m = mapping.map.resolution_m;
-  return c;
-}
-
 // --speed is the desired speed the mission starts with (the operator may change it later).
 mission::MissionConfig with_speed(mission::MissionConfig c, double speed_mps) {
   c.speed_default_mps = speed_mps;
@@ -53,6 +47,12 @@ TunnelFrame frame_at(const sim::World& world, const Vec3& p_cmd) {
 }
 
 }  // namespace
+
+planning::PlannerConfig planner_on_map(planning::PlannerConfig c,
+                                       const mapping::MapperConfig& mapping) {
+  c.center_line.voxel_size_m = mapping.map.resolution_m;
+  return c;
+}
 
 void check_marker_overrides(const ParamSet& params, const sim::WorldSpec& world) {
   if (!world.markers || world.markers->ids.size() != 4) return;
@@ -84,7 +84,7 @@ MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& confi
       tracker_(config.features),
       controller_(config.se3),
       server_(config.trajectory),
-      planner_(on_map(config.planner, config.mapping)),
+      planner_(planner_on_map(config.planner, config.mapping)),
       mission_(with_speed(config.mission, options.flight.speed_mps), planner_, server_),
       faults_(config.faults, options.flight.seed * 15485863 + 3) {
   if (world.spec().cross_section == sim::CrossSection::kNone) {

@@ -38,6 +38,11 @@ namespace tunnelfly::app {
 // naming both, before any flight, instead of being silently replaced.
 void check_marker_overrides(const ParamSet& params, const sim::WorldSpec& world);
 
+// The planner's voxel is the map's (one parameter, mapping.map.resolution_m): build every planner
+// that plans on a map from this.
+planning::PlannerConfig planner_on_map(planning::PlannerConfig config,
+                                       const mapping::MapperConfig& mapping);
+
 struct MissionOptions {
   FlightOptions flight;
   bool auto_confirm = false;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tests/integration/perception/reference_camera_flight.h"
+#include "vehicle/app/mission_flight.h"
 #include "vehicle/planning/tunnel_planner.h"
 #include "vehicle/sim/sensors/rgbd_camera.h"
 
@@ -56,7 +57,7 @@ void bench_world(const std::string& name, int reps) {
   const sim::World world(sim::resolve_world(name));
   sim::RgbdCamera camera(world, config.camera, 1);
   mapping::Mapper mapper(config.mapping);
-  planning::TunnelPlanner planner(config.planner);
+  planning::TunnelPlanner planner(app::planner_on_map(config.planner, config.mapping));
   const auto states = perception_testing::reference_body_states(world, 1.0, config.reference, 30.0);
   std::vector<double> places = {1.0, 2.5, 4.0};
   Samples samples;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "vehicle/app/mission_flight.h"
 #include "vehicle/app/vehicle_config.h"
 #include "vehicle/mapping/mapper.h"
 #include "vehicle/planning/tunnel_planner.h"
@@ -108,7 +109,7 @@ void run_world(const std::string& name, const std::vector<std::string>& override
   for (const std::string& o : overrides) params.apply_override(o);
   sim::RgbdCamera camera(world, config.camera, 2);
   mapping::Mapper mapper(config.mapping);
-  planning::TunnelPlanner planner(config.planner);
+  planning::TunnelPlanner planner(app::planner_on_map(config.planner, config.mapping));
   const double v_des = 1.0, dimension = world.spec().size_m;
   const double approach_m = (world.spec().start_position - world.entrance_center()).norm();
   const double frame_m = v_des / config.camera.rate_hz;

@@ -69,7 +69,9 @@ TEST(StationCommandRules, AnAckFromAnotherVehicleIsIgnored) {
   ASSERT_EQ(count_type(out, "ack"), 1);
   for (const Outgoing& o : out) {
     const json j = json::parse(o.data);
-    if (j.value("type", "") == "ack") EXPECT_EQ(j["result"], "timeout");
+    if (j.value("type", "") == "ack") {
+      EXPECT_EQ(j["result"], "timeout");
+    }
   }
 }
 
