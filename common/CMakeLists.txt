@@ -10,6 +10,7 @@ tunnelfly_module(common
     yaml/yaml_guard.cpp
     cli/strict_number.cpp
     log/log.cpp
+    text/number_format.cpp
   PUBLIC_LIBS Eigen3::Eigen
   PRIVATE_LIBS yaml-cpp spdlog::spdlog)
 add_subdirectory(messages)

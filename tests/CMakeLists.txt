@@ -4,7 +4,7 @@
 set(TUNNELFLY_TEST_DIRS
   lint unit/common unit/sim_world unit/sim_worldgen unit/sim_physics unit/sim_sensors unit/sim_faults
   unit/control
-  unit/estimation unit/mapping unit/planning unit/mission unit/transport unit/ground unit/app_sweep
+  unit/estimation unit/mapping unit/planning unit/mission unit/onboard unit/transport unit/ground unit/app unit/app_sweep
   integration integration/flight integration/entrance integration/features
   integration/perception integration/mission e2e)
 foreach(dir IN LISTS TUNNELFLY_TEST_DIRS)

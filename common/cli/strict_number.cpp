@@ -5,16 +5,11 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "common/text/number_format.h"
 #include "common/yaml/yaml_guard.h"
 
 namespace tunnelfly::cli {
 namespace {
-
-std::string format_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%g", v);
-  return buf;
-}
 
 // The option and what was typed (cut and made printable: it is echoed to a terminal).
 std::string quoted(const std::string& option, const std::string& text) {
@@ -58,7 +53,8 @@ double parse_real_number(const std::string& text, const std::string& option, dou
   const std::optional<double> value = to_finite_number(text);
   if (!value || *value < min || *value > max) {
     throw std::invalid_argument(quoted(option, text) + ": must be a finite number in [" +
-                                format_number(min) + ", " + format_number(max) + "] " + unit);
+                                text::format_number("%g", min) + ", " +
+                                text::format_number("%g", max) + "] " + unit);
   }
   return *value;
 }

@@ -10,16 +10,11 @@
 #include <stdexcept>
 
 #include "common/cli/strict_number.h"
+#include "common/text/number_format.h"
 #include "common/yaml/yaml_guard.h"
 
 namespace tunnelfly {
 namespace {
-
-std::string format_number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  return buf;
-}
 
 // A parameter file is small (a few hundred keys at most); the scan refuses aliases, merge keys,
 // duplicate keys and oversized input before a node tree is built.
@@ -88,7 +83,8 @@ void ParamSet::add_int(int* field, ParamSpec spec) {
 void ParamSet::declare(ParamSpec spec, Binding binding) {
   if (index_of(spec.key) >= 0) throw std::logic_error("parameter declared twice: " + spec.key);
   if (!(spec.min_value <= spec.default_value && spec.default_value <= spec.max_value)) {
-    throw std::logic_error("default of " + spec.key + " (" + format_number(spec.default_value) +
+    throw std::logic_error("default of " + spec.key + " (" +
+                           text::format_number("%.6g", spec.default_value) +
                            ") outside its own range");
   }
   specs_.push_back(std::move(spec));
@@ -111,13 +107,14 @@ int ParamSet::index_of(const std::string& key) const {
 
 void ParamSet::check(const ParamSpec& spec, double value, const std::string& source) const {
   if (!std::isfinite(value) || value < spec.min_value || value > spec.max_value) {
-    throw std::invalid_argument(
-        source + ": parameter '" + spec.key + "' = " + format_number(value) + " is outside [" +
-        format_number(spec.min_value) + ", " + format_number(spec.max_value) + "] " + spec.unit);
+    throw std::invalid_argument(source + ": parameter '" + spec.key +
+                                "' = " + text::format_number("%.6g", value) + " is outside [" +
+                                text::format_number("%.6g", spec.min_value) + ", " +
+                                text::format_number("%.6g", spec.max_value) + "] " + spec.unit);
   }
   if (spec.integer && std::floor(value) != value) {
-    throw std::invalid_argument(source + ": parameter '" + spec.key +
-                                "' = " + format_number(value) + " must be a whole number");
+    throw std::invalid_argument(source + ": parameter '" + spec.key + "' = " +
+                                text::format_number("%.6g", value) + " must be a whole number");
   }
 }
 
@@ -202,8 +199,8 @@ std::string ParamSet::help_table() const {
     char range[64];
     std::snprintf(range, sizeof(range), "[%.6g, %.6g]", s.min_value, s.max_value);
     std::snprintf(line, sizeof(line), "%-44s %12s %12s %25s %-8s ", s.key.c_str(),
-                  format_number(s.default_value).c_str(), format_number(get(s.key)).c_str(), range,
-                  s.unit.c_str());
+                  text::format_number("%.6g", s.default_value).c_str(),
+                  text::format_number("%.6g", get(s.key)).c_str(), range, s.unit.c_str());
     out << line << s.description << "\n";
   }
   return out.str();

@@ -17,8 +17,11 @@ struct PoseEstimate {
 class PoseEstimator {
  public:
   virtual ~PoseEstimator() = default;
+  // Samples in time order, as the airframe delivers them (vehicle/onboard/airframe.h).
   virtual void add_imu(const ImuSample& sample) = 0;
-  virtual PoseEstimate estimate() const = 0;
+  // The estimate at t_s, the airframe clock's now (a VIO propagates its latest state with the IMU
+  // to it). Called at the control rate.
+  virtual PoseEstimate estimate(double t_s) = 0;
 };
 
 }  // namespace tunnelfly

@@ -14,7 +14,7 @@ import re
 import sys
 
 COMMON_BASE = ("common/math", "common/types", "common/params", "common/cli", "common/yaml",
-               "common/log", "common/time")
+               "common/log", "common/time", "common/text")
 # The onboard libraries: no simulator, no transport, no ground, no DDS (the seams in ARCHITECTURE.md).
 ONBOARD = {
     "vehicle/estimation": COMMON_BASE,
@@ -22,6 +22,9 @@ ONBOARD = {
     "vehicle/planning": COMMON_BASE + ("vehicle/mapping",),
     "vehicle/control": COMMON_BASE,
     "vehicle/mission": COMMON_BASE + ("vehicle/mapping", "vehicle/planning", "vehicle/control"),
+    # The scheduler: every onboard module, run on the airframe seams, still no simulator.
+    "vehicle/onboard": COMMON_BASE + ("vehicle/estimation", "vehicle/mapping", "vehicle/planning",
+                                      "vehicle/control", "vehicle/mission"),
 }
 SIM = ("vehicle/sim/world", "vehicle/sim/physics", "vehicle/sim/sensors", "vehicle/sim/faults",
        "vehicle/sim/flight_controller", "vehicle/sim/worldgen")
@@ -30,9 +33,10 @@ ALLOWED = {
     "common/time": (),
     "common/yaml": (),
     "common/log": (),
-    "common/cli": ("common/yaml",),
+    "common/text": (),
+    "common/cli": ("common/yaml", "common/text"),
     "common/types": ("common/math",),
-    "common/params": ("common/cli", "common/yaml"),
+    "common/params": ("common/cli", "common/yaml", "common/text"),
     "common/map_codec": ("common/math",),
     "common/messages": ("common/math", "common/types", "common/map_codec"),  # the DDS adapter
     **ONBOARD,

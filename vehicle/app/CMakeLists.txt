@@ -10,6 +10,7 @@ tunnelfly_module(app
     mission_flight.cpp
     reference_flight.cpp
     reference_trajectory.cpp
+    simulated_camera.cpp
     simulated_vehicle.cpp
     summary.cpp
     truth_pose_estimator.cpp
@@ -17,7 +18,7 @@ tunnelfly_module(app
   PUBLIC_LIBS
     tunnelfly::common tunnelfly::control tunnelfly::sim_world tunnelfly::sim_physics
     tunnelfly::sim_flight_controller tunnelfly::sim_sensors tunnelfly::sim_faults tunnelfly::mapping tunnelfly::estimation
-    tunnelfly::planning tunnelfly::mission tunnelfly::transport
+    tunnelfly::planning tunnelfly::mission tunnelfly::onboard tunnelfly::transport
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
 add_executable(tunnelfly-vehicle main.cpp)

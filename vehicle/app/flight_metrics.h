@@ -2,7 +2,6 @@
 // What a flight is judged by: tracking error decomposed in the tunnel frame (inside the tunnel only),
 // wall contacts, clearance, duration. Fed at the control rate by the app; knows nothing of the sim.
 #include <string>
-#include <vector>
 
 #include "common/math/types.h"
 
@@ -30,19 +29,6 @@ class TrackingErrorAccumulator {
  private:
   double sum_lon2_ = 0.0, sum_lat2_ = 0.0, sum_ver2_ = 0.0, max_lateral_ = 0.0;
   int n_ = 0;
-};
-
-// Streaming percentiles of per-call costs [ms] (exact: keeps the samples, flights are short).
-class CostStats {
- public:
-  void add(double ms) { samples_.push_back(ms); }
-  double percentile(double q) const;  // q in [0,1]; 0 when empty
-  double max() const;
-  int count() const { return static_cast<int>(samples_.size()); }
-  double total() const;
-
- private:
-  std::vector<double> samples_;
 };
 
 }  // namespace tunnelfly::app

@@ -2,22 +2,16 @@
 
 #include <cmath>
 #include <cstdio>
-#include <thread>
 
 #include "common/log/log.h"
 #include "common/map_codec/map_export.h"
+#include "common/text/number_format.h"
 
 namespace tunnelfly::app {
 namespace {
 
 constexpr double kRadToDeg = 57.29577951308232;
 constexpr double kStuckDistanceM = 0.05;
-
-std::string text_num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
 
 // The operator installed the markers, so their dictionary and ids are mission knowledge, not ground
 // truth; in simulation the world file is the record of that installation, and the localiser looks
@@ -30,27 +24,20 @@ estimation::EntranceLocalizerConfig with_world_markers(estimation::EntranceLocal
   return c;
 }
 
-// --speed is the desired speed the mission starts with (the operator may change it later).
-mission::MissionConfig with_speed(mission::MissionConfig c, double speed_mps) {
-  c.speed_default_mps = speed_mps;
-  return c;
-}
-
-TunnelFrame frame_at(const sim::World& world, const Vec3& p_cmd) {
-  const sim::SectionQuery q = world.section(p_cmd);
-  TunnelFrame f;
-  f.tangent = q.tangent;
-  f.left = q.left;
-  f.up = q.up;
-  f.inside = q.along == 0.0 && q.s > 0.0 && q.s < world.length();
-  return f;
-}
-
 }  // namespace
 
-planning::PlannerConfig planner_on_map(planning::PlannerConfig c,
-                                       const mapping::MapperConfig& mapping) {
-  c.center_line.voxel_size_m = mapping.map.resolution_m;
+onboard::OnboardConfig onboard_config(const VehicleConfig& v, const sim::World& world) {
+  onboard::OnboardConfig c;
+  c.control_rate_hz = v.run.control_rate_hz;
+  c.feature_rate_hz = v.run.feature_rate_hz;
+  c.se3 = v.se3;
+  c.trajectory = v.trajectory;
+  c.mapping = v.mapping;
+  c.depth_quality = v.depth_quality;
+  c.entrance = with_world_markers(v.entrance, world);
+  c.features = v.features;
+  c.planner = v.planner;
+  c.mission = v.mission;
   return c;
 }
 
@@ -71,229 +58,104 @@ void check_marker_overrides(const ParamSet& params, const sim::WorldSpec& world)
   for (int i = 0; i < 4; ++i) refuse_if_set("expected_id_" + std::to_string(i), m.ids[i]);
 }
 
-MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& config,
-                             const MissionOptions& options)
-    : world_(world),
-      config_(config),
-      options_(options),
-      vehicle_(world, config, options.flight.seed),
-      estimator_(config.estimator, options.flight.seed * 7919 + 1),
-      camera_(world, config.camera, options.flight.seed * 104729 + 2),
-      mapping_(config.mapping),
-      localizer_(with_world_markers(config.entrance, world)),
-      tracker_(config.features),
-      controller_(config.se3),
-      server_(config.trajectory),
-      planner_(planner_on_map(config.planner, config.mapping)),
-      mission_(with_speed(config.mission, options.flight.speed_mps), planner_, server_),
-      faults_(config.faults, options.flight.seed * 15485863 + 3) {
+namespace {
+
+// What the mission knows before it flies, from the world file (where the vehicle was set down, the
+// tunnel it is sent into) and the command line (speed, auto-confirm).
+onboard::MissionSetup mission_setup(const sim::World& world, const MissionOptions& options,
+                                    sim::FaultInjector& faults) {
+  onboard::MissionSetup s;
+  s.p_world_start = world.spec().start_position;
+  s.yaw_start_rad = world.spec().start_yaw_rad;
+  s.tunnel_dimension_m = world.spec().size_m;
+  s.speed_mps = options.flight.speed_mps;
+  s.auto_confirm = options.auto_confirm;
+  s.mapping_stalled = [&faults](double t_s) { return faults.mapping_stalled(t_s); };
+  return s;
+}
+
+const sim::World& tunnel_world(const sim::World& world) {
   if (world.spec().cross_section == sim::CrossSection::kNone) {
     throw std::invalid_argument(
         "world '" + world.spec().name +
         "' has no tunnel: the autonomous mission needs one (use --reference "
         "for open-area flights)");
   }
-  mission_.set_auto_confirm(options.auto_confirm);
-  steps_per_control_ =
-      std::max<int64_t>(1, std::llround(config.run.physics_rate_hz / config.run.control_rate_hz));
-  frame_period_ns_ = std::llround(1e9 / config.camera.rate_hz);
-  if (config.run.feature_rate_hz > 0.0) {
-    feature_period_ns_ = std::llround(1e9 / config.run.feature_rate_hz);
-  }
+  return world;
+}
+
+}  // namespace
+
+MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& config,
+                             const MissionOptions& options)
+    : world_(tunnel_world(world)),
+      config_(config),
+      options_(options),
+      vehicle_(world, config, options.flight.seed, options.flight.realtime),
+      faults_(config.faults, options.flight.seed * 15485863 + 3),
+      camera_(world, config.camera, options.flight.seed * 104729 + 2, vehicle_.true_state(),
+              faults_),
+      estimator_(config.estimator, options.flight.seed * 7919 + 1, vehicle_.true_state()),
+      stack_(onboard_config(config, world), mission_setup(world, options, faults_), vehicle_,
+             camera_, estimator_) {
   steps_per_log_ =
       std::max<int64_t>(1, std::llround(config.run.physics_rate_hz / config.run.log_rate_hz));
   if (!options.flight.log_dir.empty()) csv_.emplace(options.flight.log_dir + "/flight.csv");
-  server_.hold(world.spec().start_position, world.spec().start_yaw_rad);
   progress_anchor_ = world.spec().start_position;
   wall_start_ = std::chrono::steady_clock::now();
 }
 
-void MissionFlight::account(const char* module, std::chrono::steady_clock::time_point since) {
-  result_.module_wall_s[module] +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-
-double MissionFlight::edf_clearance() const {
-  const mapping::DistanceField& field = mapping_.distance_field();
-  const Vec3& p = estimate_.state.p_world_body;
-  return field.is_known(p) ? field.distance(p) : std::numeric_limits<double>::quiet_NaN();
-}
-
-void MissionFlight::control_tick() {
-  auto t0 = std::chrono::steady_clock::now();
-  const RigidBodyState& truth = vehicle_.true_state();
-  estimator_.observe_truth(truth);
-  estimate_ = estimator_.estimate();
-  estimate_.tracked_features = tracked_features_;
-  reference_ = server_.reference(truth.t_s);
-  const double dt = steps_per_control_ * vehicle_.dt_s();
-  vehicle_.flight_controller().send(controller_.compute(estimate_.state, reference_, dt));
-  errors_.add(truth.p_world_body - reference_.p_world, frame_at(world_, reference_.p_world));
-  account("control", t0);
-  mission_tick();
-}
-
-void MissionFlight::mission_tick() {
-  auto t0 = std::chrono::steady_clock::now();
-  mission::MissionInputs in;
-  in.t_s = now_s();
-  in.estimate = estimate_;
-  in.entrance = entrance_;
-  in.field = &mapping_.distance_field();
-  in.tunnel_dimension_m = world_.spec().size_m;
-  in.clearance_m = edf_clearance();
-  in.map_age_s = map_age_s();
-  mission_.update(in);
-  for (auto& e : mission_.take_events()) {
-    log::info(std::string(mission::to_string(e.kind)) + ": " + e.text);
-    pending_events_.push_back(std::move(e));
-  }
-  account("mission_planning", t0);
-}
-
-void MissionFlight::track_features(const GreyFrame& grey) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const estimation::FeatureTrackResult r = tracker_.track(grey);
-  account("feature_tracking", t0);
-  if (r.tracked == 0 && r.detected_new == r.total) return;  // the first frame only detects
-  tracked_features_ = r.tracked;
-  // The paper's metric: the minimum over the flight in the tunnel.
-  const MissionState s = mission_.state();
-  if (s == MissionState::kInTunnel || s == MissionState::kExit) {
-    result_.min_tracked_features = result_.min_tracked_features < 0
-                                       ? r.tracked
-                                       : std::min(result_.min_tracked_features, r.tracked);
-  }
-}
-
-// The worker's thread-CPU per frame (on a shared machine wall time is mostly other processes),
-// and the main thread's wall time spent waiting for it at hand-over (and copying the snapshot).
-void MissionFlight::collect_mapping_costs() {
-  for (const mapping::MapperTimings& t : mapping_.take_timings()) {
-    result_.mapping_ms.add(t.total_time.cpu_ms);
-    result_.module_wall_s["mapping_cpu"] += t.total_time.cpu_ms * 1e-3;
-    result_.module_wall_s["mapping_worker_wall"] += t.total_time.wall_ms * 1e-3;
-  }
-  result_.module_wall_s["mapping_wait"] = mapping_.stats().handover_wall_s;
-  if (mapping_.stats().frames != map_frames_seen_) {
-    map_frames_seen_ = mapping_.stats().frames;
-    map_updated_t_s_ = now_s();
-  }
-}
-
-// Simulated time since the planner's map last changed (a hand-over published a frame).
-double MissionFlight::map_age_s() const { return now_s() - map_updated_t_s_; }
-
-void MissionFlight::camera_tick() {
-  const RigidBodyState& truth = vehicle_.true_state();
-  const int64_t now_ns = std::llround(truth.t_s * 1e9);
-  // A stalled mapping worker (sim.fault.mapping_stall) takes no frame and hands none over: the
-  // published EDF, and so the planner's map, freezes until it runs again.
-  const bool stalled = faults_.mapping_stalled(truth.t_s);
-  if (faults_.drop_camera_frame(truth.t_s)) {  // camera blackout: the driver delivers nothing
-    if (!stalled) mapping_.idle_tick();
-    collect_mapping_costs();
-    return;
-  }
-  bool map = !stalled && mapping_.frame_due(truth.t_s, estimate_.state.p_world_body,
-                                                  estimate_.state.q_world_body);
-  const bool localise = mission_.wants_entrance_localisation();
-  const bool track = feature_period_ns_ > 0 && now_ns >= next_feature_ns_;
-  if (!map && !stalled) mapping_.idle_tick();
-  if (!map && !localise && !track) {  // nobody needs this frame: do not render it
-    collect_mapping_costs();
-    return;
-  }
-  auto t0 = std::chrono::steady_clock::now();
-  DepthFrame depth = camera_.render_depth(truth, truth.t_s);
-  faults_.degrade_depth(depth, config_.camera.depth.noise_sigma_1m_m,
-                        config_.camera.depth.noise_range_exponent);
-  account("render_depth", t0);
-  if (map && !mapping::depth_frame_usable(depth, config_.depth_quality)) {
-    ++result_.depth_frames_rejected;  // too rough to be a surface: mapped as if it never came
-    map = false;
-    mapping_.idle_tick();
-  }
-  if (map) {
-    // Rendered while the worker inserted the previous frame, which submit() hands over first.
-    // The localiser below still reads this frame: the mapper gets a copy then.
-    mapping_.submit(localise ? depth : std::move(depth), estimate_.state.p_world_body,
-                    estimate_.state.q_world_body);
-  }
-  collect_mapping_costs();
-  if (!localise && !track) return;
-  t0 = std::chrono::steady_clock::now();
-  // Blur follows the real motion: the camera extrapolates the state across the exposure.
-  const GreyFrame grey = camera_.render_grey(std::vector<RigidBodyState>{truth}, truth.t_s);
-  account("render_grey", t0);
-  if (track) {
-    next_feature_ns_ = now_ns + feature_period_ns_ - frame_period_ns_ / 2;
-    track_features(grey);
-  }
-  if (!localise) return;
-  t0 = std::chrono::steady_clock::now();
-  localizer_.add_frames(grey, depth, estimate_.state.p_world_body, estimate_.state.q_world_body);
-  entrance_ = localizer_.estimate();
-  account("entrance_localisation", t0);
-}
-
 CommandAck MissionFlight::handle_command(const OperatorCommand& command) {
-  CommandAck ack = mission_.handle(command, now_s());
-  for (auto& e : mission_.take_events()) pending_events_.push_back(std::move(e));
-  return ack;
-}
-
-std::vector<mission::MissionEvent> MissionFlight::take_events() {
-  std::vector<mission::MissionEvent> out;
-  out.swap(pending_events_);
-  return out;
+  return stack_.handle_command(command);
 }
 
 bool MissionFlight::step() {
   if (over_) return false;
-  const int64_t now_ns = step_ * std::llround(1e9 * vehicle_.dt_s());
-  if (step_ % steps_per_control_ == 0) control_tick();
-  if (now_ns >= next_frame_ns_) {
-    next_frame_ns_ += frame_period_ns_;
-    camera_tick();
+  stack_.tick();
+  const ReferenceState& ref = stack_.reference();
+  if (stack_.controlled_last_tick()) {
+    errors_.add(truth().p_world_body - ref.p_world, tunnel_frame_at(world_, ref.p_world));
   }
-  auto t0 = std::chrono::steady_clock::now();
-  vehicle_.step();
-  account("physics", t0);
+  const auto t0 = std::chrono::steady_clock::now();
+  vehicle_.advance();
+  physics_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  judge_step();
+  over_ = finished();
+  return !over_;
+}
+
+// The truth beside the seams, after the physics step: the CSV row, clearance, tunnel speed.
+void MissionFlight::judge_step() {
   if (csv_ && step_ % steps_per_log_ == 0) {
-    const sim::SectionQuery q = world_.section(reference_.p_world);
-    csv_->write(vehicle_.true_state(), reference_, vehicle_.clearance_m(),
-                frame_at(world_, reference_.p_world), q.s);
+    const ReferenceState& ref = stack_.reference();
+    double s = 0.0;
+    const TunnelFrame frame = tunnel_frame_at(world_, ref.p_world, &s);
+    csv_->write(truth(), ref, vehicle_.clearance_m(), frame, s);
   }
   ++step_;
-  if (mission_.state() == MissionState::kInTunnel) {
-    const double v = vehicle_.true_state().v_world.norm();
+  if (mission().state() == MissionState::kInTunnel) {
+    const double v = truth().v_world.norm();
     if (!(result_.min_tunnel_speed_mps <= v)) result_.min_tunnel_speed_mps = v;
   }
   result_.flight.min_clearance_m =
       step_ == 1 ? vehicle_.clearance_m()
                  : std::min(result_.flight.min_clearance_m, vehicle_.clearance_m());
-  if (options_.flight.realtime) {
-    std::this_thread::sleep_until(wall_start_ + std::chrono::duration<double>(now_s()));
-  }
-  over_ = finished();
-  return !over_;
 }
 
 bool MissionFlight::finished() {
   const double t = now_s();
-  const MissionState s = mission_.state();
+  const MissionState s = mission().state();
   if (vehicle_.crashed()) {
     result_.flight.outcome = "crash";
     return true;
   }
   if (s == MissionState::kStuck) {  // the mission gave up recovering: it hovers for the operator
     result_.flight.outcome = "stuck";
-    result_.failure_reason = mission_.stats().stuck_reason;
+    result_.failure_reason = mission().stats().stuck_reason;
     return true;
   }
   const bool resting =
-      (s == MissionState::kHover || s == MissionState::kAbort) && server_.finished(t);
+      (s == MissionState::kHover || s == MissionState::kAbort) && stack_.trajectory_finished();
   if (resting) {
     if (t_done_candidate_ < 0.0) t_done_candidate_ = t;
     if (t - t_done_candidate_ >= config_.run.settle_time_s) {
@@ -313,7 +175,7 @@ bool MissionFlight::finished() {
     progress_anchor_t_ = t;
   } else if (t - progress_anchor_t_ > config_.run.stuck_window_s) {
     result_.flight.outcome = "stuck";
-    result_.failure_reason = "no progress for " + text_num(config_.run.stuck_window_s) +
+    result_.failure_reason = "no progress for " + text::significant3(config_.run.stuck_window_s) +
                              " s in " + std::string(to_string(s));
     return true;
   }
@@ -331,15 +193,15 @@ std::string MissionFlight::failure_reason(const MissionResult& r) const {
     std::string why = std::to_string(contacts.size()) + " wall contact(s) in " + r.state_reached;
     if (!contacts.empty()) {
       const sim::ContactEvent& c = contacts.front();
-      why += ", first at t = " + text_num(c.t_s) + " s, s = " +
-             text_num(world_.section(c.p_world).s) + " m along the axis, " +
-             text_num(c.normal_speed_mps) + " m/s into the wall (part " + std::to_string(c.part) +
-             ")";
+      why += ", first at t = " + text::significant3(c.t_s) +
+             " s, s = " + text::significant3(world_.section(c.p_world).s) + " m along the axis, " +
+             text::significant3(c.normal_speed_mps) + " m/s into the wall (part " +
+             std::to_string(c.part) + ")";
     }
     return why;
   }
   if (r.flight.outcome == "timeout") {
-    return "mission time limit " + text_num(config_.run.mission_time_limit_s) + " s in " +
+    return "mission time limit " + text::significant3(config_.run.mission_time_limit_s) + " s in " +
            r.state_reached;
   }
   return r.abort_reason;
@@ -349,7 +211,13 @@ MissionResult MissionFlight::result() const {
   MissionResult r = result_;
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
-  const mission::MissionStats st = mission_.stats();
+  const mission::MissionStats st = mission().stats();
+  const onboard::OnboardStats& onboard = stack_.stats();
+  r.module_wall_s = onboard.module_wall_s;
+  r.module_wall_s["physics"] = physics_wall_s_;
+  r.mapping_ms = onboard.mapping_ms;
+  r.min_tracked_features = onboard.min_tracked_features;
+  r.depth_frames_rejected = onboard.depth_frames_rejected;
   r.flight.wall_contacts = static_cast<int>(vehicle_.physics().contacts().size());
   r.flight.duration_s = now_s();
   r.flight.rmse = errors_.summary();
@@ -357,8 +225,8 @@ MissionResult MissionFlight::result() const {
   r.flight.wall_time_s = wall;
   r.flight.realtime_factor = wall > 0.0 ? r.flight.duration_s / wall : 0.0;
   if (r.flight.outcome.empty()) r.flight.outcome = "timeout";
-  r.state_reached = std::string(to_string(mission_.state()));
-  if (const auto& e = mission_.entrance(); e && e->valid) {
+  r.state_reached = std::string(to_string(mission().state()));
+  if (const auto& e = mission().entrance(); e && e->valid) {
     r.entrance_error_m = (e->center_world - world_.entrance_center()).norm();
     const double c =
         std::clamp(e->normal_world.normalized().dot(world_.entrance_normal()), -1.0, 1.0);
@@ -388,7 +256,7 @@ MissionResult MissionFlight::result() const {
 void MissionFlight::write_map_file() {
   if (options_.flight.log_dir.empty()) return;
   const std::string path = options_.flight.log_dir + "/map.bt";
-  map_codec::write_bt(mapping_.settled_mapper().occupancy().octree(), path);
+  map_codec::write_bt(stack_.mapping().settled_mapper().occupancy().octree(), path);
   log::info("map written to " + path);
 }
 

@@ -1,15 +1,12 @@
 #pragma once
-// The autonomous mission in simulation: simulated sensors -> mapping -> planning ->
-// control -> physics, with the mission state machine deciding. One physics step per step() call,
-// so the app can interleave transport work (DDS) between steps. The other threads (the mapping
-// worker, vehicle/mapping/mapping_pipeline.h, and the camera's row workers) change nothing on
-// simulated time.
+// The autonomous mission in simulation: the onboard stack (vehicle/onboard/onboard_stack.h) flying
+// the simulated airframe, camera and the debugging pose estimator, and the judge of the flight, who
+// alone reads the truth beside the seams (contacts, clearance, tracking error, progress). One
+// physics step per step() call, so the app can interleave transport work (DDS) between steps.
 #include <chrono>
 #include <cstdint>
-#include <functional>
 #include <limits>
 #include <map>
-#include <memory>
 #include <optional>
 #include <string>
 
@@ -18,17 +15,12 @@
 #include "vehicle/app/flight_log.h"
 #include "vehicle/app/flight_metrics.h"
 #include "vehicle/app/reference_flight.h"
+#include "vehicle/app/simulated_camera.h"
 #include "vehicle/app/simulated_vehicle.h"
 #include "vehicle/app/truth_pose_estimator.h"
 #include "vehicle/app/vehicle_config.h"
-#include "vehicle/control/se3_controller.h"
-#include "vehicle/control/trajectory_server.h"
-#include "vehicle/estimation/entrance_localizer.h"
-#include "vehicle/mapping/mapping_pipeline.h"
-#include "vehicle/mission/mission.h"
-#include "vehicle/planning/tunnel_planner.h"
+#include "vehicle/onboard/onboard_stack.h"
 #include "vehicle/sim/faults/fault_schedule.h"
-#include "vehicle/sim/sensors/rgbd_camera.h"
 
 namespace tunnelfly::app {
 
@@ -38,10 +30,11 @@ namespace tunnelfly::app {
 // naming both, before any flight, instead of being silently replaced.
 void check_marker_overrides(const ParamSet& params, const sim::WorldSpec& world);
 
-// The planner's voxel is the map's (one parameter, mapping.map.resolution_m): build every planner
-// that plans on a map from this.
-planning::PlannerConfig planner_on_map(planning::PlannerConfig config,
-                                       const mapping::MapperConfig& mapping);
+using onboard::planner_on_map;
+
+// The onboard modules' part of the vehicle's configuration, with the installed markers the world
+// records (the localiser looks for those).
+onboard::OnboardConfig onboard_config(const VehicleConfig& config, const sim::World& world);
 
 struct MissionOptions {
   FlightOptions flight;
@@ -55,7 +48,7 @@ struct MissionResult {
   double entrance_normal_error_deg = -1.0;
   int replans = 0;
   double replan_ms_p50 = 0.0, replan_ms_p99 = 0.0, replan_ms_max = 0.0;
-  CostStats mapping_ms;
+  onboard::CostStats mapping_ms;
   double tunnel_time_s = 0.0;  // IN_TUNNEL entry to EXIT
   int min_tracked_features = -1;
   // Where the time went [s]: main-thread wall time per module, except mapping_cpu and
@@ -92,65 +85,40 @@ class MissionFlight {
   // Operator inbox (from DDS or tests); acks come back with the result.
   CommandAck handle_command(const OperatorCommand& command);
 
-  double now_s() const { return vehicle_.true_state().t_s; }
-  const mission::Mission& mission() const { return mission_; }
-  const PoseEstimate& estimate() const { return estimate_; }
+  double now_s() const { return vehicle_.now_s(); }
+  const mission::Mission& mission() const { return stack_.mission(); }
+  const PoseEstimate& estimate() const { return stack_.estimate(); }
   const RigidBodyState& truth() const { return vehicle_.true_state(); }
-  mapping::MappingPipeline& mapping() { return mapping_; }
-  const estimation::EntranceLocalizer& localizer() const { return localizer_; }
-  const EntranceEstimate& entrance() const { return entrance_; }
-  const ReferenceState& reference() const { return reference_; }
-  std::vector<mission::MissionEvent> take_events();
+  mapping::MappingPipeline& mapping() { return stack_.mapping(); }
+  const estimation::EntranceLocalizer& localizer() const { return stack_.localizer(); }
+  const EntranceEstimate& entrance() const { return stack_.entrance(); }
+  const ReferenceState& reference() const { return stack_.reference(); }
+  std::vector<mission::MissionEvent> take_events() { return stack_.take_events(); }
 
  private:
-  void control_tick();
-  void camera_tick();
-  void collect_mapping_costs();
-  double map_age_s() const;
-  void track_features(const GreyFrame& grey);
-  void mission_tick();
+  void judge_step();
   bool finished();
-  void account(const char* module, std::chrono::steady_clock::time_point since);
-  double edf_clearance() const;
   std::string failure_reason(const MissionResult& r) const;  // one line, for a failed flight
 
   const sim::World& world_;
   VehicleConfig config_;
   MissionOptions options_;
   SimulatedVehicle vehicle_;
-  TruthPoseEstimator estimator_;
-  sim::RgbdCamera camera_;
-  mapping::MappingPipeline mapping_;
-  estimation::EntranceLocalizer localizer_;
-  estimation::FeatureTracker tracker_;
-  control::Se3Controller controller_;
-  control::TrajectoryServer server_;
-  planning::TunnelPlanner planner_;
-  mission::Mission mission_;
   sim::FaultInjector faults_;  // camera, depth and mapping-worker faults (sim.fault.*)
-  int map_frames_seen_ = 0;     // mapping frames handed over so far
-  double map_updated_t_s_ = 0.0;  // when the planner's map last changed
+  SimulatedCamera camera_;
+  TruthPoseEstimator estimator_;
+  onboard::OnboardStack stack_;
 
   int64_t step_ = 0;
-  int64_t steps_per_control_ = 1;
   int64_t steps_per_log_ = 1;
   std::optional<FlightCsvLog> csv_;  // --log-dir: the per-step CSV, as for reference flights
-  int64_t next_frame_ns_ = 0;
-  int64_t frame_period_ns_ = 0;
-  int64_t next_feature_ns_ = 0;
-  int64_t feature_period_ns_ = 0;  // 0: no feature tracking
-  int tracked_features_ = -1;
-  PoseEstimate estimate_;
-  EntranceEstimate entrance_;
-  ReferenceState reference_;
-  std::vector<mission::MissionEvent> pending_events_;
-
   TrackingErrorAccumulator errors_;
   MissionResult result_;
   double t_done_candidate_ = -1.0;
   Vec3 progress_anchor_ = Vec3::Zero();
   double progress_anchor_t_ = 0.0;
   bool over_ = false;
+  double physics_wall_s_ = 0.0;  // wall time in the physics step
   std::chrono::steady_clock::time_point wall_start_;
 };
 

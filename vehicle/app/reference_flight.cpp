@@ -5,7 +5,6 @@
 #include <cmath>
 #include <memory>
 #include <optional>
-#include <thread>
 
 #include "vehicle/app/flight_log.h"
 #include "vehicle/app/simulated_vehicle.h"
@@ -17,19 +16,6 @@ namespace {
 
 // Hover at the start this long before the reference begins, so the flight starts from rest.
 constexpr double kInitialHoverS = 0.5;
-
-// Commanded point's place in the tunnel: the frame for decomposing the error, and whether it counts
-// (inside the tunnel's length; in the open world, along the same reference line).
-TunnelFrame tunnel_frame_at(const sim::World& world, const Vec3& p_cmd, double* s_out) {
-  const sim::SectionQuery q = world.section(p_cmd);
-  *s_out = q.s;
-  TunnelFrame f;
-  f.tangent = q.tangent;
-  f.left = q.left;
-  f.up = q.up;
-  f.inside = q.along == 0.0 && q.s > 0.0 && q.s < world.length();
-  return f;
-}
 
 std::string judge(const SimulatedVehicle& vehicle, bool finished) {
   if (vehicle.crashed()) return "crash";
@@ -48,7 +34,7 @@ bool settled_at(const RigidBodyState& truth, const Vec3& p_end) {
 FlightResult fly_reference(const sim::World& world, const VehicleConfig& config,
                            const FlightOptions& options) {
   const ReferencePlan plan = build_reference_plan(world, options.speed_mps, config.reference);
-  SimulatedVehicle vehicle(world, config, options.seed);
+  SimulatedVehicle vehicle(world, config, options.seed, options.realtime);
   control::Se3Controller controller(config.se3);
   control::TrajectoryServer server(config.trajectory);
   server.hold(world.spec().start_position, world.spec().start_yaw_rad);
@@ -61,7 +47,7 @@ FlightResult fly_reference(const sim::World& world, const VehicleConfig& config,
       std::max(1, static_cast<int>(std::lround(config.run.physics_rate_hz / config.run.control_rate_hz)));
   const int steps_per_log =
       std::max(1, static_cast<int>(std::lround(config.run.physics_rate_hz / config.run.log_rate_hz)));
-  const double control_dt = steps_per_control * vehicle.dt_s();
+  const double control_dt = steps_per_control * vehicle.tick_s();
   const double t_done = kInitialHoverS + plan.trajectory->duration() + config.run.settle_time_s;
   const double t_limit = t_done + config.run.timeout_margin_s;
   const auto wall_start = std::chrono::steady_clock::now();
@@ -81,12 +67,10 @@ FlightResult fly_reference(const sim::World& world, const VehicleConfig& config,
       errors.add(truth.p_world_body - ref.p_world, frame);
       if (csv && step % steps_per_log == 0) csv->write(truth, ref, vehicle.clearance_m(), frame, s);
     }
-    vehicle.step();
+    vehicle.advance();
+    vehicle.take_imu();  // a reference flight flies the true state: its IMU samples go unread
     result.min_clearance_m = std::min(result.min_clearance_m, vehicle.clearance_m());
     const double t = vehicle.true_state().t_s;
-    if (options.realtime) {
-      std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(t));
-    }
     if (vehicle.crashed()) break;
     if (t >= t_done && settled_at(vehicle.true_state(), plan.trajectory->sample(1e9).p)) {
       finished = true;

@@ -1,12 +1,15 @@
 #pragma once
-// The simulated airframe behind the same seams a real one would use: a FlightController to command,
-// IMU samples and (for judging flights only) the true state. The app drives it one physics step at a
-// time on simulated time.
+// The simulated airframe behind the seams a real one implements (vehicle/onboard/airframe.h): the
+// clock, IMU samples and a FlightController to command. Beside the seams, for judging flights only,
+// the true state, the clearance and the contacts.
+#include <chrono>
 #include <cstdint>
-#include <optional>
+#include <vector>
 
 #include "common/types/state.h"
+#include "vehicle/app/flight_metrics.h"
 #include "vehicle/app/vehicle_config.h"
+#include "vehicle/onboard/airframe.h"
 #include "vehicle/sim/flight_controller/sim_flight_controller.h"
 #include "vehicle/sim/physics/imu.h"
 #include "vehicle/sim/physics/quadrotor_sim.h"
@@ -14,19 +17,22 @@
 
 namespace tunnelfly::app {
 
-class SimulatedVehicle {
+class SimulatedVehicle : public onboard::Airframe {
  public:
   // Hovers at the world's start pose. Seeds: physics/aero from seed, IMU from a derived stream.
-  SimulatedVehicle(const sim::World& world, const VehicleConfig& config, uint64_t seed);
+  // With realtime, advance() paces simulated time to the wall clock (the operator demo).
+  SimulatedVehicle(const sim::World& world, const VehicleConfig& config, uint64_t seed,
+                   bool realtime = false);
 
-  FlightController& flight_controller() { return flight_controller_; }
-  // Advances physics by one step of 1/physics_rate_hz: inner loop, motors, rigid body, aero, IMU.
-  void step();
-  double dt_s() const { return dt_s_; }
+  // The seams.
+  double now_s() const override { return quad_.state().t_s; }
+  double tick_s() const override { return dt_s_; }
+  // One physics step of 1/physics_rate_hz: inner loop, motors, rigid body, aero, IMU.
+  void advance() override;
+  std::vector<ImuSample> take_imu() override;
+  FlightController& flight_controller() override { return flight_controller_; }
 
   const RigidBodyState& true_state() const { return quad_.state(); }
-  // The newest IMU sample produced during the last step, if the IMU ticked.
-  const std::optional<ImuSample>& imu() const { return imu_sample_; }
   double clearance_m() const { return quad_.clearance(); }
   const sim::QuadrotorSim& physics() const { return quad_; }
   // The IMU spike of sim.fault.* acts on the samples above.
@@ -43,10 +49,17 @@ class SimulatedVehicle {
   double dt_s_;
   double imu_period_s_;
   double imu_accumulator_s_ = 0.0;
-  std::optional<ImuSample> imu_sample_;
+  std::vector<ImuSample> imu_samples_;  // produced since the last take_imu()
   bool finite_ = true;
+  bool realtime_;
+  std::chrono::steady_clock::time_point wall_start_;
 };
 
 RigidBodyState start_hover_state(const sim::World& world);
+
+// Truth for judging flights: the commanded point's place in the tunnel, the frame the tracking
+// error is decomposed in, and whether it counts (inside the tunnel's length; in the open world,
+// along the same reference line). s_out: arc length along the axis [m].
+TunnelFrame tunnel_frame_at(const sim::World& world, const Vec3& p_cmd, double* s_out = nullptr);
 
 }  // namespace tunnelfly::app

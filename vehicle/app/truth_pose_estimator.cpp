@@ -1,6 +1,7 @@
 #include "vehicle/app/truth_pose_estimator.h"
 
 #include <cmath>
+#include <cstdio>
 
 namespace tunnelfly::app {
 
@@ -14,19 +15,25 @@ void declare_params(ParamSet& p, TruthEstimatorConfig& c) {
                                    "not white at the control rate)"});
   p.add(&c.drift_per_metre, {"estimator.truth.drift_per_metre", 0.0, 0.1, "m/sqrt(m)",
                              "random-walk drift std per sqrt(metre flown): ~1 cm after 10 m"});
+  p.add(&c.imu_timeout_s, {"estimator.imu_timeout_s", 0.005, 1.0, "s",
+                           "an IMU silent for longer makes the estimate unhealthy: 20 periods of "
+                           "the 400 Hz IMU, far beyond its jitter, well inside what an "
+                           "IMU-propagated pose survives"});
 }
 
-TruthPoseEstimator::TruthPoseEstimator(const TruthEstimatorConfig& config, uint64_t seed)
-    : config_(config), rng_(seed) {}
+TruthPoseEstimator::TruthPoseEstimator(const TruthEstimatorConfig& config, uint64_t seed,
+                                       const RigidBodyState& truth)
+    : config_(config), truth_(truth), rng_(seed) {}
 
 Vec3 TruthPoseEstimator::gauss3() { return Vec3(normal_(rng_), normal_(rng_), normal_(rng_)); }
 
-void TruthPoseEstimator::observe_truth(const RigidBodyState& truth) {
-  if (!started_) {
-    started_ = true;
-    last_t_ = truth.t_s;
-    last_p_ = truth.p_world_body;
-  }
+void TruthPoseEstimator::add_imu(const ImuSample& sample) {
+  have_imu_ = true;
+  last_imu_ = sample;
+}
+
+void TruthPoseEstimator::step_errors() {
+  const RigidBodyState& truth = truth_;
   const double dt = std::max(0.0, truth.t_s - last_t_);
   // First-order Gauss-Markov: x' = -x/tau + w, discretised exactly so the stationary std is sigma.
   const double phi = std::exp(-dt / config_.noise_time_constant_s);
@@ -37,10 +44,29 @@ void TruthPoseEstimator::observe_truth(const RigidBodyState& truth) {
   drift_ += config_.drift_per_metre * std::sqrt(flown) * gauss3();
   last_t_ = truth.t_s;
   last_p_ = truth.p_world_body;
+}
 
-  estimate_.state = truth;
-  estimate_.state.p_world_body = truth.p_world_body + p_error_ + drift_;
-  estimate_.state.v_world = truth.v_world + v_error_;
+PoseEstimate TruthPoseEstimator::estimate(double t_s) {
+  if (!started_) {
+    started_ = true;
+    last_t_ = truth_.t_s;
+    last_p_ = truth_.p_world_body;
+    t_first_estimate_s_ = t_s;
+  }
+  step_errors();
+  PoseEstimate e;
+  e.state = truth_;
+  e.state.p_world_body = truth_.p_world_body + p_error_ + drift_;
+  e.state.v_world = truth_.v_world + v_error_;
+  if (have_imu_) e.state.w_body = last_imu_.w_body;
+  const double silent_s = t_s - (have_imu_ ? last_imu_.t_s : t_first_estimate_s_);
+  if (silent_s > config_.imu_timeout_s) {
+    char why[64];
+    std::snprintf(why, sizeof why, "IMU silent for %.3f s", silent_s);
+    e.healthy = false;
+    e.health = why;
+  }
+  return e;
 }
 
 }  // namespace tunnelfly::app

@@ -1,5 +1,4 @@
 #include "vehicle/estimation/entrance_config.h"
-#include "vehicle/estimation/text_format.h"
 
 #include <opencv2/aruco/dictionary.hpp>
 #include <set>
@@ -7,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "common/text/number_format.h"
 #include "common/types/aruco_dictionaries.h"
 
 namespace tunnelfly::estimation {
@@ -14,7 +14,7 @@ namespace {
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
 
-std::string num(double v) { return format_value(v); }
+std::string num(double v) { return text::significant3(v); }
 
 // The shared table (common/types/aruco_dictionaries.h) holds OpenCV's enum values as plain ints.
 static_assert(find_aruco_dictionary("DICT_4X4_50")->opencv_id == cv::aruco::DICT_4X4_50);
@@ -111,11 +111,12 @@ void declare_params(ParamSet& params, EntranceLocalizerConfig& config) {
   declare_lift(params, config.lift);
   const std::string k = "estimation.entrance.";
   for (int i = 0; i < 4; ++i) {
-    params.add_int(&config.expected_ids[i],
-                   {k + "expected_id_" + std::to_string(i), 0, 1023, "1",
-                    "ArUco id of marker " + std::to_string(i) +
-                        " (top-left, top-right, bottom-right, bottom-left); in simulation the world "
-                        "file's markers are the installed ones (a different value is refused)."});
+    params.add_int(
+        &config.expected_ids[i],
+        {k + "expected_id_" + std::to_string(i), 0, 1023, "1",
+         "ArUco id of marker " + std::to_string(i) +
+             " (top-left, top-right, bottom-right, bottom-left); in simulation the world "
+             "file's markers are the installed ones (a different value is refused)."});
   }
   params.add_int(&config.min_detections_per_marker,
                  {k + "min_detections", 1, 1000, "1",

@@ -5,9 +5,9 @@
 #include <map>
 
 #include "common/math/plane_fit.h"
+#include "common/text/number_format.h"
 #include "vehicle/estimation/entrance_localizer.h"
 #include "vehicle/estimation/robust_stats.h"
-#include "vehicle/estimation/text_format.h"
 
 namespace tunnelfly::estimation {
 namespace {
@@ -30,7 +30,7 @@ struct WindowSamples {
   Vec3 p_world_cam_mean = Vec3::Zero();
 };
 
-std::string fmt(double v) { return format_value(v); }
+std::string fmt(double v) { return text::significant3(v); }
 
 std::string id_list(const std::array<int, 4>& ids) {
   std::string out;
@@ -227,8 +227,7 @@ EntranceEstimate estimate_entrance(const std::deque<FrameDetections>& frames,
     results.push_back(robust_marker(s, config));
     e.markers.push_back(results.back().observation);
     e.spread_m = std::max(e.spread_m, results.back().observation.spread_m);
-    e.standard_error_m =
-        std::max(e.standard_error_m, results.back().observation.standard_error_m);
+    e.standard_error_m = std::max(e.standard_error_m, results.back().observation.standard_error_m);
   }
   if (!problems.empty()) {
     e.status = join(problems, "; ") + ignored_note(w, config);
@@ -252,8 +251,8 @@ EntranceEstimate estimate_entrance(const std::deque<FrameDetections>& frames,
   e.valid = true;
   e.confidence = confidence_of(e, config);
   e.status = "ok: 4 markers, " + std::to_string(e.detections) + " frames, spread " +
-             fmt(e.spread_m) + " m, standard error " + fmt(e.standard_error_m) + " m, plane rms " + fmt(e.plane_rms_m) + " m" +
-             ignored_note(w, config);
+             fmt(e.spread_m) + " m, standard error " + fmt(e.standard_error_m) + " m, plane rms " +
+             fmt(e.plane_rms_m) + " m" + ignored_note(w, config);
   return e;
 }
 

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "vehicle/estimation/text_format.h"
+#include "common/text/number_format.h"
 
 namespace tunnelfly::estimation {
 namespace {
@@ -104,8 +104,9 @@ void validate(const FeatureTrackerConfig& config) {
   for (const ParamSpec& spec : params.specs()) {
     const double v = params.get(spec.key);
     if (!std::isfinite(v) || v < spec.min_value || v > spec.max_value) {
-      fail("FeatureTrackerConfig: " + spec.key + " = " + format_value(v) + " is outside [" +
-           format_value(spec.min_value) + ", " + format_value(spec.max_value) + "] " + spec.unit);
+      fail("FeatureTrackerConfig: " + spec.key + " = " + text::significant3(v) + " is outside [" +
+           text::significant3(spec.min_value) + ", " + text::significant3(spec.max_value) + "] " +
+           spec.unit);
     }
   }
   if (config.klt_window_px % 2 == 0) {
@@ -150,8 +151,8 @@ void FeatureTracker::Impl::check_frame(const GreyFrame& frame) const {
          std::to_string(expected));
   }
   if (!(k.fx > 0.0) || !(k.fy > 0.0)) {
-    fail("FeatureTracker::track: frame.intrinsics fx = " + format_value(k.fx) +
-         ", fy = " + format_value(k.fy) + " must be > 0 (used by the RANSAC)");
+    fail("FeatureTracker::track: frame.intrinsics fx = " + text::significant3(k.fx) +
+         ", fy = " + text::significant3(k.fy) + " must be > 0 (used by the RANSAC)");
   }
   const int processed_w = k.width / config.downscale, processed_h = k.height / config.downscale;
   if (processed_w < config.klt_window_px || processed_h < config.klt_window_px) {
@@ -168,8 +169,8 @@ void FeatureTracker::Impl::check_frame(const GreyFrame& frame) const {
          " (call reset() when the camera changes)");
   }
   if (!(frame.t_s > previous_t_s)) {
-    fail("FeatureTracker::track: frame.t_s = " + format_value(frame.t_s) +
-         " s is not after the previous frame's " + format_value(previous_t_s) + " s");
+    fail("FeatureTracker::track: frame.t_s = " + text::significant3(frame.t_s) +
+         " s is not after the previous frame's " + text::significant3(previous_t_s) + " s");
   }
 }
 

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "common/math/plane_fit.h"
-#include "vehicle/estimation/text_format.h"
+#include "common/text/number_format.h"
 
 namespace tunnelfly::estimation {
 namespace {
@@ -187,8 +187,8 @@ MarkerLift lift_marker(const std::array<Pixel, 4>& corners_px, const RegisteredD
     return lift;
   }
   if (plane.rms_residual > config.max_local_plane_rms_m) {
-    lift.reason = "local plane rms " + format_value(plane.rms_residual) + " m > " +
-                  format_value(config.max_local_plane_rms_m) + " m";
+    lift.reason = "local plane rms " + text::significant3(plane.rms_residual) + " m > " +
+                  text::significant3(config.max_local_plane_rms_m) + " m";
     return lift;
   }
   bool ok = intersect_ray(quad_center(corners_px), grey_k, plane, config.min_ray_plane_cos,

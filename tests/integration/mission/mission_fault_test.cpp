@@ -109,9 +109,10 @@ TEST(MissionFaults, DepthNoiseBurstBeyondTheSensorIsNotMappedAndCausesNoContact)
   EXPECT_GE(r.map_stale_warnings, 1);
 }
 
-// Honest about today's seam: the IMU samples are produced but no onboard module reads them (the
-// pose estimate comes from TruthPoseEstimator), so the spike must change nothing.
-TEST(MissionFaults, ImuSpikeIsNotReadOnboardSoTheFlightIsUnchanged) {
+// Honest about today's seam: the estimator (TruthPoseEstimator) reads the IMU only for the body
+// rate and its health, and nothing downstream flies on the estimated rate, so the spike must change
+// nothing in the flight.
+TEST(MissionFaults, ImuSpikeReachesOnlyTheEstimatedRateSoTheFlightIsUnchanged) {
   const MissionResult r = fly({at("sim.fault.imu_spike_start_s", kBendStartS + 0.5),
                                "sim.fault.imu_spike_duration_s=0.02"});
   expect_safe_success(r, "IMU spike");

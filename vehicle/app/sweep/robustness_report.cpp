@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 
+#include "common/text/number_format.h"
 #include "vehicle/app/sweep/flight_artefacts.h"
 #include "vehicle/sim/worldgen/reason_tally.h"
 
@@ -17,10 +18,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // NaN (a figure the flight never had) prints as `missing`: "" in CSV, "-" in markdown.
 std::string fmt(const char* format, double v, const char* missing = "") {
-  if (!std::isfinite(v)) return missing;
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), format, v);
-  return buf;
+  return std::isfinite(v) ? text::format_number(format, v) : missing;
 }
 
 // The mission reports "no estimate" as -1 for the entrance errors.

@@ -6,6 +6,8 @@
 #include <functional>
 #include <map>
 
+#include "common/text/number_format.h"
+
 namespace tunnelfly::app {
 namespace {
 
@@ -26,12 +28,6 @@ struct SpeedAccumulator {
   AxisSamples tunnel, open;
   std::vector<double> max_lateral;
 };
-
-std::string fmt(const char* format, double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), format, v);
-  return buf;
-}
 
 // Per speed over the flights `tunnel` selects, with the open-air medians of those `open` selects.
 std::vector<SpeedSummary> summarise_speeds(const std::vector<SweepFlight>& flights,
@@ -99,11 +95,14 @@ void write_flights_csv(std::ostream& out, const std::vector<SweepFlight>& flight
          "rmse_vertical_m,max_lateral_error_m,min_clearance_m,duration_s,samples\n";
   for (const SweepFlight& f : flights) {
     const FlightResult& r = f.result;
-    out << f.world << ',' << fmt("%.3f", f.speed_mps) << ',' << f.seed << ',' << r.outcome << ','
-        << r.wall_contacts << ',' << fmt("%.6f", r.rmse.longitudinal) << ','
-        << fmt("%.6f", r.rmse.lateral) << ',' << fmt("%.6f", r.rmse.vertical) << ','
-        << fmt("%.6f", r.max_lateral_error_m) << ',' << fmt("%.6f", r.min_clearance_m) << ','
-        << fmt("%.3f", r.duration_s) << ',' << r.rmse.samples << '\n';
+    out << f.world << ',' << text::format_number("%.3f", f.speed_mps) << ',' << f.seed << ','
+        << r.outcome << ',' << r.wall_contacts << ','
+        << text::format_number("%.6f", r.rmse.longitudinal) << ','
+        << text::format_number("%.6f", r.rmse.lateral) << ','
+        << text::format_number("%.6f", r.rmse.vertical) << ','
+        << text::format_number("%.6f", r.max_lateral_error_m) << ','
+        << text::format_number("%.6f", r.min_clearance_m) << ','
+        << text::format_number("%.3f", r.duration_s) << ',' << r.rmse.samples << '\n';
   }
 }
 
@@ -112,11 +111,11 @@ void write_summary_table(std::ostream& out, const std::vector<SpeedSummary>& row
       << "| speed m/s | flights | fail % | tunnel lon | lat | ver | open lon | lat | ver "
          "| diff lon | lat | ver | max lat cm | min clear cm |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  auto cm = [](double m) { return fmt("%.1f", 100.0 * m); };
+  auto cm = [](double m) { return text::format_number("%.1f", 100.0 * m); };
   for (const SpeedSummary& r : rows) {
     const AxisFigures& t = r.tunnel_median_rmse;
-    out << "| " << fmt("%.1f", r.speed_mps) << " | " << r.flights << " | "
-        << fmt("%.0f", 100.0 * r.fail_rate())
+    out << "| " << text::format_number("%.1f", r.speed_mps) << " | " << r.flights << " | "
+        << text::format_number("%.0f", 100.0 * r.fail_rate())
         << (r.timeouts ? " (+" + std::to_string(r.timeouts) + " timeout)" : "") << " | "
         << cm(t.longitudinal) << " | " << cm(t.lateral) << " | " << cm(t.vertical);
     if (r.open_median_rmse) {
@@ -137,18 +136,21 @@ void write_summary_csv(std::ostream& out, const std::vector<SpeedSummary>& rows)
          "open_lon_m,open_lat_m,open_ver_m,median_max_lateral_m,min_clearance_m\n";
   for (const SpeedSummary& r : rows) {
     const AxisFigures& t = r.tunnel_median_rmse;
-    out << fmt("%.3f", r.speed_mps) << ',' << r.flights << ',' << r.failures << ',' << r.timeouts
-        << ',' << fmt("%.3f", r.fail_rate()) << ',' << fmt("%.6f", t.longitudinal) << ','
-        << fmt("%.6f", t.lateral) << ',' << fmt("%.6f", t.vertical) << ',';
+    out << text::format_number("%.3f", r.speed_mps) << ',' << r.flights << ',' << r.failures << ','
+        << r.timeouts << ',' << text::format_number("%.3f", r.fail_rate()) << ','
+        << text::format_number("%.6f", t.longitudinal) << ','
+        << text::format_number("%.6f", t.lateral) << ',' << text::format_number("%.6f", t.vertical)
+        << ',';
     if (r.open_median_rmse) {
       const AxisFigures& o = *r.open_median_rmse;
-      out << fmt("%.6f", o.longitudinal) << ',' << fmt("%.6f", o.lateral) << ','
-          << fmt("%.6f", o.vertical);
+      out << text::format_number("%.6f", o.longitudinal) << ','
+          << text::format_number("%.6f", o.lateral) << ','
+          << text::format_number("%.6f", o.vertical);
     } else {
       out << ",,";
     }
-    out << ',' << fmt("%.6f", r.tunnel_median_max_lateral_m) << ','
-        << fmt("%.6f", r.tunnel_min_clearance_m) << '\n';
+    out << ',' << text::format_number("%.6f", r.tunnel_median_max_lateral_m) << ','
+        << text::format_number("%.6f", r.tunnel_min_clearance_m) << '\n';
   }
 }
 
