@@ -195,8 +195,8 @@ MissionResult fly_mission_linked(const sim::World& world, const VehicleConfig& c
   transport::VehicleLinkConfig link_config = config.link;
   link_config.vehicle_id = vehicle_id;
   // The slider range the ground offers is the range the mission accepts.
-  link_config.speed_min_mps = config.mission.speed_min_mps;
-  link_config.speed_max_mps = config.mission.speed_max_mps;
+  link_config.speed_min_mps = config.onboard.mission.speed_min_mps;
+  link_config.speed_max_mps = config.onboard.mission.speed_max_mps;
   transport::VehicleLink link(link_config);
   GroundBridge bridge(config.bridge, link, vehicle_id);
   MissionFlight flight(world, config, options);

@@ -27,17 +27,8 @@ estimation::EntranceLocalizerConfig with_world_markers(estimation::EntranceLocal
 }  // namespace
 
 onboard::OnboardConfig onboard_config(const VehicleConfig& v, const sim::World& world) {
-  onboard::OnboardConfig c;
-  c.control_rate_hz = v.run.control_rate_hz;
-  c.feature_rate_hz = v.run.feature_rate_hz;
-  c.se3 = v.se3;
-  c.trajectory = v.trajectory;
-  c.mapping = v.mapping;
-  c.depth_quality = v.depth_quality;
-  c.entrance = with_world_markers(v.entrance, world);
-  c.features = v.features;
-  c.planner = v.planner;
-  c.mission = v.mission;
+  onboard::OnboardConfig c = v.onboard;
+  c.entrance = with_world_markers(c.entrance, world);
   return c;
 }
 

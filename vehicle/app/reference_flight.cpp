@@ -35,8 +35,8 @@ FlightResult fly_reference(const sim::World& world, const VehicleConfig& config,
                            const FlightOptions& options) {
   const ReferencePlan plan = build_reference_plan(world, options.speed_mps, config.reference);
   SimulatedVehicle vehicle(world, config, options.seed, options.realtime);
-  control::Se3Controller controller(config.se3);
-  control::TrajectoryServer server(config.trajectory);
+  control::Se3Controller controller(config.onboard.se3);
+  control::TrajectoryServer server(config.onboard.trajectory);
   server.hold(world.spec().start_position, world.spec().start_yaw_rad);
   server.set_trajectory(plan.trajectory, kInitialHoverS);
 
@@ -44,7 +44,7 @@ FlightResult fly_reference(const sim::World& world, const VehicleConfig& config,
   if (!options.log_dir.empty()) csv.emplace(options.log_dir + "/flight.csv");
 
   const int steps_per_control =
-      std::max(1, static_cast<int>(std::lround(config.run.physics_rate_hz / config.run.control_rate_hz)));
+      std::max(1, static_cast<int>(std::lround(config.run.physics_rate_hz / config.onboard.control_rate_hz)));
   const int steps_per_log =
       std::max(1, static_cast<int>(std::lround(config.run.physics_rate_hz / config.run.log_rate_hz)));
   const double control_dt = steps_per_control * vehicle.tick_s();

@@ -6,8 +6,6 @@ void declare_params(ParamSet& p, RunConfig& c) {
   p.add(&c.physics_rate_hz, {"run.physics_rate_hz", 500.0, 5000.0, "Hz",
                              "RK4 integration rate; >= 500 Hz resolves the ~30 ms motor lag and the "
                              "rate loop (public simulators use 240 Hz-1 kHz)"});
-  p.add(&c.control_rate_hz, {"run.control_rate_hz", 100.0, 1000.0, "Hz",
-                             "SE(3) controller and trajectory-server sampling rate (>= 100 Hz)"});
   p.add(&c.log_rate_hz, {"run.log_rate_hz", 1.0, 1000.0, "Hz",
                          "rows per second of the per-step CSV written with --log-dir"});
   p.add(&c.settle_time_s, {"run.settle_time_s", 0.0, 30.0, "s",
@@ -20,10 +18,6 @@ void declare_params(ParamSet& p, RunConfig& c) {
   p.add(&c.stuck_window_s, {"run.stuck_window_s", 1.0, 120.0, "s",
                             "autonomous mission: moving less than 5 cm for this long while flying "
                             "an approach or the tunnel is 'stuck'"});
-  p.add(&c.feature_rate_hz, {"run.feature_rate_hz", 0.0, 30.0, "Hz",
-                             "VIO front-end (KLT) tracking on rendered grey frames, for the paper's "
-                             "tracked-features metric; 0 = off: a blurred 640x480 grey frame costs "
-                             "~45 ms of CPU, so the speed-selection experiments turn it on (30)"});
 }
 
 void declare_params(ParamSet& p, ReferencePlanConfig& c) {
@@ -45,18 +39,11 @@ void declare_all_params(ParamSet& params, VehicleConfig& c) {
   sim::declare_params(params, c.aero);
   sim::declare_params(params, c.imu);
   sim::declare_params(params, c.flight_controller);
-  control::declare_params(params, c.se3);
-  control::declare_params(params, c.trajectory);
+  sim::declare_params(params, c.camera);
   declare_params(params, c.run);
   declare_params(params, c.reference);
+  onboard::declare_params(params, c.onboard);
   declare_params(params, c.estimator);
-  sim::declare_params(params, c.camera);
-  mapping::declare_params(params, c.mapping);
-  mapping::declare_params(params, c.depth_quality);
-  estimation::declare_params(params, c.entrance);
-  estimation::declare_params(params, c.features);
-  planning::declare_params(params, c.planner);
-  mission::declare_params(params, c.mission);
   transport::declare_params(params, c.link);
   declare_params(params, c.bridge);
   sim::declare_params(params, c.faults);

@@ -6,17 +6,10 @@
 #include "vehicle/app/ground_bridge_config.h"
 #include "vehicle/app/reference_trajectory.h"
 #include "vehicle/app/truth_pose_estimator.h"
-#include "vehicle/estimation/entrance_config.h"
-#include "vehicle/estimation/feature_tracker.h"
-#include "vehicle/mapping/depth_quality.h"
-#include "vehicle/mapping/mapping_config.h"
-#include "vehicle/mission/mission_config.h"
-#include "vehicle/planning/tunnel_planner.h"
+#include "vehicle/onboard/onboard_stack.h"
 #include "vehicle/sim/faults/fault_schedule.h"
 #include "vehicle/sim/sensors/camera_config.h"
 #include "vehicle/transport/vehicle_link.h"
-#include "vehicle/control/se3_controller.h"
-#include "vehicle/control/trajectory_server.h"
 #include "vehicle/sim/flight_controller/sim_flight_controller.h"
 #include "vehicle/sim/physics/aero.h"
 #include "vehicle/sim/physics/imu.h"
@@ -24,16 +17,15 @@
 
 namespace tunnelfly::app {
 
-// The scheduler's rates and the flight's time limits.
+// The simulation's physics and log rates and the flight's time limits (the onboard rates are in
+// onboard::OnboardConfig).
 struct RunConfig {
-  double physics_rate_hz = 1000.0;  // rigid-body integration (RK4)
-  double control_rate_hz = 200.0;  // SE(3) controller + trajectory server sampling
+  double physics_rate_hz = 1000.0;  // rigid-body integration (RK4): the airframe's base tick
   double log_rate_hz = 50.0;      // per-step CSV rows
   double settle_time_s = 2.0;    // hover after the trajectory ends before the flight is judged
   double timeout_margin_s = 15.0; // extra time beyond the plan before a flight counts as timed out
   double mission_time_limit_s = 150.0;  // autonomous mission: simulated time before a timeout
   double stuck_window_s = 8.0;        // autonomous mission: no progress for this long = stuck
-  double feature_rate_hz = 0.0;       // VIO front-end tracking rate on grey frames (0 = off)
 };
 void declare_params(ParamSet& params, RunConfig& config);
 void declare_params(ParamSet& params, ReferencePlanConfig& config);
@@ -43,19 +35,12 @@ struct VehicleConfig {
   sim::AeroParams aero;
   sim::ImuParams imu;
   sim::SimFlightControllerConfig flight_controller;
-  control::Se3ControllerConfig se3;
-  control::TrajectoryServerConfig trajectory;
+  sim::RgbdCameraConfig camera;
   RunConfig run;
   ReferencePlanConfig reference;
-  // Onboard stack of the autonomous mission.
-  TruthEstimatorConfig estimator;
-  sim::RgbdCameraConfig camera;
-  mapping::MapperConfig mapping;
-  mapping::DepthQualityConfig depth_quality;
-  estimation::EntranceLocalizerConfig entrance;
-  estimation::FeatureTrackerConfig features;
-  planning::PlannerConfig planner;
-  mission::MissionConfig mission;
+  // The onboard stack (estimation, mapping, planning, control, mission and its scheduler's rates).
+  onboard::OnboardConfig onboard;
+  TruthEstimatorConfig estimator;  // the debugging pose estimator of the simulation
   // The adapter to the ground station.
   transport::VehicleLinkConfig link;
   GroundBridgeConfig bridge;

@@ -4,6 +4,7 @@
 tunnelfly_module(onboard
   SOURCES
     cost_stats.cpp
+    onboard_config.cpp
     onboard_stack.cpp
   PUBLIC_LIBS
     tunnelfly::common tunnelfly::control tunnelfly::estimation tunnelfly::mapping

@@ -16,12 +16,6 @@ mission::MissionConfig with_speed(mission::MissionConfig c, double speed_mps) {
 
 }  // namespace
 
-planning::PlannerConfig planner_on_map(planning::PlannerConfig c,
-                                       const mapping::MapperConfig& mapping) {
-  c.center_line.voxel_size_m = mapping.map.resolution_m;
-  return c;
-}
-
 OnboardStack::OnboardStack(const OnboardConfig& config, const MissionSetup& setup,
                            Airframe& airframe, RgbdCameraDriver& camera, PoseEstimator& estimator)
     : airframe_(airframe),

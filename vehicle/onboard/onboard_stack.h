@@ -9,7 +9,6 @@
 // worker, vehicle/mapping/mapping_pipeline.h) change nothing on the airframe's clock.
 #include <chrono>
 #include <cstdint>
-#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -17,48 +16,16 @@
 #include "common/types/entrance.h"
 #include "common/types/estimator.h"
 #include "common/types/mission.h"
-#include "vehicle/control/se3_controller.h"
 #include "vehicle/control/trajectory_server.h"
 #include "vehicle/estimation/entrance_localizer.h"
-#include "vehicle/estimation/feature_tracker.h"
-#include "vehicle/mapping/depth_quality.h"
 #include "vehicle/mapping/mapping_pipeline.h"
 #include "vehicle/mission/mission.h"
 #include "vehicle/onboard/airframe.h"
 #include "vehicle/onboard/cost_stats.h"
+#include "vehicle/onboard/onboard_config.h"
 #include "vehicle/planning/tunnel_planner.h"
 
 namespace tunnelfly::onboard {
-
-// Every onboard module's configuration, and the scheduler's own rates.
-struct OnboardConfig {
-  double control_rate_hz = 200.0;  // SE(3) controller, trajectory server and mission
-  double feature_rate_hz = 0.0;    // feature tracking on grey frames (0 = off)
-  control::Se3ControllerConfig se3;
-  control::TrajectoryServerConfig trajectory;
-  mapping::MapperConfig mapping;
-  mapping::DepthQualityConfig depth_quality;
-  estimation::EntranceLocalizerConfig entrance;  // the installed markers included
-  estimation::FeatureTrackerConfig features;
-  planning::PlannerConfig planner;  // its voxel is the map's (see planner_on_map)
-  mission::MissionConfig mission;
-};
-
-// What the mission knows before it flies: where it rests, the tunnel it is sent into, the speed.
-struct MissionSetup {
-  Vec3 p_world_start = Vec3::Zero();  // the vehicle holds here until it takes off [m]
-  double yaw_start_rad = 0.0;
-  double tunnel_dimension_m = 0.6;  // the tunnel's nominal size D [m]
-  double speed_mps = 1.0;           // desired speed the mission starts with (operator may change)
-  bool auto_confirm = false;        // confirm the entrance without an operator
-  // Fault injection only (sim.fault.mapping_stall): while true the mapping worker takes no frame.
-  std::function<bool(double t_s)> mapping_stalled;
-};
-
-// The planner's voxel is the map's (one parameter, mapping.map.resolution_m): build every planner
-// that plans on a map from this.
-planning::PlannerConfig planner_on_map(planning::PlannerConfig config,
-                                       const mapping::MapperConfig& mapping);
 
 // What the onboard modules cost and saw, for the flight's summary.
 struct OnboardStats {

@@ -56,8 +56,8 @@ void bench_world(const std::string& name, int reps) {
   const app::VehicleConfig config = perception_testing::default_vehicle_config();
   const sim::World world(sim::resolve_world(name));
   sim::RgbdCamera camera(world, config.camera, 1);
-  mapping::Mapper mapper(config.mapping);
-  planning::TunnelPlanner planner(app::planner_on_map(config.planner, config.mapping));
+  mapping::Mapper mapper(config.onboard.mapping);
+  planning::TunnelPlanner planner(app::planner_on_map(config.onboard.planner, config.onboard.mapping));
   const auto states = perception_testing::reference_body_states(world, 1.0, config.reference, 30.0);
   std::vector<double> places = {1.0, 2.5, 4.0};
   Samples samples;

@@ -65,7 +65,7 @@ void print_row(const char* name, const Samples& s) {
 
 estimation::EntranceLocalizerConfig entrance_config(const app::VehicleConfig& config,
                                                     const sim::World& world) {
-  estimation::EntranceLocalizerConfig c = config.entrance;
+  estimation::EntranceLocalizerConfig c = config.onboard.entrance;
   const sim::MarkerSpec& markers = *world.spec().markers;
   c.detector.dictionary = estimation::dictionary_from_name(markers.dictionary);
   for (int i = 0; i < 4; ++i) c.expected_ids[i] = markers.ids.at(i);
@@ -97,7 +97,7 @@ void run() {
 
   // Depth render and map insert over the whole flight (the same frames feed the map).
   sim::RgbdCamera camera(world, config.camera, 7);
-  mapping::Mapper mapper(config.mapping);
+  mapping::Mapper mapper(config.onboard.mapping);
   Samples depth, insert;
   std::vector<double> lift, filter, octo, edf;
   for (const RigidBodyState& state : states) {

@@ -108,8 +108,8 @@ void run_world(const std::string& name, const std::vector<std::string>& override
   app::declare_all_params(params, config);
   for (const std::string& o : overrides) params.apply_override(o);
   sim::RgbdCamera camera(world, config.camera, 2);
-  mapping::Mapper mapper(config.mapping);
-  planning::TunnelPlanner planner(app::planner_on_map(config.planner, config.mapping));
+  mapping::Mapper mapper(config.onboard.mapping);
+  planning::TunnelPlanner planner(app::planner_on_map(config.onboard.planner, config.onboard.mapping));
   const double v_des = 1.0, dimension = world.spec().size_m;
   const double approach_m = (world.spec().start_position - world.entrance_center()).norm();
   const double frame_m = v_des / config.camera.rate_hz;

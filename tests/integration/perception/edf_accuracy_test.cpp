@@ -35,11 +35,11 @@ class EdfAccuracy : public ::testing::TestWithParam<std::string> {};
 TEST_P(EdfAccuracy, EdfMatchesExactDistanceWithinOneVoxelRms) {
   const sim::World world(sim::resolve_world(GetParam()));
   const app::VehicleConfig config = default_vehicle_config();
-  ASSERT_DOUBLE_EQ(config.mapping.map.resolution_m, kVoxelM);
+  ASSERT_DOUBLE_EQ(config.onboard.mapping.map.resolution_m, kVoxelM);
   const std::vector<RigidBodyState> states =
       reference_body_states(world, kSpeedMps, config.reference, config.camera.rate_hz);
   sim::RgbdCamera camera(world, config.camera, 7);
-  mapping::Mapper mapper(config.mapping);
+  mapping::Mapper mapper(config.onboard.mapping);
 
   std::size_t next_checkpoint = 0;
   for (const RigidBodyState& state : states) {

@@ -22,21 +22,6 @@ double other_value(const ParamSpec& s) {
   return v;
 }
 
-// What the onboard modules were given, under the same keys their declare_params use.
-void declare_onboard(ParamSet& p, onboard::OnboardConfig& c, RunConfig& rates) {
-  control::declare_params(p, c.se3);
-  control::declare_params(p, c.trajectory);
-  mapping::declare_params(p, c.mapping);
-  mapping::declare_params(p, c.depth_quality);
-  estimation::declare_params(p, c.entrance);
-  estimation::declare_params(p, c.features);
-  planning::declare_params(p, c.planner);
-  mission::declare_params(p, c.mission);
-  rates.control_rate_hz = c.control_rate_hz;
-  rates.feature_rate_hz = c.feature_rate_hz;
-  declare_params(p, rates);
-}
-
 TEST(ParameterPlumbing, EveryOnboardValueTheUserSetsReachesTheModulesUnchanged) {
   const sim::World world(sim::resolve_world("straight"));
   VehicleConfig config;
@@ -52,10 +37,10 @@ TEST(ParameterPlumbing, EveryOnboardValueTheUserSetsReachesTheModulesUnchanged) 
     user.set("estimation.entrance.expected_id_" + std::to_string(i), m.ids[i]);
   ASSERT_NO_THROW(check_marker_overrides(user, world.spec()));
 
+  // What the onboard modules are given, read back under the keys their declarations use.
   onboard::OnboardConfig given = onboard_config(config, world);
   ParamSet seen;
-  RunConfig rates = config.run;
-  declare_onboard(seen, given, rates);
+  onboard::declare_params(seen, given);
   int compared = 0;
   for (const ParamSpec& s : seen.specs()) {
     EXPECT_EQ(seen.get(s.key), user.get(s.key)) << s.key << " was overwritten after parsing";
