@@ -6,6 +6,8 @@ find_package(Ceres 2.1 REQUIRED CONFIG)
 tunnelfly_module(planning
   SOURCES
     center_line.cpp
+    center_line_geometry.cpp
+    center_line_walk.cpp
     bspline_cost_terms.cpp
     bspline_optimizer.cpp
     final_trajectory.cpp

@@ -12,8 +12,12 @@
 
 #include "common/math/plane_fit.h"
 #include "common/params/param_table.h"
+#include "vehicle/planning/center_line_geometry.h"
 
 namespace tunnelfly::planning {
+
+using namespace center_line_detail;
+
 namespace {
 
 using C = CenterLineConfig;
@@ -98,80 +102,6 @@ const std::vector<ParamField<C>>& table() {
        "Seed of the sphere sampler's random rotations (std::mt19937_64): same seed, same line."},
   };
   return fields;
-}
-
-std::string describe(const std::string& what, double value, const std::string& limit) {
-  std::ostringstream os;
-  os << what << " = " << value << " " << limit;
-  return os.str();
-}
-
-// Orthonormal e1, e2 completing the unit vector dir to a right-handed frame (dir, e1, e2).
-void complete_frame(const Vec3& dir, Vec3* e1, Vec3* e2) {
-  const Vec3 helper = std::abs(dir.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
-  *e1 = helper.cross(dir).normalized();
-  *e2 = dir.cross(*e1);
-}
-
-// A fitted normal or axis has no sign: the one pointing along the travel direction.
-Vec3 oriented_like(const Vec3& v, const Vec3& dir) { return v.dot(dir) < 0.0 ? Vec3(-v) : v; }
-
-double angle_between(const Vec3& a, const Vec3& b) {  // unit vectors [rad]
-  return std::acos(std::clamp(a.dot(b), -1.0, 1.0));
-}
-
-// The 8 points of the circle of `radius` around p in the plane normal to dir.
-std::array<Vec3, 8> ring_points(const Vec3& p_world, const Vec3& dir, double radius) {
-  Vec3 e1, e2;
-  complete_frame(dir, &e1, &e2);
-  std::array<Vec3, 8> ring;
-  for (size_t i = 0; i < ring.size(); ++i) {
-    const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / ring.size();
-    ring[i] = p_world + radius * (std::cos(a) * e1 + std::sin(a) * e2);
-  }
-  return ring;
-}
-
-// Points of the cross-section ring of `radius` about p_world (normal to dir) in unknown space. The
-// EDF measures distance to observed walls only, so a large EDF next to unobserved space (the inner
-// side of a bend not yet seen) is a map frontier, not a tunnel end.
-int unknown_on_ring(const Vec3& p_world, const Vec3& dir, double radius,
-                    const mapping::DistanceField& field) {
-  int unknown = 0;
-  for (const Vec3& q : ring_points(p_world, dir, radius)) unknown += field.is_known(q) ? 0 : 1;
-  return unknown;
-}
-
-double min_distance_on_ring(const Vec3& p_world, const Vec3& dir, double radius,
-                            const mapping::DistanceField& field) {
-  double d = std::numeric_limits<double>::infinity();
-  for (const Vec3& q : ring_points(p_world, dir, radius)) d = std::min(d, field.distance(q));
-  return d;
-}
-
-void check_input(const CenterLineInput& input) {
-  if (!input.p_start_world.allFinite() || !input.v_start_world.allFinite() ||
-      !input.dir_hint_world.allFinite()) {
-    throw std::invalid_argument(
-        "CenterLineExtractor: p_start_world / v_start_world / dir_hint_world not finite");
-  }
-  if (!std::isfinite(input.plan_range_m)) {
-    throw std::invalid_argument("CenterLineExtractor: plan_range_m not finite");
-  }
-  if (!(input.tunnel_dimension_m > 0.0) || !std::isfinite(input.tunnel_dimension_m)) {
-    throw std::invalid_argument(describe("CenterLineExtractor: tunnel_dimension_m",
-                                         input.tunnel_dimension_m, "must be > 0"));
-  }
-  if (!(input.v_des_mps > 0.0) || !std::isfinite(input.v_des_mps)) {
-    throw std::invalid_argument(
-        describe("CenterLineExtractor: v_des_mps", input.v_des_mps, "must be > 0"));
-  }
-}
-
-double polyline_length(const std::vector<Vec3>& points) {
-  double length = 0.0;
-  for (size_t i = 1; i < points.size(); ++i) length += (points[i] - points[i - 1]).norm();
-  return length;
 }
 
 }  // namespace
@@ -287,18 +217,6 @@ CenterLineExtractor::Descent CenterLineExtractor::sphere_gradient_descend(
   if (d <= config_.descent_tolerance_m) return Descent::kOnSurface;
   return field.gradient(q).norm() < 1e-6 ? Descent::kFlatField : Descent::kStepCap;
 }
-
-struct CenterLineExtractor::StepResult {
-  bool ok = false;
-  CenterLineStop stop = CenterLineStop::kDegenerate;
-  std::string detail;  // why there is no direction (ok false) or why a fallback was needed
-  Vec3 dir = Vec3::UnitX();
-  int samples = 0;
-  // Set when the direction did not come from a clean plane fit: the kind of fallback.
-  std::string fallback;
-  bool walls_lost = false;  // the fallback was for too few samples reaching any wall
-  std::string note;         // a clean step found by other means than the plane fit
-};
 
 CenterLineExtractor::StepResult CenterLineExtractor::next_direction(
     const Vec3& p_world, const Vec3& dir, const Vec3& fallback_dir, double edf,
@@ -435,8 +353,8 @@ std::optional<Vec3> CenterLineExtractor::axis_from_wall_normals(const std::vecto
 bool CenterLineExtractor::wall_normal_direction(const std::vector<Vec3>& on_wall,
                                                 const Vec3& center_world, double radius,
                                                 const Vec3& dir,
-                                                const mapping::DistanceField& field,
-                                                StepResult* r, const char* note) const {
+                                                const mapping::DistanceField& field, StepResult* r,
+                                                const char* note) const {
   double spread = 0.0;
   const std::optional<Vec3> found =
       axis_from_wall_normals(on_wall, center_world, radius, field, &spread);
@@ -505,229 +423,6 @@ Vec3 CenterLineExtractor::step_direction(const std::vector<Vec3>& waypoints,
 Vec3 CenterLineExtractor::blended(const Vec3& found, const Vec3& dir) const {
   const double blend = config_.direction_blend_new;
   return (blend * found + (1.0 - blend) * dir).normalized();
-}
-
-namespace {
-
-// Fallback (and wall-normal) steps of one line, by kind, with the first occurrence's numbers.
-class FallbackNotes {
- public:
-  void add(const std::string& kind, const std::string& detail, size_t waypoint) {
-    auto [it, inserted] = kinds_.try_emplace(kind, Entry{0, waypoint, detail});
-    ++it->second.count;
-  }
-  std::string str() const {
-    std::ostringstream os;
-    for (const auto& [kind, e] : kinds_) {
-      if (os.tellp() > 0) os << "; ";
-      os << kind << " x" << e.count << " (first at waypoint " << e.first_waypoint << ": "
-         << e.detail << ")";
-    }
-    return os.str();
-  }
-
- private:
-  struct Entry {
-    int count;
-    size_t first_waypoint;
-    std::string detail;
-  };
-  std::map<std::string, Entry> kinds_;
-};
-
-}  // namespace
-
-bool CenterLineExtractor::sees_unobserved_space(const Ascent& at, const Vec3& dir,
-                                                const mapping::DistanceField& field,
-                                                std::string* why) const {
-  // The EDF is the distance to observed walls only. Where part of a waypoint's inscribed sphere
-  // is unobserved (the inner wall just past a bend the camera has not looked into, the far end
-  // of a map that stopped updating) the wall may be right there: the EDF there is too large, its
-  // ridge leans toward the unseen side and a line built on it runs into that wall (measured:
-  // waypoints 0.1-0.2 m off the axis of a 0.6 m tube). Such a point is the map's frontier.
-  // Half the EDF: mid-way to the walls, where every ray to them passes. Nearer the walls small
-  // unobserved pockets are normal (grazing rays, corners) and say nothing about a missing wall:
-  // a ring one voxel inside the EDF found one somewhere in 14 of 164 worlds, each then STUCK.
-  const double radius = 0.5 * at.distance_m;
-  if (radius < config_.voxel_size_m) return false;  // against a wall: the sphere is all but empty
-  const int unknown = unknown_on_ring(at.p_world, dir, radius, field);
-  if (unknown == 0) return false;
-  *why = std::to_string(unknown) + " of 8 points of the cross-section ring of radius " +
-         std::to_string(radius) + " m (half the EDF) unobserved: the walls there are not "
-         "mapped yet";
-  return true;
-}
-
-bool CenterLineExtractor::outside_the_walls(const Vec3& p_world, const Vec3& dir,
-                                            double tunnel_dimension_m,
-                                            const mapping::DistanceField& field) const {
-  // Where the tube's wall would be if it went on: a voxel beyond D/2 all round. Inside a tunnel
-  // those points are wall or unseen behind it; only past a real exit are they observed and free.
-  const double ring_m = 0.5 * tunnel_dimension_m + config_.voxel_size_m;
-  return unknown_on_ring(p_world, dir, ring_m, field) == 0 &&
-         min_distance_on_ring(p_world, dir, ring_m, field) >= 0.5 * config_.voxel_size_m;
-}
-
-std::optional<CenterLineStop> CenterLineExtractor::follow_opening(
-    Ascent* p, const Vec3& dir, double tunnel_dimension_m, double plan_range_m,
-    const mapping::DistanceField& field, CenterLine* line, std::string* detail) const {
-  const double exit_distance = 0.5 * tunnel_dimension_m + config_.exit_margin_m;
-  const double first_edf = p->distance_m;
-  const Vec3 opening_start = p->p_world;
-  for (;;) {
-    if (outside_the_walls(p->p_world, dir, tunnel_dimension_m, field)) {
-      *detail = describe("EDF", first_edf, "m > D/2 + margin " + std::to_string(exit_distance)) +
-                ", and the ring where the walls would be is observed free: the exit";
-      return CenterLineStop::kExitReached;
-    }
-    // Wider than the tunnel for a whole tunnel dimension along the way: no hole in a map's wall
-    // is that long, so this is the open space past the end even where the camera has not seen
-    // all round the wall ring (a climb's exit, the sky). Without this bound the line ran on
-    // through the open at the plan range and the vehicle flew away (gen_31337_26).
-    const double in_opening_m = (p->p_world - opening_start).norm();
-    if (in_opening_m > tunnel_dimension_m) {
-      *detail = describe("EDF", first_edf, "m > D/2 + margin " + std::to_string(exit_distance)) +
-                " for " + std::to_string(in_opening_m) + " m > D: open space, the exit";
-      return CenterLineStop::kExitReached;
-    }
-    const double length = line->length_m + (p->p_world - line->waypoints_world.back()).norm();
-    if (length > plan_range_m) {
-      *detail = describe("plan distance", length, "m > R_p before the exit was confirmed");
-      return CenterLineStop::kRangeReached;
-    }
-    line->length_m = length;
-    line->waypoints_world.push_back(p->p_world);
-    line->distance_m.push_back(p->distance_m);
-    line->direction_world.push_back(dir);
-    p->p_world += config_.step_length_m * dir;
-    if (!field.is_known(p->p_world)) {
-      *detail = describe("EDF", first_edf, "m > D/2 + margin") +
-                ", straight on through the opening until unobserved space";
-      return CenterLineStop::kMapFrontier;
-    }
-    p->distance_m = field.distance(p->p_world);
-    if (p->distance_m <= exit_distance) {
-      *detail = describe("EDF", first_edf, "m > D/2 + margin, then back to") +
-                std::to_string(p->distance_m) + " m within " +
-                std::to_string(line->waypoints_world.size()) + " waypoints";
-      return std::nullopt;
-    }
-  }
-}
-
-CenterLine CenterLineExtractor::extract(const CenterLineInput& input,
-                                        const mapping::DistanceField& field) {
-  check_input(input);
-  CenterLine line;
-  FallbackNotes notes;
-  const Vec3& p_start = input.p_start_world;
-  const double speed = input.v_start_world.norm();
-  auto finish = [&](CenterLineStop stop, std::string detail) {
-    line.stop = stop;
-    line.detail = std::move(detail);
-    line.notes = notes.str();
-    if (line.waypoints_world.size() >= 2) {
-      line.spline = UniformBSpline::fit(
-          config_.spline_degree, config_.step_length_m / input.v_des_mps, line.waypoints_world);
-    }
-    return line;
-  };
-  if (!field.is_known(p_start)) {
-    return finish(CenterLineStop::kMapFrontier, "start point is in unknown space");
-  }
-  line.waypoints_world.push_back(p_start);
-  line.distance_m.push_back(field.distance(p_start));
-  const bool has_hint = input.dir_hint_world.norm() > 0.5;
-  // A hint is the way the vehicle was travelling: a start velocity against it (a stop's last
-  // wobble) must not turn the search back the way it came.
-  const bool from_velocity = speed >= config_.min_start_speed_mps &&
-                             (!has_hint || input.v_start_world.dot(input.dir_hint_world) > 0.0);
-  if (!from_velocity && !has_hint) {
-    line.direction_world.push_back(speed > 0.0 ? Vec3(input.v_start_world / speed)
-                                               : Vec3::UnitX());
-    return finish(CenterLineStop::kDegenerate,
-                  describe("start speed", speed,
-                           "m/s < min_start_speed " + std::to_string(config_.min_start_speed_mps)));
-  }
-  Vec3 dir = from_velocity ? Vec3(input.v_start_world / speed)
-                           : Vec3(input.dir_hint_world.normalized());
-  line.direction_world.push_back(dir);
-  line.end_direction_world = dir;
-  const double plan_range = input.plan_range_m > 0.0 ? input.plan_range_m : config_.plan_range_m;
-  const double exit_distance = 0.5 * input.tunnel_dimension_m + config_.exit_margin_m;
-  // Enough steps for the range even if the ascent shortens some; a cap, never the normal exit.
-  const int max_steps =
-      static_cast<int>(std::ceil(4.0 * plan_range / config_.step_length_m));
-  int consecutive_fallbacks = 0, walls_lost_run = 0;
-  Ascent next = gradient_ascend(p_start + config_.step_length_m * dir, dir, field);
-  for (int step = 0; step < max_steps; ++step) {
-    if (!next.known) return finish(CenterLineStop::kMapFrontier, "next step lies in unknown space");
-    if (next.distance_m > exit_distance) {
-      std::string detail;
-      const std::optional<CenterLineStop> stop =
-          follow_opening(&next, dir, input.tunnel_dimension_m, plan_range, field, &line, &detail);
-      if (stop) return finish(*stop, detail);
-      // Walls again: a wide spot (or a hole in the map's wall), not the exit; carry on.
-      notes.add("wide spot passed straight", detail, line.waypoints_world.size() - 1);
-      next = gradient_ascend(next.p_world, dir, field);
-      if (!next.known) return finish(CenterLineStop::kMapFrontier, "next step lies in unknown space");
-    }
-    if (std::string why; sees_unobserved_space(next, dir, field, &why)) {
-      return finish(CenterLineStop::kMapFrontier, why);
-    }
-    const double length = line.length_m + (next.p_world - line.waypoints_world.back()).norm();
-    if (length > plan_range) {
-      return finish(CenterLineStop::kRangeReached, describe("plan distance", length, "m > R_p"));
-    }
-    line.length_m = length;
-    line.waypoints_world.push_back(next.p_world);
-    line.distance_m.push_back(next.distance_m);
-    line.direction_world.push_back(dir);  // replaced by the new one below when there is one
-    const StepResult turn =
-        next_direction(next.p_world, dir, step_direction(line.waypoints_world, dir),
-                       next.distance_m, p_start, field);
-    line.samples_drawn += turn.samples;
-    if (!turn.ok) return finish(turn.stop, turn.detail);
-    if (turn.fallback.empty()) {
-      consecutive_fallbacks = walls_lost_run = 0;
-      if (!turn.note.empty()) notes.add(turn.note, turn.detail, line.waypoints_world.size() - 1);
-    } else {
-      ++line.fallback_steps;
-      notes.add(turn.fallback, turn.detail, line.waypoints_world.size() - 1);
-      walls_lost_run = turn.walls_lost ? walls_lost_run + 1 : 0;
-      if (++consecutive_fallbacks > config_.max_consecutive_fallbacks) {
-        const double d_run_start =
-            line.distance_m[line.distance_m.size() - static_cast<size_t>(consecutive_fallbacks)];
-        if (walls_lost_run == consecutive_fallbacks && next.distance_m > d_run_start) {
-          // No wall within reach for the whole run, none of it unobserved, and the inscribed
-          // sphere growing: the walls fell away, the tunnel ends here (exit, not a failure).
-          std::ostringstream os;
-          os << "walls fell away: " << consecutive_fallbacks
-             << " steps in a row with too few samples reaching a wall (none in unknown space), EDF "
-             << d_run_start << " -> " << next.distance_m << " m";
-          return finish(CenterLineStop::kExitReached, os.str());
-        }
-        // The run never found the walls again: drop the waypoints it placed on borrowed
-        // directions, so the line ends at the last one a fit (or the start) vouched for.
-        const size_t keep = line.waypoints_world.size() - config_.max_consecutive_fallbacks;
-        line.waypoints_world.resize(keep);
-        line.distance_m.resize(keep);
-        line.direction_world.resize(keep);
-        line.end_direction_world = line.direction_world.back();
-        line.length_m = polyline_length(line.waypoints_world);
-        return finish(CenterLineStop::kDegenerate,
-                      turn.detail + " (" + std::to_string(consecutive_fallbacks) +
-                          " fallback steps in a row > max_consecutive_fallbacks " +
-                          std::to_string(config_.max_consecutive_fallbacks) + ": " + turn.fallback +
-                          "; their waypoints dropped)");
-      }
-    }
-    dir = turn.dir;
-    line.direction_world.back() = dir;
-    line.end_direction_world = dir;
-    next = gradient_ascend(next.p_world + config_.step_length_m * dir, dir, field);
-  }
-  return finish(CenterLineStop::kRangeReached, "step cap reached before the plan range");
 }
 
 }  // namespace tunnelfly::planning

@@ -17,8 +17,8 @@
 namespace tunnelfly::planning {
 
 struct CenterLineConfig {
-  double step_length_m = 0.05;      // S
-  double plan_range_m = 1.9;        // R_p
+  double step_length_m = 0.05;  // S
+  double plan_range_m = 1.9;    // R_p
   // The map's voxel size, the first ascent step (one voxel, as in the follow-up system). Not a
   // parameter of its own: whoever builds the planner sets it from the map it plans on (the app:
   // mapping.map.resolution_m).
@@ -111,11 +111,11 @@ class CenterLineExtractor {
   std::vector<Vec3> sphere_random_sample(const Vec3& p_world, const Vec3& dir, double radius);
   enum class Descent { kOnSurface, kUnknownSpace, kFlatField, kStepCap };
   // Moves a sample of the sphere (centre, radius) down the EDF along the sphere (projected
-  // gradient, step halved on failure, as the ascent) to where the sphere touches the walls; *p_world
-  // is updated in place. Samples gather on the contact set of the inscribed sphere, which is the
-  // tunnel's cross-section, so its plane's normal is the tunnel direction (a free descent to the
-  // nearest wall instead lags ~0.5 rad in a 1.5 m-radius circular bend). kOnSurface when it ends
-  // within descent_tolerance of a wall.
+  // gradient, step halved on failure, as the ascent) to where the sphere touches the walls;
+  // *p_world is updated in place. Samples gather on the contact set of the inscribed sphere, which
+  // is the tunnel's cross-section, so its plane's normal is the tunnel direction (a free descent to
+  // the nearest wall instead lags ~0.5 rad in a 1.5 m-radius circular bend). kOnSurface when it
+  // ends within descent_tolerance of a wall.
   Descent sphere_gradient_descend(Vec3* p_world, const Vec3& center_world, double radius,
                                   const mapping::DistanceField& field) const;
 
@@ -132,7 +132,32 @@ class CenterLineExtractor {
   const CenterLineConfig& config() const { return config_; }
 
  private:
-  struct StepResult;
+  // One step's outcome (next_direction).
+  struct StepResult {
+    bool ok = false;
+    CenterLineStop stop = CenterLineStop::kDegenerate;
+    std::string detail;  // why there is no direction (ok false) or why a fallback was needed
+    Vec3 dir = Vec3::UnitX();
+    int samples = 0;
+    // Set when the direction did not come from a clean plane fit: the kind of fallback.
+    std::string fallback;
+    bool walls_lost = false;  // the fallback was for too few samples reaching any wall
+    std::string note;         // a clean step found by other means than the plane fit
+  };
+  // One extraction's state, and how it ended (center_line_walk.cpp).
+  struct Walk;
+  struct Ending {
+    CenterLineStop stop;
+    std::string detail;
+  };
+  // The start waypoint and direction; an ending when the line cannot start.
+  std::optional<Ending> start_walk(Walk* w) const;
+  // One waypoint further along the tunnel; an ending when the line stops there.
+  std::optional<Ending> walk_step(Walk* w);
+  // Counts a step's fallback; ends the line after too many in a row (the walls fell away: the
+  // exit; or never found again: degenerate, the borrowed waypoints dropped).
+  std::optional<Ending> count_fallback(Walk* w, const StepResult& turn) const;
+  CenterLine finish(Walk* w, Ending ending) const;
   // True (with the reason) when part of the inscribed sphere of `at` (its cross-section ring at
   // half its radius) is unobserved: the EDF there overestimates the distance to the walls.
   bool sees_unobserved_space(const Ascent& at, const Vec3& dir, const mapping::DistanceField& field,
@@ -143,8 +168,9 @@ class CenterLineExtractor {
                          const mapping::DistanceField& field) const;
   // From *p, where EDF > D/2 + margin: the exit when outside_the_walls(); otherwise straight steps
   // along dir through known space (appended to *line) until it is or the opening has lasted D
-  // (kExitReached), the space ahead is unobserved (kMapFrontier) or the range ends. Empty when the EDF falls back (a wide spot, or
-  // a hole in the map's wall): *p is then the first point with walls again, to carry on from.
+  // (kExitReached), the space ahead is unobserved (kMapFrontier) or the range ends. Empty when the
+  // EDF falls back (a wide spot, or a hole in the map's wall): *p is then the first point with
+  // walls again, to carry on from.
   std::optional<CenterLineStop> follow_opening(Ascent* p, const Vec3& dir,
                                                double tunnel_dimension_m, double plan_range_m,
                                                const mapping::DistanceField& field,
