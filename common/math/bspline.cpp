@@ -176,9 +176,10 @@ FlatState UniformBSpline::sample(double t) const {
   return s;
 }
 
-UniformBSpline UniformBSpline::fit(int degree, double knot_span_s,
-                                   const std::vector<Vec3>& waypoints,
-                                   const FitBoundary& boundary) {
+namespace {
+
+void check_fit_input(int degree, double knot_span_s, const std::vector<Vec3>& waypoints,
+                     const UniformBSpline::FitBoundary& boundary) {
   check_degree(degree);
   check_knot_span(knot_span_s);
   const int m = static_cast<int>(waypoints.size());
@@ -195,6 +196,35 @@ UniformBSpline UniformBSpline::fit(int degree, double knot_span_s,
     throw std::invalid_argument(
         describe("boundary.boundary_weight", boundary.boundary_weight, "must be finite and > 0"));
   }
+}
+
+// The least-squares control points of the rows (a, b) over n control points.
+std::vector<Vec3> solve_rows(const Triplets& a, const std::vector<Vec3>& b, int n) {
+  const int rows = static_cast<int>(b.size());
+  Eigen::SparseMatrix<double> design(rows, n);
+  design.setFromTriplets(a.begin(), a.end());
+  Eigen::MatrixX3d rhs(rows, 3);
+  for (int r = 0; r < rows; ++r) rhs.row(r) = b[r].transpose();
+
+  // Banded normal equations (bandwidth = degree): sparse LDLT is O(N) here.
+  const Eigen::SparseMatrix<double> normal = design.transpose() * design;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(normal);
+  if (solver.info() != Eigen::Success) {
+    throw std::invalid_argument("UniformBSpline::fit: normal equations are singular");
+  }
+  const Eigen::MatrixX3d q = solver.solve(design.transpose() * rhs);
+  std::vector<Vec3> ctrl(n);
+  for (int i = 0; i < n; ++i) ctrl[i] = q.row(i).transpose();
+  return ctrl;
+}
+
+}  // namespace
+
+UniformBSpline UniformBSpline::fit(int degree, double knot_span_s,
+                                   const std::vector<Vec3>& waypoints,
+                                   const FitBoundary& boundary) {
+  check_fit_input(degree, knot_span_s, waypoints, boundary);
+  const int m = static_cast<int>(waypoints.size());
   const int n = m + degree - 1;  // control points: segment i starts at waypoint i, M - 1 segments
   const int last = m - 2;        // last segment; the final waypoint is its u = 1 end
   const double dt = knot_span_s;
@@ -226,22 +256,7 @@ UniformBSpline UniformBSpline::fit(int degree, double knot_span_s,
     b.push_back(Vec3::Zero());
   }
 
-  const int rows = static_cast<int>(b.size());
-  Eigen::SparseMatrix<double> design(rows, n);
-  design.setFromTriplets(a.begin(), a.end());
-  Eigen::MatrixX3d rhs(rows, 3);
-  for (int r = 0; r < rows; ++r) rhs.row(r) = b[r].transpose();
-
-  // Banded normal equations (bandwidth = degree): sparse LDLT is O(N) here.
-  const Eigen::SparseMatrix<double> normal = design.transpose() * design;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(normal);
-  if (solver.info() != Eigen::Success) {
-    throw std::invalid_argument("UniformBSpline::fit: normal equations are singular");
-  }
-  const Eigen::MatrixX3d q = solver.solve(design.transpose() * rhs);
-  std::vector<Vec3> ctrl(n);
-  for (int i = 0; i < n; ++i) ctrl[i] = q.row(i).transpose();
-  return UniformBSpline(degree, knot_span_s, std::move(ctrl));
+  return UniformBSpline(degree, knot_span_s, solve_rows(a, b, n));
 }
 
 }  // namespace tunnelfly

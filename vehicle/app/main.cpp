@@ -47,12 +47,8 @@ void write_summary_file(const std::string& dir, const std::string& json) {
   out << json << "\n";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace tunnelfly;
-  CliOptions cli;
-  CLI::App app{"tunnelfly vehicle: flies a quadrotor through narrow tunnels (simulated airframe)"};
+// The command line of the vehicle.
+void add_options(CLI::App& app, CliOptions& cli) {
   app.add_option("--world", cli.world, "built-in world name or path to a world YAML file");
   app.add_flag("--reference", cli.reference,
                "fly the true centre line with the true state (physics + control only)");
@@ -60,10 +56,10 @@ int main(int argc, char** argv) {
                "confirm the entrance automatically (stands in for the operator)");
   app.add_flag("--no-dds", cli.no_dds, "standalone: no link to a ground station");
   app.add_option("--vehicle-id", cli.vehicle_id, "DDS key of this vehicle's samples");
-  cli::add_real_option(app, "--speed", cli.flight.speed_mps, "desired speed in the tunnel", 0.05,
-                       3.0, "m/s");
-  cli::add_whole_option(app, "--seed", cli.flight.seed, "simulation seed (same seed, same flight)",
-                        0, UINT64_MAX);
+  tunnelfly::cli::add_real_option(app, "--speed", cli.flight.speed_mps,
+                                  "desired speed in the tunnel", 0.05, 3.0, "m/s");
+  tunnelfly::cli::add_whole_option(app, "--seed", cli.flight.seed,
+                                   "simulation seed (same seed, same flight)", 0, UINT64_MAX);
   app.add_option("--log-dir", cli.flight.log_dir,
                  "write summary.json and flight.csv here, and map.bt for a mission");
   app.add_flag("--realtime", cli.flight.realtime, "pace simulated time to the wall clock");
@@ -71,6 +67,44 @@ int main(int argc, char** argv) {
   app.add_option("--param", cli.overrides, "override one parameter: key=value (repeatable)");
   app.add_flag("--help-params", cli.help_params, "print every parameter and exit");
   app.add_option("--log-level", cli.log_level, "debug|info|warn|error");
+}
+
+// One flight, reference or mission, with the summary on stdout (and in --log-dir): exit status 0 on
+// success, kExitFlightFailed otherwise. Bad input throws std::invalid_argument.
+int fly(const CliOptions& cli, const tunnelfly::ParamSet& params,
+        const tunnelfly::app::VehicleConfig& config) {
+  using namespace tunnelfly;
+  const sim::World world(sim::resolve_world(cli.world));
+  if (!cli.reference) app::check_marker_overrides(params, world.spec());
+  if (!cli.flight.log_dir.empty()) std::filesystem::create_directories(cli.flight.log_dir);
+  log::info(std::string(cli.reference ? "reference flight" : "mission") + " in '" +
+            world.spec().name + "' at " + std::to_string(cli.flight.speed_mps) + " m/s, seed " +
+            std::to_string(cli.flight.seed));
+  std::string json, outcome;
+  if (cli.reference) {
+    const app::FlightResult result = app::fly_reference(world, config, cli.flight);
+    json = app::summary_json(world.spec().name, cli.flight, result);
+    outcome = result.outcome;
+  } else {
+    app::MissionOptions options{cli.flight, cli.auto_confirm};
+    const app::MissionResult result =
+        cli.no_dds ? app::fly_mission(world, config, options)
+                   : app::fly_mission_linked(world, config, options, cli.vehicle_id);
+    json = app::mission_summary_json(world.spec().name, options, result);
+    outcome = result.flight.outcome;
+  }
+  std::cout << json << std::endl;
+  if (!cli.flight.log_dir.empty()) write_summary_file(cli.flight.log_dir, json);
+  return outcome == "success" ? 0 : kExitFlightFailed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace tunnelfly;
+  CliOptions cli;
+  CLI::App app{"tunnelfly vehicle: flies a quadrotor through narrow tunnels (simulated airframe)"};
+  add_options(app, cli);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -89,28 +123,7 @@ int main(int argc, char** argv) {
     }
     if (!cli.params_file.empty()) params.apply_yaml_file(cli.params_file);
     for (const auto& kv : cli.overrides) params.apply_override(kv);
-    const sim::World world(sim::resolve_world(cli.world));
-    if (!cli.reference) app::check_marker_overrides(params, world.spec());
-    if (!cli.flight.log_dir.empty()) std::filesystem::create_directories(cli.flight.log_dir);
-    log::info(std::string(cli.reference ? "reference flight" : "mission") + " in '" +
-              world.spec().name + "' at " + std::to_string(cli.flight.speed_mps) + " m/s, seed " +
-              std::to_string(cli.flight.seed));
-    std::string json, outcome;
-    if (cli.reference) {
-      const app::FlightResult result = app::fly_reference(world, config, cli.flight);
-      json = app::summary_json(world.spec().name, cli.flight, result);
-      outcome = result.outcome;
-    } else {
-      app::MissionOptions options{cli.flight, cli.auto_confirm};
-      const app::MissionResult result =
-          cli.no_dds ? app::fly_mission(world, config, options)
-                     : app::fly_mission_linked(world, config, options, cli.vehicle_id);
-      json = app::mission_summary_json(world.spec().name, options, result);
-      outcome = result.flight.outcome;
-    }
-    std::cout << json << std::endl;
-    if (!cli.flight.log_dir.empty()) write_summary_file(cli.flight.log_dir, json);
-    return outcome == "success" ? 0 : kExitFlightFailed;
+    return fly(cli, params, config);
   } catch (const std::invalid_argument& e) {  // every input check throws this, naming the input
     std::cerr << "tunnelfly-vehicle: " << e.what() << "\n";
     return kExitBadInput;

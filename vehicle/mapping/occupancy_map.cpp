@@ -57,6 +57,12 @@ struct OccupancyMap::Impl {
   FlatKeySet occupied_cells{1 << 12};
   octomap::KeyRay ray;
   ClampedKeyCache clamped_free;  // voxels at the lower clamping bound: a miss changes nothing
+
+  void collect_cells(const OccupancyMapConfig& config, const Vec3& p_sensor,
+                     const std::vector<Vec3>& hits, const std::vector<Vec3>& free_ray_ends,
+                     InsertStats* stats);
+  void update_tree(InsertStats* stats);
+  std::vector<VoxelChange> take_changes();
 };
 
 OccupancyMap::OccupancyMap(const OccupancyMapConfig& config) : config_(config) {
@@ -76,73 +82,74 @@ std::vector<VoxelChange> OccupancyMap::insert(const Vec3& p_world_sensor,
   return insert_scan(p_world_sensor, points_world, rays);
 }
 
-std::vector<VoxelChange> OccupancyMap::insert_scan(
-    const Vec3& p_world_sensor, const std::vector<Vec3>& hits_world,
-    const std::vector<Vec3>& free_ray_endpoints_world) {
-  octomap::OcTree& tree = impl_->tree;
-  std::vector<VoxelChange> changes;
-  stats_ = {};
-  // The bound is a box, so rays from an origin inside it to points inside it stay inside.
-  const double bound = config_.bound_half_extent_m;
-  const auto in_bound = [bound](const Vec3& p) { return p.cwiseAbs().maxCoeff() <= bound; };
-  if (!in_bound(p_world_sensor)) return changes;
-  const auto to_point = [](const Vec3& p) {
-    return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                            static_cast<float>(p.z()));
-  };
-  const octomap::point3d origin = to_point(p_world_sensor);
-  const double max_range = config_.max_insert_range_m;
-  const double thin_radius = config_.free_ray_radius_m;
-  const double thin_radius_sq = thin_radius * thin_radius;
+namespace {
 
-  // Same update as OccupancyOcTreeBase::computeUpdate without a BBX, with the free-space rays
-  // given separately from the hits.
-  FlatKeySet& free_cells = impl_->free_cells;
-  FlatKeySet& occupied_cells = impl_->occupied_cells;
-  octomap::KeyRay& ray = impl_->ray;
+octomap::point3d to_point(const Vec3& p) {
+  return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                          static_cast<float>(p.z()));
+}
+
+}  // namespace
+
+// This scan's voxels, as OccupancyOcTreeBase::computeUpdate finds them without a BBX, with the
+// free-space rays given separately from the hits: each hit within range, and the voxels each ray
+// steps through up to its clipped end (only those within the thin free radius of the ray's line,
+// when there is one). Rays from an origin inside the bound box to points inside it stay inside.
+void OccupancyMap::Impl::collect_cells(const OccupancyMapConfig& config, const Vec3& p_sensor,
+                                       const std::vector<Vec3>& hits,
+                                       const std::vector<Vec3>& free_ray_ends, InsertStats* stats) {
+  const double bound = config.bound_half_extent_m, max_range = config.max_insert_range_m;
+  const double thin_radius = config.free_ray_radius_m;
+  const auto in_bound = [bound](const Vec3& p) { return p.cwiseAbs().maxCoeff() <= bound; };
   free_cells.clear();
   occupied_cells.clear();
-  for (const Vec3& p : hits_world) {
+  for (const Vec3& p : hits) {
     octomap::OcTreeKey key;
-    if (in_bound(p) && (p - p_world_sensor).norm() <= max_range &&
+    if (in_bound(p) && (p - p_sensor).norm() <= max_range &&
         tree.coordToKeyChecked(to_point(p), key)) {
       occupied_cells.insert(pack(key));
     }
   }
-  for (const Vec3& end : free_ray_endpoints_world) {
+  const octomap::point3d origin = to_point(p_sensor);
+  for (const Vec3& end : free_ray_ends) {
     if (!in_bound(end)) continue;
-    const Vec3 d = end - p_world_sensor;
+    const Vec3 d = end - p_sensor;
     const double range = d.norm();
-    const Vec3 clipped = range > max_range ? Vec3(p_world_sensor + d * (max_range / range)) : end;
+    const Vec3 clipped = range > max_range ? Vec3(p_sensor + d * (max_range / range)) : end;
     if (!tree.computeRayKeys(origin, to_point(clipped), ray)) continue;
-    ++stats_.rays;
-    stats_.ray_voxels += ray.size();
-    if (thin_radius <= 0.0) {
-      for (const octomap::OcTreeKey& key : ray) free_cells.insert(pack(key));
-      continue;
-    }
-    const Vec3 u = (clipped - p_world_sensor).normalized();
+    ++stats->rays;
+    stats->ray_voxels += ray.size();
+    const Vec3 u = (clipped - p_sensor).normalized();
     for (const octomap::OcTreeKey& key : ray) {
-      const octomap::point3d c = tree.keyToCoord(key);
-      const Vec3 rel = Vec3(c.x(), c.y(), c.z()) - p_world_sensor;
-      if ((rel - rel.dot(u) * u).squaredNorm() <= thin_radius_sq) free_cells.insert(pack(key));
+      if (thin_radius > 0.0) {
+        const octomap::point3d c = tree.keyToCoord(key);
+        const Vec3 rel = Vec3(c.x(), c.y(), c.z()) - p_sensor;
+        if (!((rel - rel.dot(u) * u).squaredNorm() <= thin_radius * thin_radius)) continue;
+      }
+      free_cells.insert(pack(key));
     }
   }
-  ClampedKeyCache& clamped = impl_->clamped_free;
+}
+
+// Misses first, then hits (a voxel both hit and traversed is a hit), as OctoMap's insertPointCloud.
+void OccupancyMap::Impl::update_tree(InsertStats* stats) {
   const float clamp_min_log_odds = tree.getClampingThresMinLog();
   for (std::uint64_t packed : free_cells.keys()) {
     if (occupied_cells.contains(packed)) continue;
-    ++stats_.free_voxels;
-    if (clamped.contains(packed)) continue;  // OctoMap would return early from updateNode too
+    ++stats->free_voxels;
+    if (clamped_free.contains(packed)) continue;  // OctoMap would return early from updateNode too
     const octomap::OcTreeNode* node = tree.updateNode(unpack(packed), false);
-    if (node != nullptr && node->getLogOdds() <= clamp_min_log_odds) clamped.insert(packed);
+    if (node != nullptr && node->getLogOdds() <= clamp_min_log_odds) clamped_free.insert(packed);
   }
   for (std::uint64_t packed : occupied_cells.keys()) {
-    clamped.erase(packed);
+    clamped_free.erase(packed);
     tree.updateNode(unpack(packed), true);
   }
-  stats_.hit_voxels = occupied_cells.size();
+  stats->hit_voxels = occupied_cells.size();
+}
 
+std::vector<VoxelChange> OccupancyMap::Impl::take_changes() {
+  std::vector<VoxelChange> changes;
   changes.reserve(tree.numChangesDetected());
   for (auto it = tree.changedKeysBegin(); it != tree.changedKeysEnd(); ++it) {
     const octomap::OcTreeNode* node = tree.search(it->first);
@@ -150,7 +157,7 @@ std::vector<VoxelChange> OccupancyMap::insert_scan(
     const VoxelIndex index = to_index(it->first);
     changes.push_back(
         {index, tree.isNodeOccupied(node) ? VoxelState::kOccupied : VoxelState::kFree});
-    impl_->pending_transport.insert(index);
+    pending_transport.insert(index);
   }
   tree.resetChangeDetection();
   // The changed-key set is unordered: sort so the EDF sees the same order on every run.
@@ -159,6 +166,16 @@ std::vector<VoxelChange> OccupancyMap::insert_scan(
                                         b.index.data() + 3);
   });
   return changes;
+}
+
+std::vector<VoxelChange> OccupancyMap::insert_scan(
+    const Vec3& p_world_sensor, const std::vector<Vec3>& hits_world,
+    const std::vector<Vec3>& free_ray_endpoints_world) {
+  stats_ = {};
+  if (!(p_world_sensor.cwiseAbs().maxCoeff() <= config_.bound_half_extent_m)) return {};
+  impl_->collect_cells(config_, p_world_sensor, hits_world, free_ray_endpoints_world, &stats_);
+  impl_->update_tree(&stats_);
+  return impl_->take_changes();
 }
 
 VoxelState OccupancyMap::state(const VoxelIndex& index) const {
