@@ -33,7 +33,7 @@ ALLOWED = {
     "common/time": (),
     "common/yaml": (),
     "common/log": (),
-    "common/text": (),
+    "common/text": ("common/math",),
     "common/cli": ("common/yaml", "common/text"),
     "common/types": ("common/math",),
     "common/params": ("common/cli", "common/yaml", "common/text"),

@@ -3,12 +3,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/text/number_format.h"
 namespace tunnelfly::mapping {
 namespace {
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
 
-std::string num(double v) { return std::to_string(v); }
+std::string num(double v) { return text::format_number("%f", v); }  // as std::to_string
 
 void declare_far_rays(ParamSet& params, CloudFilterConfig& config) {
   params.add(

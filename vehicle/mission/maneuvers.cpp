@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/text/number_format.h"
 namespace tunnelfly::mission {
 namespace {
 
@@ -16,12 +17,6 @@ constexpr double kAtRestSpeed = 0.02;
 // Waypoint spacing of the braking mini-jerks [m]: a few per metre keeps them on the path without
 // the jerk of many short segments.
 constexpr double kStopWaypointSpacing = 0.25;
-
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 // Arc-length walker over a polyline from a start point on segment `seg`.
 class PolylineWalker {
@@ -92,8 +87,8 @@ std::shared_ptr<const Trajectory> SplicedTrajectory::make(std::shared_ptr<const 
                                                           std::shared_ptr<const Trajectory> tail) {
   if (!head || !tail) fail("SplicedTrajectory: head and tail must not be null");
   if (!(head_offset_s >= 0.0) || !(head_duration_s >= 0.0)) {
-    fail("SplicedTrajectory: head_offset_s = " + num(head_offset_s) +
-         " and head_duration_s = " + num(head_duration_s) + " must be >= 0");
+    fail("SplicedTrajectory: head_offset_s = " + text::format_number("%g", head_offset_s) +
+         " and head_duration_s = " + text::format_number("%g", head_duration_s) + " must be >= 0");
   }
   // The window [offset, offset + duration] of a splice past its own head lies in its tail.
   while (const auto* inner = dynamic_cast<const SplicedTrajectory*>(head.get())) {
@@ -115,7 +110,8 @@ FlatState SplicedTrajectory::sample(double t) const {
 RunOnTrajectory::RunOnTrajectory(std::shared_ptr<const Trajectory> inner, double run_on_s)
     : inner_(std::move(inner)), run_on_s_(run_on_s) {
   if (!inner_) fail("RunOnTrajectory: inner trajectory must not be null");
-  if (!(run_on_s_ >= 0.0)) fail("RunOnTrajectory: run_on_s = " + num(run_on_s_) + " must be >= 0");
+  if (!(run_on_s_ >= 0.0))
+    fail("RunOnTrajectory: run_on_s = " + text::format_number("%g", run_on_s_) + " must be >= 0");
   end_ = inner_->sample(inner_->duration());
   end_.a.setZero();
   end_.j.setZero();
@@ -139,13 +135,16 @@ FlatState RunOnTrajectory::sample(double t) const {
 PiecewiseQuintic approach_trajectory(const ApproachRequest& r) {
   if (std::abs(r.entrance_normal_world.norm() - 1.0) > 1e-6)
     fail("approach_trajectory: entrance_normal_world norm = " +
-         num(r.entrance_normal_world.norm()) + " must be 1");
+         text::format_number("%g", r.entrance_normal_world.norm()) + " must be 1");
   if (!(r.v_des_mps > 0.0))
-    fail("approach_trajectory: v_des_mps = " + num(r.v_des_mps) + " must be > 0");
+    fail("approach_trajectory: v_des_mps = " + text::format_number("%g", r.v_des_mps) +
+         " must be > 0");
   if (!(r.max_accel_mps2 > 0.0))
-    fail("approach_trajectory: max_accel_mps2 = " + num(r.max_accel_mps2) + " must be > 0");
+    fail("approach_trajectory: max_accel_mps2 = " + text::format_number("%g", r.max_accel_mps2) +
+         " must be > 0");
   if (!(r.standoff_m >= 0.0))
-    fail("approach_trajectory: standoff_m = " + num(r.standoff_m) + " must be >= 0");
+    fail("approach_trajectory: standoff_m = " + text::format_number("%g", r.standoff_m) +
+         " must be >= 0");
   const Vec3& c = r.entrance_center_world;
   const Vec3& n = r.entrance_normal_world;
   std::vector<Vec3> waypoints = {r.start.p};
@@ -169,7 +168,8 @@ PiecewiseQuintic approach_trajectory(const ApproachRequest& r) {
 
 std::vector<Vec3> path_ahead(const std::vector<Vec3>& path, const Vec3& from, double length_m,
                              double spacing_m, const Vec3& fallback_dir) {
-  if (!(spacing_m > 0.0)) fail("path_ahead: spacing_m = " + num(spacing_m) + " must be > 0");
+  if (!(spacing_m > 0.0))
+    fail("path_ahead: spacing_m = " + text::format_number("%g", spacing_m) + " must be > 0");
   std::vector<Vec3> points = {from};
   if (!(length_m > 0.0)) return points;
   std::vector<Vec3> line = path;
@@ -189,7 +189,7 @@ std::shared_ptr<const PiecewiseQuintic> stop_along_path(const KinematicState& st
                                                         const std::vector<Vec3>& path,
                                                         double straight_m, double decel_mps2) {
   if (!(decel_mps2 > 0.0))
-    fail("stop_along_path: decel_mps2 = " + num(decel_mps2) + " must be > 0");
+    fail("stop_along_path: decel_mps2 = " + text::format_number("%g", decel_mps2) + " must be > 0");
   const double speed = start.v.norm();
   if (speed < kAtRestSpeed) return nullptr;
   const double length = std::max(straight_m, 0.0) + stopping_distance(speed, decel_mps2);

@@ -5,8 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/text/number_format.h"
 #include "vehicle/mission/maneuvers.h"
-#include "vehicle/mission/text.h"
 
 namespace tunnelfly::mission {
 namespace {
@@ -50,8 +50,9 @@ Mission::Mission(const MissionConfig& config, planning::TunnelPlanner& planner,
 
 void Mission::update(const MissionInputs& in) {
   if (!(in.tunnel_dimension_m > 0.0) || !std::isfinite(in.tunnel_dimension_m)) {
-    throw std::invalid_argument("MissionInputs.tunnel_dimension_m = " +
-                                text::num(in.tunnel_dimension_m) + " must be finite and > 0");
+    throw std::invalid_argument(
+        "MissionInputs.tunnel_dimension_m = " + text::significant3(in.tunnel_dimension_m) +
+        " must be finite and > 0");
   }
   t_now_s_ = in.t_s;
   p_vehicle_world_ = in.estimate.state.p_world_body;
@@ -90,8 +91,9 @@ void Mission::update(const MissionInputs& in) {
       break;
   }
   if (state_ == MissionState::kAwaitOperator && auto_confirm_ && !held_) {
-    handle({++auto_command_id_, CommandKind::kConfirmEntrance, 0.0, std::string(kIssuerAutoConfirm)},
-           in.t_s);
+    handle(
+        {++auto_command_id_, CommandKind::kConfirmEntrance, 0.0, std::string(kIssuerAutoConfirm)},
+        in.t_s);
   }
 }
 
@@ -125,13 +127,14 @@ void Mission::step_init(const MissionInputs& in) {
   executing_.reset();
   commanded_ = true;
   transition(MissionState::kTakeoffHover, in.t_s,
-             "holding at " + text::vec(p_vehicle_world_) + " to settle");
+             "holding at " + text::vec3(p_vehicle_world_) + " to settle");
 }
 
 void Mission::step_takeoff(const MissionInputs& in) {
   if (held_ || in.t_s - t_state_entered_s_ < config_.takeoff_settle_s) return;
   transition(MissionState::kLocaliseEntrance, in.t_s,
-             "settled for " + text::num(config_.takeoff_settle_s) + " s; localising the entrance");
+             "settled for " + text::significant3(config_.takeoff_settle_s) +
+                 " s; localising the entrance");
 }
 
 void Mission::step_localise(const MissionInputs& in) {
@@ -142,20 +145,21 @@ void Mission::step_localise(const MissionInputs& in) {
     entrance_ = e;
     entrance_->normal_world.normalize();
     transition(MissionState::kAwaitOperator, in.t_s,
-               "entrance at " + text::vec(e.center_world) + ", normal " +
-                   text::vec(entrance_->normal_world) + ", confidence " + text::num(e.confidence) +
-                   "; awaiting confirmation");
+               "entrance at " + text::vec3(e.center_world) + ", normal " +
+                   text::vec3(entrance_->normal_world) + ", confidence " +
+                   text::significant3(e.confidence) + "; awaiting confirmation");
     return;
   }
   if (usable) {
-    last_entrance_status_ = "entrance confidence " + text::num(e.confidence) + " below " +
-                            text::num(config_.min_entrance_confidence) + " (" + e.status + ")";
+    last_entrance_status_ = "entrance confidence " + text::significant3(e.confidence) + " below " +
+                            text::significant3(config_.min_entrance_confidence) + " (" + e.status +
+                            ")";
   } else if (!e.status.empty()) {
     last_entrance_status_ = e.status;
   }
   if (in.t_s - t_state_entered_s_ >= config_.localisation_timeout_s) {
     stats_.abort_reason = "no confident entrance estimate after " +
-                          text::num(config_.localisation_timeout_s) +
+                          text::significant3(config_.localisation_timeout_s) +
                           " s: " + last_entrance_status_;
     brake_and_hold(in.t_s);
     transition(MissionState::kAbort, in.t_s, stats_.abort_reason + "; holding");
@@ -176,16 +180,17 @@ void Mission::step_approach(const MissionInputs& in) {
     travel_dir_world_ = n;
     consecutive_failures_ = 0;
     next_replan_s_ = in.t_s;
-    transition(MissionState::kInTunnel, in.t_s,
-               "entrance plane reached at " + text::vec(p_vehicle_world_) + " (" +
-                   text::num((p_vehicle_world_ - c - (p_vehicle_world_ - c).dot(n) * n).norm()) +
-                   " m off axis); replanning every " + text::num(config_.replan_period_s) + " s");
+    transition(
+        MissionState::kInTunnel, in.t_s,
+        "entrance plane reached at " + text::vec3(p_vehicle_world_) + " (" +
+            text::significant3((p_vehicle_world_ - c - (p_vehicle_world_ - c).dot(n) * n).norm()) +
+            " m off axis); replanning every " + text::significant3(config_.replan_period_s) + " s");
     step_in_tunnel(in);
     return;
   }
   if (server_.finished(in.t_s)) {
     stats_.abort_reason =
-        "approach ended " + text::num(to_plane_m) + " m before the entrance plane";
+        "approach ended " + text::significant3(to_plane_m) + " m before the entrance plane";
     brake_and_hold(in.t_s);
     transition(MissionState::kAbort, in.t_s, stats_.abort_reason + "; holding");
   }
@@ -196,8 +201,9 @@ bool Mission::check_clearance(const MissionInputs& in) {
     low_clearance_since_s_.reset();
     return true;
   }
-  const std::string why = "clearance " + text::num(in.clearance_m) + " m below the bound " +
-                          text::num(config_.min_clearance_m) + " m";
+  const std::string why = "clearance " + text::significant3(in.clearance_m) +
+                          " m below the bound " + text::significant3(config_.min_clearance_m) +
+                          " m";
   if (state_ == MissionState::kInTunnel || state_ == MissionState::kRecover) {
     // Inside, stopping in the downwash is no refuge: keep flying the last valid trajectory while
     // the 10 Hz replanning re-centres the vehicle, and stop only if that does not recover.
@@ -206,7 +212,7 @@ bool Mission::check_clearance(const MissionInputs& in) {
       event(MissionEvent::Kind::kWarning, in.t_s, why + "; continuing while replanning re-centres");
     }
     if (in.t_s - *low_clearance_since_s_ < config_.clearance_recovery_s) return true;
-    safe_stop(in.t_s, why + " for " + text::num(in.t_s - *low_clearance_since_s_) + " s");
+    safe_stop(in.t_s, why + " for " + text::significant3(in.t_s - *low_clearance_since_s_) + " s");
   } else {
     stats_.abort_reason = why;
     held_ = false;
@@ -222,9 +228,9 @@ void Mission::step_stopping(const MissionInputs& in) {
   hold_at(p_stop);
   if (state_ == MissionState::kExit) {
     transition(MissionState::kHover, in.t_s,
-               "stopped after the exit; hovering at " + text::vec(p_stop));
+               "stopped after the exit; hovering at " + text::vec3(p_stop));
   } else {
-    event(MissionEvent::Kind::kInfo, in.t_s, "stopped; holding at " + text::vec(p_stop));
+    event(MissionEvent::Kind::kInfo, in.t_s, "stopped; holding at " + text::vec3(p_stop));
   }
 }
 
@@ -281,8 +287,8 @@ bool pre_tunnel(MissionState s) {
 }
 
 bool inside_tunnel(MissionState s) {
-  return s == MissionState::kInTunnel || s == MissionState::kRecover ||
-         s == MissionState::kStuck || s == MissionState::kExit;
+  return s == MissionState::kInTunnel || s == MissionState::kRecover || s == MissionState::kStuck ||
+         s == MissionState::kExit;
 }
 
 bool Mission::pre_tunnel() const { return mission::pre_tunnel(state_); }

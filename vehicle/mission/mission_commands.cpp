@@ -2,9 +2,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/text/number_format.h"
 #include "vehicle/mission/maneuvers.h"
 #include "vehicle/mission/mission.h"
-#include "vehicle/mission/text.h"
 
 namespace tunnelfly::mission {
 namespace {
@@ -81,16 +81,17 @@ CommandAck Mission::confirm(const OperatorCommand& command, double t_s) {
   const double t_arrive_s = executing_->duration() - config_.approach_run_in_s;
   transition(MissionState::kApproach, t_s,
              "entrance confirmed by '" + command.issuer + "'; approach at " +
-                 text::num(v_des_mps_) + " m/s, " + text::num(t_arrive_s) + " s to the entrance");
-  return accepted("approaching the entrance at " + text::num(v_des_mps_) + " m/s");
+                 text::significant3(v_des_mps_) + " m/s, " + text::significant3(t_arrive_s) +
+                 " s to the entrance");
+  return accepted("approaching the entrance at " + text::significant3(v_des_mps_) + " m/s");
 }
 
 CommandAck Mission::set_speed(const OperatorCommand& command, double t_s) {
   const double v = command.value;
   if (!std::isfinite(v) || v < config_.speed_min_mps || v > config_.speed_max_mps) {
-    return rejected("speed " + text::num(v) + " m/s outside the allowed range [" +
-                    text::num(config_.speed_min_mps) + ", " + text::num(config_.speed_max_mps) +
-                    "] m/s");
+    return rejected("speed " + text::significant3(v) + " m/s outside the allowed range [" +
+                    text::significant3(config_.speed_min_mps) + ", " +
+                    text::significant3(config_.speed_max_mps) + "] m/s");
   }
   if (state_ == MissionState::kExit || state_ == MissionState::kHover ||
       state_ == MissionState::kAbort) {
@@ -99,8 +100,8 @@ CommandAck Mission::set_speed(const OperatorCommand& command, double t_s) {
   const double previous = v_des_mps_;
   v_des_mps_ = v;
   if (inside_tunnel()) {
-    return accepted("speed " + text::num(v) + " m/s applied at the next replan (within " +
-                    text::num(config_.replan_period_s) + " s)");
+    return accepted("speed " + text::significant3(v) + " m/s applied at the next replan (within " +
+                    text::significant3(config_.replan_period_s) + " s)");
   }
   if (state_ == MissionState::kApproach && !held_) {
     try {
@@ -109,9 +110,9 @@ CommandAck Mission::set_speed(const OperatorCommand& command, double t_s) {
       v_des_mps_ = previous;
       return rejected(std::string("set-speed rejected: approach re-planning failed: ") + e.what());
     }
-    return accepted("approach re-planned for " + text::num(v) + " m/s");
+    return accepted("approach re-planned for " + text::significant3(v) + " m/s");
   }
-  return accepted("speed set to " + text::num(v) + " m/s");
+  return accepted("speed set to " + text::significant3(v) + " m/s");
 }
 
 CommandAck Mission::hold(const OperatorCommand&, double t_s) {
@@ -129,8 +130,8 @@ CommandAck Mission::hold(const OperatorCommand&, double t_s) {
     const double to_plane_m = (entrance_->center_world - s.p).dot(entrance_->normal_world);
     const double braking_m = stopping_distance(s.v.norm(), config_.deceleration_mps2);
     if (braking_m >= to_plane_m) {
-      return rejected("hold rejected: " + text::num(to_plane_m) +
-                      " m from the entrance, braking needs " + text::num(braking_m) +
+      return rejected("hold rejected: " + text::significant3(to_plane_m) +
+                      " m from the entrance, braking needs " + text::significant3(braking_m) +
                       " m and would stop inside; send abort for a controlled stop");
     }
   }
@@ -142,7 +143,8 @@ CommandAck Mission::hold(const OperatorCommand&, double t_s) {
 CommandAck Mission::resume(const OperatorCommand&, double t_s) {
   if (state_ == MissionState::kStuck) {
     retry_recovery(t_s);
-    return accepted("recovering again for up to " + text::num(config_.recovery_timeout_s) + " s");
+    return accepted("recovering again for up to " + text::significant3(config_.recovery_timeout_s) +
+                    " s");
   }
   if (!held_) return rejected("resume rejected: not held" + in_state(state_));
   if (!estimate_healthy_) {

@@ -5,9 +5,9 @@
 // succeeds. A bounded time without one is STUCK: hovering, with the reason, for the operator.
 #include <cmath>
 
+#include "common/text/number_format.h"
 #include "vehicle/mission/maneuvers.h"
 #include "vehicle/mission/mission.h"
-#include "vehicle/mission/text.h"
 
 namespace tunnelfly::mission {
 namespace {
@@ -56,7 +56,7 @@ bool Mission::start_retreat(double t_s) {
   retreated_ = retreating_ = true;
   execute_trajectory(std::move(back), t_s);
   event(MissionEvent::Kind::kInfo, t_s,
-        "backing off " + text::num(config_.recovery_retreat_m) +
+        "backing off " + text::significant3(config_.recovery_retreat_m) +
             " m along the path flown to see the space right ahead (closer than the depth "
             "camera's minimum range)");
   return true;
@@ -89,8 +89,9 @@ void Mission::begin_recovery(double t_s, const std::string& why) {
   const double left_s = config_.recovery_timeout_s - (t_s - recovery_since_s_);
   transition(MissionState::kRecover, t_s,
              "stopping in known free space: " + why +
-                 "; hovering, mapping and replanning to fly on (STUCK in " + text::num(left_s) +
-                 " s" + (progressed ? std::string() : " unless it gets past this stop") + ")");
+                 "; hovering, mapping and replanning to fly on (STUCK in " +
+                 text::significant3(left_s) + " s" +
+                 (progressed ? std::string() : " unless it gets past this stop") + ")");
 }
 
 void Mission::retry_recovery(double t_s) {
@@ -120,16 +121,17 @@ void Mission::step_recover(const MissionInputs& in) {
   if (replan_if_due(in)) {
     ++stats_.recoveries;
     transition(MissionState::kInTunnel, t,
-               "flying on after " + text::num(t - t_state_entered_s_) + " s: " +
-                   text::num(last_plan_->center_line.length_m) + " m of centre line at " +
-                   text::num(last_plan_->v_plan_mps) + " m/s");
+               "flying on after " + text::significant3(t - t_state_entered_s_) +
+                   " s: " + text::significant3(last_plan_->center_line.length_m) +
+                   " m of centre line at " + text::significant3(last_plan_->v_plan_mps) + " m/s");
     return;
   }
   if (t - recovery_since_s_ < config_.recovery_timeout_s) return;
   // The stop's own reason is in its event; the replan that kept failing says why it stays.
-  stats_.stuck_reason = "no progress past " + text::num(config_.recovery_min_progress_m) +
-                        " m for " + text::num(t - recovery_since_s_) + " s after stopping (" +
-                        std::to_string(stats_.recovery_stops) + " stops); last replan: " +
+  stats_.stuck_reason = "no progress past " + text::significant3(config_.recovery_min_progress_m) +
+                        " m for " + text::significant3(t - recovery_since_s_) +
+                        " s after stopping (" + std::to_string(stats_.recovery_stops) +
+                        " stops); last replan: " +
                         (last_failure_.empty() ? std::string("none failed") : last_failure_);
   if (executing_) hold_at(server_.executing_state(t).p);
   transition(MissionState::kStuck, t,

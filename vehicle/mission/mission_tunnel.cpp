@@ -4,9 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/text/number_format.h"
 #include "vehicle/mission/maneuvers.h"
 #include "vehicle/mission/mission.h"
-#include "vehicle/mission/text.h"
 
 namespace tunnelfly::mission {
 namespace {
@@ -50,12 +50,11 @@ bool Mission::replan(const MissionInputs& in) {
     result.detail = "no distance field";
   } else {
     // While hovering (RECOVER) there is no executing trajectory: plan from the hover point.
-    const FlatState start = executing_
-                                ? planner_.start_for_replan(*executing_, t - executing_t0_s_)
-                                : server_.executing_state(t);
+    const FlatState start = executing_ ? planner_.start_for_replan(*executing_, t - executing_t0_s_)
+                                       : server_.executing_state(t);
     try {
-      result = planner_.plan(start, v_des_mps_, in.tunnel_dimension_m, *in.field,
-                             travel_dir_world_);
+      result =
+          planner_.plan(start, v_des_mps_, in.tunnel_dimension_m, *in.field, travel_dir_world_);
     } catch (const std::invalid_argument& e) {
       result.detail = std::string("planner rejected its input: ") + e.what();
     }
@@ -83,7 +82,8 @@ bool Mission::replan(const MissionInputs& in) {
   if (consecutive_failures_ == 1 && state_ == MissionState::kInTunnel) {
     event(MissionEvent::Kind::kWarning, t,
           "replan failed, flying on the last trajectory (stops in known space if the horizon "
-          "runs out): " + last_failure_);
+          "runs out): " +
+              last_failure_);
   }
   return false;
 }
@@ -108,10 +108,11 @@ void Mission::take_plan(planning::PlanResult result, double t_s) {
   if (governed && !governed_) {
     ++stats_.governor_slowdowns;
     event(MissionEvent::Kind::kInfo, t_s,
-          "known horizon " + text::num(result.horizon_m) + " m: slowing to " + text::num(v) +
-              " m/s (v_des " + text::num(v_des_mps_) + ")");
+          "known horizon " + text::significant3(result.horizon_m) + " m: slowing to " +
+              text::significant3(v) + " m/s (v_des " + text::significant3(v_des_mps_) + ")");
   } else if (!governed && governed_) {
-    event(MissionEvent::Kind::kInfo, t_s, "horizon clear again: back to " + text::num(v) + " m/s");
+    event(MissionEvent::Kind::kInfo, t_s,
+          "horizon clear again: back to " + text::significant3(v) + " m/s");
   }
   governed_ = governed;
   last_plan_ = std::move(result);
@@ -142,9 +143,9 @@ void Mission::check_horizon(double t_s) {
     begin_exit(t_s, "executing trajectory ends at the exit found by the centre line");
     return;
   }
-  std::string why = "the executing trajectory has " + text::num(left_m) +
-                    " m of known path left, the braking distance from " + text::num(speed) +
-                    " m/s";
+  std::string why = "the executing trajectory has " + text::significant3(left_m) +
+                    " m of known path left, the braking distance from " +
+                    text::significant3(speed) + " m/s";
   if (consecutive_failures_ > 0) {
     why += "; " + std::to_string(consecutive_failures_) + " replans failed, last: " + last_failure_;
   }
@@ -175,8 +176,8 @@ void Mission::record_plan_time(const planning::PlanResult& result) {
   if (dt > config_.replan_overrun_budget_s) {
     ++stats_.replan_overruns;
     event(MissionEvent::Kind::kWarning, t_now_s_,
-          "replan took " + text::num(dt * 1e3) + " ms, over the " +
-              text::num(config_.replan_overrun_budget_s * 1e3) + " ms budget");
+          "replan took " + text::significant3(dt * 1e3) + " ms, over the " +
+              text::significant3(config_.replan_overrun_budget_s * 1e3) + " ms budget");
   }
 }
 
@@ -185,7 +186,7 @@ void Mission::note_exit(const planning::CenterLine& line, double tunnel_dimensio
   const Vec3& p_exit = line.waypoints_world.back();
   if (!exit_point_dir_) {
     event(MissionEvent::Kind::kInfo, t_now_s_,
-          "centre line reached the exit at " + text::vec(p_exit) + ": " + line.detail);
+          "centre line reached the exit at " + text::vec3(p_exit) + ": " + line.detail);
     first_exit_world_ = p_exit;
   } else if ((p_exit - first_exit_world_).norm() > tunnel_dimension_m) {
     // Later lines refine the exit; one found a tunnel dimension beyond the first is a target
@@ -201,8 +202,8 @@ bool Mission::exit_reached(const MissionInputs& /*in*/, std::string* why) const 
     const auto& [p_exit, dir] = *exit_point_dir_;
     const double along_m = (p_vehicle_world_ - p_exit).dot(dir);
     if (along_m >= -config_.exit_margin_m) {
-      *why = "vehicle " + text::num(-along_m) + " m before the exit point " + text::vec(p_exit) +
-             " of the centre line";
+      *why = "vehicle " + text::significant3(-along_m) + " m before the exit point " +
+             text::vec3(p_exit) + " of the centre line";
       return true;
     }
   }
@@ -233,9 +234,9 @@ void Mission::begin_exit(double t_s, const std::string& why) {
     hold_at(s.p);
   }
   transition(MissionState::kExit, t_s,
-             "exit: " + why + "; running out " + text::num(config_.exit_runout_m) + " m along " +
-                 text::vec(dir) + ", braking at " + text::num(config_.deceleration_mps2) +
-                 " m/s^2");
+             "exit: " + why + "; running out " + text::significant3(config_.exit_runout_m) +
+                 " m along " + text::vec3(dir) + ", braking at " +
+                 text::significant3(config_.deceleration_mps2) + " m/s^2");
 }
 
 void Mission::safe_stop(double t_s, const std::string& why) {

@@ -3,8 +3,8 @@
 // the stop itself needs no extra rule, because planning never flies beyond the known map (the
 // governor's stopping length must fit the known centre line, and RECOVER brakes on the executing
 // path when it runs out), so a frozen map slows and stops the vehicle by itself.
+#include "common/text/number_format.h"
 #include "vehicle/mission/mission.h"
-#include "vehicle/mission/text.h"
 
 namespace tunnelfly::mission {
 
@@ -21,13 +21,13 @@ void Mission::check_map_age(const MissionInputs& in) {
     map_stale_since_s_ = in.t_s - in.map_age_s;
     ++stats_.map_stale_warnings;
     event(MissionEvent::Kind::kWarning, in.t_s,
-          "map not updated for " + text::num(in.map_age_s) +
+          "map not updated for " + text::significant3(in.map_age_s) +
               " s (no depth frames or mapping stalled): the known horizon stops growing, the "
               "governor slows the vehicle and it stops on the last known path if this lasts");
     return;
   }
   event(MissionEvent::Kind::kInfo, in.t_s,
-        "map updating again after " + text::num(in.t_s - map_stale_since_s_) + " s");
+        "map updating again after " + text::significant3(in.t_s - map_stale_since_s_) + " s");
 }
 
 }  // namespace tunnelfly::mission

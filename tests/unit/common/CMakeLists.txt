@@ -9,3 +9,6 @@ target_compile_definitions(common_params_test PRIVATE
 tunnelfly_gtest(common_cli_test LABELS unit
   SOURCES strict_number_test.cpp
   LIBS tunnelfly::common)
+tunnelfly_gtest(common_text_test LABELS unit
+  SOURCES number_format_test.cpp
+  LIBS tunnelfly::common)

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/text/number_format.h"
 #include "common/types/aruco_dictionaries.h"
 #include "common/yaml/yaml_guard.h"
 #include "vehicle/sim/world/world_geometry.h"
@@ -18,17 +19,9 @@ constexpr double kDuplicatePointDistance = 1e-6;  // [m] consecutive points clos
 constexpr double kMinHorizontalTangent = 0.2;     // |t_xy| limit: ~78 deg slope keeps l defined
 constexpr double kSelfIntersectionStep = 0.02;    // [m] axis sampling of the self-intersection test
 
-std::string num(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+std::string num(double v) { return text::format_number("%g", v); }
 
-std::string vec(const Vec3& v) {
-  std::ostringstream out;
-  out << '[' << v.x() << ", " << v.y() << ", " << v.z() << ']';
-  return out.str();
-}
+std::string vec(const Vec3& v) { return text::format_vec3("[%g, %g, %g]", v); }
 
 // "<key>: 5e+07 m is outside [0.3, 5] m": the limits of world_limits.h, named in the error.
 void check_range(double value, double min, double max, const std::string& source,
