@@ -2,7 +2,7 @@
 # suites labelled "integration"; bench/ benchmarks, built but never run by ctest; fuzz/ libFuzzer
 # targets (TUNNELFLY_FUZZ, added by the top-level CMakeLists.txt); lint/ source checks (include rules).
 set(TUNNELFLY_TEST_DIRS
-  lint unit/common unit/sim_world unit/sim_worldgen unit/sim_physics unit/sim_sensors unit/sim_faults
+  support lint unit/common unit/sim_world unit/sim_worldgen unit/sim_physics unit/sim_sensors unit/sim_faults
   unit/control
   unit/estimation unit/mapping unit/planning unit/mission unit/onboard unit/transport unit/ground unit/app unit/app_sweep
   integration integration/flight integration/entrance integration/features

@@ -18,7 +18,7 @@ target_link_options(fuzz_cli_number PRIVATE -fsanitize=fuzzer)
 # The vehicle's command handler: pairing and kind checks, then Mission::handle on the mission
 # test rig (a real planner and trajectory server on an analytic tunnel).
 add_executable(fuzz_vehicle_commands fuzz_vehicle_commands.cpp
-  ${PROJECT_SOURCE_DIR}/tests/unit/mission/square_tube.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/analytic_tube.cpp
   ${PROJECT_SOURCE_DIR}/vehicle/transport/ground_pairing.cpp)
 target_include_directories(fuzz_vehicle_commands PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(fuzz_vehicle_commands PRIVATE tunnelfly::mission)

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/unit/planning/analytic_tube.h"
+#include "tests/support/analytic_tube.h"
 #include "vehicle/planning/tunnel_planner.h"
 
 namespace {
@@ -18,7 +18,7 @@ using tunnelfly::FlatState;
 using tunnelfly::Vec3;
 using tunnelfly::planning::PlannerConfig;
 using tunnelfly::planning::TunnelPlanner;
-using tunnelfly::planning::testing::AnalyticTube;
+using tunnelfly::testing::AnalyticTube;
 
 // Counts the planner's queries, so the figures can be rescaled to another field's query cost.
 class CountingField : public tunnelfly::mapping::DistanceField {

@@ -5,9 +5,9 @@
 #include <numbers>
 #include <random>
 
-#include "tests/unit/planning/analytic_tube.h"
+#include "tests/support/analytic_tube.h"
 
-namespace tunnelfly::planning::testing {
+namespace tunnelfly::testing {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -120,4 +120,4 @@ TEST(QuantisedField, GradientIsTheInterpolantsDerivative) {
 }
 
 }  // namespace
-}  // namespace tunnelfly::planning::testing
+}  // namespace tunnelfly::testing

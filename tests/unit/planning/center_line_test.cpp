@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "common/math/plane_fit.h"
-#include "tests/unit/planning/analytic_tube.h"
+#include "tests/support/analytic_tube.h"
 
 namespace tunnelfly::planning {
 namespace {

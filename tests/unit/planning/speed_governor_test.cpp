@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "tests/unit/planning/analytic_tube.h"
+#include "tests/support/analytic_tube.h"
 #include "vehicle/planning/speed_governor.h"
 #include "vehicle/planning/tunnel_planner.h"
 

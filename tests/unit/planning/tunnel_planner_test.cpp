@@ -6,7 +6,7 @@
 
 #include <numbers>
 
-#include "tests/unit/planning/analytic_tube.h"
+#include "tests/support/analytic_tube.h"
 
 namespace tunnelfly::planning {
 namespace {

@@ -1,9 +1,9 @@
-#include "tests/unit/planning/analytic_tube.h"
+#include "tests/support/analytic_tube.h"
 
 #include <cmath>
 #include <limits>
 
-namespace tunnelfly::planning::testing {
+namespace tunnelfly::testing {
 
 AxisPiece AxisPiece::segment(const Vec3& a, const Vec3& b) {
   AxisPiece piece;
@@ -226,4 +226,4 @@ Vec3 QuantisedField::gradient(const Vec3& p) const {
   return g / voxel_;
 }
 
-}  // namespace tunnelfly::planning::testing
+}  // namespace tunnelfly::testing

@@ -1,5 +1,6 @@
 #pragma once
-// Test-side analytic distance fields of tunnels: a tube swept along a chain of straight segments
+// Test-side analytic distance fields of tunnels, shared by the planning and mission tests, their
+// fuzz target and benches: a tube swept along a chain of straight segments
 // and circular arcs (tangent-continuous), with a circular or square cross-section and open ends.
 // Inside, distance = cross-section clearance to the nearest wall (exact for a smooth axis whose
 // bend radius exceeds the half width); beyond an open end, distance to the rim. The gradient is
@@ -15,7 +16,7 @@
 #include "common/math/types.h"
 #include "vehicle/mapping/distance_field.h"
 
-namespace tunnelfly::planning::testing {
+namespace tunnelfly::testing {
 
 struct AxisPiece {
   // Straight: from `start` to `end`. Arc: centre, radius, unit vector from centre to the start
@@ -62,6 +63,7 @@ class AnalyticTube : public mapping::DistanceField {
 
   // Space with (p - point) . normal > 0 is unknown.
   void set_frontier(const Vec3& point, const Vec3& normal);
+  void clear_frontier() { frontier_.reset(); }
   // A wall plate in the plane of the first end, everywhere outside the opening (the entrance face
   // the tunnel is cut into).
   void set_entrance_plate() { entrance_plate_ = true; }
@@ -80,6 +82,7 @@ class AnalyticTube : public mapping::DistanceField {
     return (rel - rel.dot(ap.tangent) * ap.tangent).norm();
   }
   const std::vector<AxisPiece>& axis() const { return axis_; }
+  double half_width() const { return half_width_; }
 
  private:
   void evaluate(const Vec3& p, double* distance, Vec3* gradient) const;
@@ -147,4 +150,4 @@ class SlotField : public mapping::DistanceField {
   double h_;
 };
 
-}  // namespace tunnelfly::planning::testing
+}  // namespace tunnelfly::testing
