@@ -89,12 +89,12 @@ bool Mission::replan(const MissionInputs& in) {
 }
 
 void Mission::take_plan(planning::PlanResult result, double t_s) {
-  const double commit_s = planner_.config().commit_time_s;
   auto planned = std::make_shared<const PiecewiseQuintic>(*result.trajectory);
-  if (executing_) {
-    execute_trajectory(
-        SplicedTrajectory::make(executing_, t_s - executing_t0_s_, commit_s, planned), t_s);
-    last_plan_start_s_ = t_s + commit_s;
+  if (executing_) {  // the plan starts at the commit point (TunnelPlanner::start_for_replan)
+    execute_trajectory(SplicedTrajectory::make(executing_, t_s - executing_t0_s_,
+                                               planner_.commit_time_s(), planned),
+                       t_s);
+    last_plan_start_s_ = planner_.replan_start_time(t_s);
   } else {  // from a hover: the plan starts at the hover point now
     execute_trajectory(planned, t_s);
     last_plan_start_s_ = t_s;
@@ -157,7 +157,7 @@ bool Mission::executing_reaches_further(const planning::PlanResult& planned,
   if (!executing_ || !in.field) return false;
   if (planned.center_line.stop == planning::CenterLineStop::kExitReached) return false;
   // Compared as path: a governed plan is slower, so its duration says nothing of its reach.
-  const double from_s = t_s - executing_t0_s_ + planner_.config().commit_time_s;
+  const double from_s = planner_.replan_start_time(t_s - executing_t0_s_);
   const double executing_left_m = remaining_path_m(executing_t0_s_ + from_s);
   if (planned.center_line.length_m + config_.keep_horizon_margin_m > executing_left_m) {
     return false;

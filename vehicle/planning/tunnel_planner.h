@@ -30,9 +30,9 @@ void validate(const PlannerConfig& config);
 
 enum class PlanStatus {
   kOk,
-  kHorizonTooShort,  // the known centre line is too short to fly on: the governed speed is below
-                     // its minimum, or the plan's start speed cannot be braked within it
-  kOptimizerFailed,  // Ceres returned no usable solution
+  kHorizonTooShort,   // the known centre line is too short to fly on: the governed speed is below
+                      // its minimum, or the plan's start speed cannot be braked within it
+  kOptimizerFailed,   // Ceres returned no usable solution
   kTrajectoryFailed,  // the minimum-jerk problem could not be solved
   kExitAhead,         // the centre line reached the exit within a spline's few waypoints: the
                       // executing plan already runs there (not a failure)
@@ -74,9 +74,14 @@ class TunnelPlanner {
   PlanResult plan(const FlatState& start, double v_des, double tunnel_dimension_m,
                   const mapping::DistanceField& field, const Vec3& dir_hint = Vec3::Zero());
 
-  // The state a replan at time t_now [s] (on `executing`'s own clock) must start from.
+  // The commit rule, written once: a replan made at t_now [s] (on the executing trajectory's own
+  // clock) starts where that trajectory will be commit_time later, so the vehicle flies on
+  // unchanged while the plan is made; the executing trajectory is kept until then and the plan
+  // spliced on there (mission_tunnel.cpp).
+  double commit_time_s() const { return config_.commit_time_s; }
+  double replan_start_time(double t_now_s) const { return t_now_s + config_.commit_time_s; }
   FlatState start_for_replan(const Trajectory& executing, double t_now_s) const {
-    return executing.sample(t_now_s + config_.commit_time_s);
+    return executing.sample(replan_start_time(t_now_s));
   }
 
   const PlannerConfig& config() const { return config_; }
