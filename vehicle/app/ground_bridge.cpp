@@ -39,7 +39,7 @@ GroundBridge::GroundBridge(const GroundBridgeConfig& config, transport::VehicleL
                            const std::string& vehicle_id)
     : config_(config), link_(link), vehicle_id_(vehicle_id) {}
 
-void GroundBridge::service(MissionFlight& flight) {
+void GroundBridge::service(onboard::OnboardStack& flight) {
   const double t = flight.now_s();
   // The link is judged before this tick's heartbeats are read: a restarted ground's first
   // heartbeat after the timeout re-pairs at once, and read first it would hide the loss (no hold
@@ -55,7 +55,7 @@ void GroundBridge::service(MissionFlight& flight) {
   publish_plan(flight, t);
 }
 
-void GroundBridge::publish_state(MissionFlight& flight, double t) {
+void GroundBridge::publish_state(onboard::OnboardStack& flight, double t) {
   next_state_s_ = t + 1.0 / config_.state_rate_hz;
   const PoseEstimate& e = flight.estimate();
   messages::StateSample s;
@@ -72,14 +72,14 @@ void GroundBridge::publish_state(MissionFlight& flight, double t) {
   link_.publish_state(s);
 }
 
-void GroundBridge::publish_map(MissionFlight& flight, double t) {
+void GroundBridge::publish_map(onboard::OnboardStack& flight, double t) {
   next_map_s_ = t + 1.0 / config_.map_rate_hz;
   map_codec::MapUpdate update = flight.mapping().next_map_update(link_.full_snapshot_wanted());
   if (!update.full && update.zstd_bytes.empty()) return;
   link_.publish_map(update, t);
 }
 
-void GroundBridge::publish_entrance(const MissionFlight& flight, double t) {
+void GroundBridge::publish_entrance(const onboard::OnboardStack& flight, double t) {
   next_entrance_s_ = t + 1.0 / config_.entrance_rate_hz;
   const EntranceEstimate& e = flight.entrance();
   if (e.markers.empty() && e.status.empty()) return;
@@ -100,7 +100,7 @@ void GroundBridge::publish_entrance(const MissionFlight& flight, double t) {
   link_.publish_entrance(s);
 }
 
-void GroundBridge::publish_plan(const MissionFlight& flight, double t) {
+void GroundBridge::publish_plan(const onboard::OnboardStack& flight, double t) {
   const planning::PlanResult* plan = flight.mission().last_plan();
   if (!plan || flight.mission().last_plan_start_s() == published_plan_start_s_) return;
   published_plan_start_s_ = flight.mission().last_plan_start_s();
@@ -124,7 +124,7 @@ void GroundBridge::publish_plan(const MissionFlight& flight, double t) {
   link_.publish_trajectory(executed);
 }
 
-void GroundBridge::publish_events(MissionFlight& flight) {
+void GroundBridge::publish_events(onboard::OnboardStack& flight) {
   const MissionState state = flight.mission().state();
   for (const transport::LinkEvent& e : link_.take_events()) {
     messages::EventSample s;
@@ -150,7 +150,7 @@ void GroundBridge::publish_events(MissionFlight& flight) {
   }
 }
 
-void GroundBridge::take_commands(MissionFlight& flight) {
+void GroundBridge::take_commands(onboard::OnboardStack& flight) {
   for (const OperatorCommand& c : link_.poll_commands()) {
     const CommandAck ack = flight.handle_command(c);
     log::info("command #" + std::to_string(c.command_id) + " from '" + c.issuer +
@@ -162,7 +162,7 @@ void GroundBridge::take_commands(MissionFlight& flight) {
 
 // Link loss: before the tunnel keep (or start) holding; in the tunnel finish the traversal and
 // hover after the exit, which is what the mission does on its own. Both are logged as events.
-void GroundBridge::watch_link(MissionFlight& flight, double t) {
+void GroundBridge::watch_link(onboard::OnboardStack& flight, double t) {
   const bool lost = link_.link_lost(t);
   if (!lost) link_ever_up_ = true;
   if (!link_ever_up_ || lost == link_was_lost_) return;
@@ -204,7 +204,7 @@ MissionResult fly_mission_linked(const sim::World& world, const VehicleConfig& c
   double next_service = 0.0;
   while (flight.step()) {
     if (flight.now_s() >= next_service) {
-      bridge.service(flight);
+      bridge.service(flight.stack());
       next_service = flight.now_s() + period;
     }
   }
@@ -213,7 +213,7 @@ MissionResult fly_mission_linked(const sim::World& world, const VehicleConfig& c
   const auto linger_end =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(config.bridge.linger_s);
   while (std::chrono::steady_clock::now() < linger_end) {
-    bridge.service(flight);
+    bridge.service(flight.stack());
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return result;

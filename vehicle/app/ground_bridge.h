@@ -1,13 +1,15 @@
 #pragma once
-// The thin adapter between the onboard stack and the DDS link: publishes telemetry from
-// a running MissionFlight at bounded rates, feeds operator commands into the mission's one inbox and
-// sends their acks, and applies the link-loss policy. Single threaded: call service() between
-// physics steps.
+// The operator link: the thin adapter between the onboard stack and the DDS link. Publishes
+// telemetry from a running OnboardStack at bounded rates, feeds operator commands into the
+// mission's one inbox and sends their acks, and applies the link-loss policy. It knows the stack,
+// not the simulator, so a real airframe's loop uses it as the simulated one does. Single threaded:
+// call service() between ticks.
 #include <cstdint>
 #include <string>
 
 #include "vehicle/app/ground_bridge_config.h"
 #include "vehicle/app/mission_flight.h"
+#include "vehicle/onboard/onboard_stack.h"
 #include "vehicle/transport/vehicle_link.h"
 
 namespace tunnelfly::app {
@@ -16,17 +18,17 @@ class GroundBridge {
  public:
   GroundBridge(const GroundBridgeConfig& config, transport::VehicleLink& link,
                const std::string& vehicle_id);
-  // Publishes what is due at the flight's current time, takes commands, heartbeats.
-  void service(MissionFlight& flight);
+  // Publishes what is due at the stack's current time, takes commands, heartbeats.
+  void service(onboard::OnboardStack& flight);
 
  private:
-  void publish_state(MissionFlight& flight, double t);
-  void publish_map(MissionFlight& flight, double t);
-  void publish_entrance(const MissionFlight& flight, double t);
-  void publish_plan(const MissionFlight& flight, double t);
-  void publish_events(MissionFlight& flight);
-  void take_commands(MissionFlight& flight);
-  void watch_link(MissionFlight& flight, double t);
+  void publish_state(onboard::OnboardStack& flight, double t);
+  void publish_map(onboard::OnboardStack& flight, double t);
+  void publish_entrance(const onboard::OnboardStack& flight, double t);
+  void publish_plan(const onboard::OnboardStack& flight, double t);
+  void publish_events(onboard::OnboardStack& flight);
+  void take_commands(onboard::OnboardStack& flight);
+  void watch_link(onboard::OnboardStack& flight, double t);
 
   GroundBridgeConfig config_;
   transport::VehicleLink& link_;

@@ -62,12 +62,12 @@ struct MissionResult {
   // Lowest speed flown inside the tunnel [m/s] (true speed between entering and the exit), NaN if
   // the tunnel was never entered: the speed governor slows the vehicle when its horizon shrinks.
   double min_tunnel_speed_mps = std::numeric_limits<double>::quiet_NaN();
-  int governor_slowdowns = 0;  // times the speed governor cut the speed below v_des
-  int recoveries = 0;          // times the mission stopped on a failed horizon and resumed
-  int recovery_stops = 0;      // times the mission braked on an exhausted horizon (-> RECOVER)
+  int governor_slowdowns = 0;     // times the speed governor cut the speed below v_des
+  int recoveries = 0;             // times the mission stopped on a failed horizon and resumed
+  int recovery_stops = 0;         // times the mission braked on an exhausted horizon (-> RECOVER)
   int depth_frames_rejected = 0;  // not mapped: too rough to be a surface (depth_quality.h)
-  int map_stale_warnings = 0;  // times the mission warned that its map stopped updating
-  sim::FaultCounts faults;     // what the injected sim.fault.* did (all 0 without faults)
+  int map_stale_warnings = 0;     // times the mission warned that its map stopped updating
+  sim::FaultCounts faults;        // what the injected sim.fault.* did (all 0 without faults)
 };
 
 class MissionFlight {
@@ -94,6 +94,7 @@ class MissionFlight {
   const EntranceEstimate& entrance() const { return stack_.entrance(); }
   const ReferenceState& reference() const { return stack_.reference(); }
   std::vector<mission::MissionEvent> take_events() { return stack_.take_events(); }
+  onboard::OnboardStack& stack() { return stack_; }
 
  private:
   void judge_step();
