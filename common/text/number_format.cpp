@@ -14,7 +14,7 @@ std::string format_number(const char* printf_format, double v) {
 }
 
 std::string format_vec3(const char* printf_format, const Vec3& v) {
-  char buf[128];
+  char buf[1024];  // three "%f" of the largest double
   const int n = std::snprintf(buf, sizeof buf, printf_format, v.x(), v.y(), v.z());
   return n < 0 ? std::string() : std::string(buf, std::min<size_t>(size_t(n), sizeof buf - 1));
 }

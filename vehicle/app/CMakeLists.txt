@@ -7,6 +7,7 @@ tunnelfly_module(app
     flight_log.cpp
     flight_metrics.cpp
     ground_bridge.cpp
+    linked_mission.cpp
     mission_flight.cpp
     reference_flight.cpp
     reference_trajectory.cpp

@@ -1,6 +1,7 @@
 #pragma once
-// What a flight is judged by: tracking error decomposed in the tunnel frame (inside the tunnel only),
-// wall contacts, clearance, duration. Fed at the control rate by the app; knows nothing of the sim.
+// What a flight is judged by: tracking error decomposed in the tunnel frame (inside the tunnel
+// only), wall contacts, clearance, duration. Fed at the control rate by the app; knows nothing of
+// the sim.
 #include <string>
 
 #include "common/math/types.h"
@@ -10,7 +11,8 @@ namespace tunnelfly::app {
 // Tunnel frame at the commanded point: unit tangent, left and up (world).
 struct TunnelFrame {
   Vec3 tangent = Vec3::UnitX(), left = Vec3::UnitY(), up = Vec3::UnitZ();
-  bool inside = false;  // commanded point lies within the tunnel's length (or the open reference line)
+  bool inside =
+      false;  // commanded point lies within the tunnel's length (or the open reference line)
 };
 
 struct RmseSummary {

@@ -8,7 +8,6 @@
 #include <string>
 
 #include "vehicle/app/ground_bridge_config.h"
-#include "vehicle/app/mission_flight.h"
 #include "vehicle/onboard/onboard_stack.h"
 #include "vehicle/transport/vehicle_link.h"
 
@@ -40,10 +39,5 @@ class GroundBridge {
   bool link_ever_up_ = false;
   uint64_t link_command_id_ = 0;
 };
-
-// The mission with the DDS link: publishes, takes operator commands, lingers a moment after the
-// flight so the last samples reach the ground.
-MissionResult fly_mission_linked(const sim::World& world, const VehicleConfig& config,
-                                 const MissionOptions& options, const std::string& vehicle_id);
 
 }  // namespace tunnelfly::app

@@ -15,7 +15,7 @@
 
 #include "common/cli/cli_number_option.h"
 #include "common/log/log.h"
-#include "vehicle/app/ground_bridge.h"
+#include "vehicle/app/linked_mission.h"
 #include "vehicle/app/mission_flight.h"
 #include "vehicle/app/reference_flight.h"
 #include "vehicle/app/summary.h"
@@ -61,7 +61,8 @@ void add_options(CLI::App& app, CliOptions& cli) {
   tunnelfly::cli::add_whole_option(app, "--seed", cli.flight.seed,
                                    "simulation seed (same seed, same flight)", 0, UINT64_MAX);
   app.add_option("--log-dir", cli.flight.log_dir,
-                 "write summary.json and flight.csv here, and map.bt for a mission");
+                 "write summary.json and flight.csv here; for a mission also map.bt and "
+                 "estimate.tum / truth.tum");
   app.add_flag("--realtime", cli.flight.realtime, "pace simulated time to the wall clock");
   app.add_option("--params", cli.params_file, "YAML file of parameter overrides");
   app.add_option("--param", cli.overrides, "override one parameter: key=value (repeatable)");

@@ -65,6 +65,19 @@ onboard::MissionSetup mission_setup(const sim::World& world, const MissionOption
   return s;
 }
 
+// The IMU-silence timeout must outlast the gap between two samples (one IMU period, plus the
+// physics tick a sample waits for the scheduler), or the estimate would flicker unhealthy.
+void check_imu_timeout(const VehicleConfig& c) {
+  const double gap_s = 1.0 / c.imu.rate_hz + 1.0 / c.run.physics_rate_hz;
+  if (!(c.estimator.imu_timeout_s > 2.0 * gap_s)) {
+    throw std::invalid_argument(
+        "estimator.imu_timeout_s = " + text::format_number("%g", c.estimator.imu_timeout_s) +
+        " s must exceed twice the sample gap " + text::format_number("%g", gap_s) +
+        " s (imu.rate_hz = " + text::format_number("%g", c.imu.rate_hz) +
+        ", run.physics_rate_hz = " + text::format_number("%g", c.run.physics_rate_hz) + ")");
+  }
+}
+
 const sim::World& tunnel_world(const sim::World& world) {
   if (world.spec().cross_section == sim::CrossSection::kNone) {
     throw std::invalid_argument(
@@ -89,9 +102,14 @@ MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& confi
       estimator_(config.estimator, options.flight.seed * 7919 + 1, vehicle_.true_state()),
       stack_(onboard_config(config, world), mission_setup(world, options, faults_), vehicle_,
              camera_, estimator_) {
+  check_imu_timeout(config);
   steps_per_log_ =
       std::max<int64_t>(1, std::llround(config.run.physics_rate_hz / config.run.log_rate_hz));
-  if (!options.flight.log_dir.empty()) csv_.emplace(options.flight.log_dir + "/flight.csv");
+  if (!options.flight.log_dir.empty()) {
+    csv_.emplace(options.flight.log_dir + "/flight.csv");
+    estimate_tum_.emplace(options.flight.log_dir + "/estimate.tum");
+    truth_tum_.emplace(options.flight.log_dir + "/truth.tum");
+  }
   progress_anchor_ = world.spec().start_position;
   wall_start_ = std::chrono::steady_clock::now();
 }
@@ -106,10 +124,12 @@ bool MissionFlight::step() {
   const ReferenceState& ref = stack_.reference();
   if (stack_.controlled_last_tick()) {
     errors_.add(truth().p_world_body - ref.p_world, tunnel_frame_at(world_, ref.p_world));
+    if (estimate_tum_) {
+      estimate_tum_->write(stack_.estimate().state);
+      truth_tum_->write(truth());
+    }
   }
-  const auto t0 = std::chrono::steady_clock::now();
   vehicle_.advance();
-  physics_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   judge_step();
   over_ = finished();
   return !over_;
@@ -205,7 +225,7 @@ MissionResult MissionFlight::result() const {
   const mission::MissionStats st = mission().stats();
   const onboard::OnboardStats& onboard = stack_.stats();
   r.module_wall_s = onboard.module_wall_s;
-  r.module_wall_s["physics"] = physics_wall_s_;
+  r.module_wall_s["physics"] = vehicle_.physics_wall_s();
   r.mapping_ms = onboard.mapping_ms;
   r.min_tracked_features = onboard.min_tracked_features;
   r.depth_frames_rejected = onboard.depth_frames_rejected;
@@ -238,6 +258,7 @@ MissionResult MissionFlight::result() const {
   r.map_stale_warnings = st.map_stale_warnings;
   r.faults = faults_.counts();
   r.faults.imu_samples_spiked = vehicle_.fault_counts().imu_samples_spiked;
+  r.faults.imu_samples_dropped = vehicle_.fault_counts().imu_samples_dropped;
   if (r.failure_reason.empty() && r.flight.outcome != "success") {
     r.failure_reason = failure_reason(r);
   }

@@ -113,13 +113,14 @@ class MissionFlight {
   int64_t step_ = 0;
   int64_t steps_per_log_ = 1;
   std::optional<FlightCsvLog> csv_;  // --log-dir: the per-step CSV, as for reference flights
+  // --log-dir: estimate.tum and truth.tum at every control tick (the same timestamps).
+  std::optional<TumTrajectoryLog> estimate_tum_, truth_tum_;
   TrackingErrorAccumulator errors_;
   MissionResult result_;
   double t_done_candidate_ = -1.0;
   Vec3 progress_anchor_ = Vec3::Zero();
   double progress_anchor_t_ = 0.0;
   bool over_ = false;
-  double physics_wall_s_ = 0.0;  // wall time in the physics step
   std::chrono::steady_clock::time_point wall_start_;
 };
 

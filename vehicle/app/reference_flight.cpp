@@ -26,7 +26,8 @@ std::string judge(const SimulatedVehicle& vehicle, bool finished) {
 // The flight is over when the vehicle hovers at the end of the reference.
 bool settled_at(const RigidBodyState& truth, const Vec3& p_end) {
   constexpr double kArriveRadiusM = 0.15, kHoverSpeedMps = 0.1;
-  return (truth.p_world_body - p_end).norm() < kArriveRadiusM && truth.v_world.norm() < kHoverSpeedMps;
+  return (truth.p_world_body - p_end).norm() < kArriveRadiusM &&
+         truth.v_world.norm() < kHoverSpeedMps;
 }
 
 }  // namespace
@@ -43,10 +44,10 @@ FlightResult fly_reference(const sim::World& world, const VehicleConfig& config,
   std::optional<FlightCsvLog> csv;
   if (!options.log_dir.empty()) csv.emplace(options.log_dir + "/flight.csv");
 
-  const int steps_per_control =
-      std::max(1, static_cast<int>(std::lround(config.run.physics_rate_hz / config.onboard.control_rate_hz)));
-  const int steps_per_log =
-      std::max(1, static_cast<int>(std::lround(config.run.physics_rate_hz / config.run.log_rate_hz)));
+  const int64_t steps_per_control = onboard::ticks_per_period(
+      vehicle.tick_s(), config.onboard.control_rate_hz, "run.control_rate_hz");
+  const int steps_per_log = std::max(
+      1, static_cast<int>(std::lround(config.run.physics_rate_hz / config.run.log_rate_hz)));
   const double control_dt = steps_per_control * vehicle.tick_s();
   const double t_done = kInitialHoverS + plan.trajectory->duration() + config.run.settle_time_s;
   const double t_limit = t_done + config.run.timeout_margin_s;
@@ -78,7 +79,8 @@ FlightResult fly_reference(const sim::World& world, const VehicleConfig& config,
     }
     if (t >= t_limit) break;
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   result.outcome = judge(vehicle, finished);
   result.wall_contacts = static_cast<int>(vehicle.physics().contacts().size());
   result.duration_s = vehicle.true_state().t_s;

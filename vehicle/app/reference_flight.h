@@ -1,6 +1,6 @@
 #pragma once
-// The reference flight: the true state drives the SE(3) controller along the reference mini-jerk (see
-// reference_trajectory.h). Returns the figures the summary line reports.
+// The reference flight: the true state drives the SE(3) controller along the reference mini-jerk
+// (see reference_trajectory.h). Returns the figures the summary line reports.
 #include <cstdint>
 #include <string>
 
@@ -13,12 +13,12 @@ namespace tunnelfly::app {
 struct FlightOptions {
   double speed_mps = 1.0;
   uint64_t seed = 1;
-  std::string log_dir;     // empty: no CSV
-  bool realtime = false;   // pace simulated time to the wall clock (operator demo only)
+  std::string log_dir;    // empty: no CSV
+  bool realtime = false;  // pace simulated time to the wall clock (operator demo only)
 };
 
 struct FlightResult {
-  std::string outcome;     // success | contact | crash | timeout
+  std::string outcome;  // success | contact | crash | timeout
   int wall_contacts = 0;
   double min_clearance_m = 0.0;
   double duration_s = 0.0;

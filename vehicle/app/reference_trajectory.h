@@ -1,7 +1,8 @@
 #pragma once
 // The reference flight: a mini-jerk trajectory from the start hover, into the tunnel along
-// its TRUE centre line at a given speed, out of the exit and down to a hover. Built from the simulated
-// world's ground truth on purpose: it measures physics and control alone, without perception.
+// its TRUE centre line at a given speed, out of the exit and down to a hover. Built from the
+// simulated world's ground truth on purpose: it measures physics and control alone, without
+// perception.
 #include <memory>
 
 #include "common/math/min_jerk.h"

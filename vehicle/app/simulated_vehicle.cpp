@@ -31,8 +31,7 @@ SimulatedVehicle::SimulatedVehicle(const sim::World& world, const VehicleConfig&
       flight_controller_(config.flight_controller, config.quad),
       dt_s_(1.0 / config.run.physics_rate_hz),
       imu_period_s_(1.0 / config.imu.rate_hz),
-      realtime_(realtime),
-      wall_start_(std::chrono::steady_clock::now()) {
+      realtime_(realtime) {
   quad_.reset(start_hover_state(world));
 }
 
@@ -43,6 +42,11 @@ std::vector<ImuSample> SimulatedVehicle::take_imu() {
 }
 
 void SimulatedVehicle::advance() {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!pacing_started_) {  // real time starts with the first tick, not at construction
+    pacing_started_ = true;
+    wall_start_ = t0;
+  }
   const sim::MotorCommand cmd = flight_controller_.update(quad_.state(), dt_s_);
   quad_.step(dt_s_, cmd);
   const RigidBodyState& x = quad_.state();
@@ -54,8 +58,10 @@ void SimulatedVehicle::advance() {
     const RigidBodyState& s = quad_.state();
     ImuSample sample = imu_model_.sample(s.t_s, quad_.specific_force_body(), s.w_body);
     imu_faults_.spike_imu(sample);
-    imu_samples_.push_back(sample);
+    if (!imu_faults_.drop_imu_sample(sample.t_s)) imu_samples_.push_back(sample);
   }
+  const auto t1 = std::chrono::steady_clock::now();
+  physics_wall_s_ += std::chrono::duration<double>(t1 - t0).count();
   if (realtime_) {
     std::this_thread::sleep_until(wall_start_ + std::chrono::duration<double>(now_s()));
   }

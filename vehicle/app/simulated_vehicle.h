@@ -31,6 +31,8 @@ class SimulatedVehicle : public onboard::Airframe {
   void advance() override;
   std::vector<ImuSample> take_imu() override;
   FlightController& flight_controller() override { return flight_controller_; }
+  // Wall time spent integrating (the real-time pacing excluded) [s].
+  double physics_wall_s() const { return physics_wall_s_; }
 
   const RigidBodyState& true_state() const { return quad_.state(); }
   double clearance_m() const { return quad_.clearance(); }
@@ -52,7 +54,9 @@ class SimulatedVehicle : public onboard::Airframe {
   std::vector<ImuSample> imu_samples_;  // produced since the last take_imu()
   bool finite_ = true;
   bool realtime_;
+  bool pacing_started_ = false;
   std::chrono::steady_clock::time_point wall_start_;
+  double physics_wall_s_ = 0.0;
 };
 
 RigidBodyState start_hover_state(const sim::World& world);

@@ -58,7 +58,8 @@ std::string mission_summary_json(const std::string& world, const MissionOptions&
   j["faults"] = {{"camera_frames_dropped", r.faults.camera_frames_dropped},
                  {"depth_frames_noised", r.faults.depth_frames_noised},
                  {"imu_samples_spiked", r.faults.imu_samples_spiked},
-                 {"mapping_ticks_stalled", r.faults.mapping_ticks_stalled}};
+                 {"mapping_ticks_stalled", r.faults.mapping_ticks_stalled},
+                 {"imu_samples_dropped", r.faults.imu_samples_dropped}};
   nlohmann::ordered_json modules;
   for (const auto& [name, seconds] : r.module_wall_s) modules[name] = seconds;
   j["module_wall_s"] = modules;

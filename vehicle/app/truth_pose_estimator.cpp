@@ -1,7 +1,8 @@
 #include "vehicle/app/truth_pose_estimator.h"
 
 #include <cmath>
-#include <cstdio>
+
+#include "common/text/number_format.h"
 
 namespace tunnelfly::app {
 
@@ -58,13 +59,11 @@ PoseEstimate TruthPoseEstimator::estimate(double t_s) {
   e.state = truth_;
   e.state.p_world_body = truth_.p_world_body + p_error_ + drift_;
   e.state.v_world = truth_.v_world + v_error_;
-  if (have_imu_) e.state.w_body = last_imu_.w_body;
+  e.state.w_body = have_imu_ ? last_imu_.w_body : Vec3::Zero();  // no rate before the first sample
   const double silent_s = t_s - (have_imu_ ? last_imu_.t_s : t_first_estimate_s_);
   if (silent_s > config_.imu_timeout_s) {
-    char why[64];
-    std::snprintf(why, sizeof why, "IMU silent for %.3f s", silent_s);
     e.healthy = false;
-    e.health = why;
+    e.health = "IMU silent for " + text::format_number("%.3f", silent_s) + " s";
   }
   return e;
 }

@@ -1,11 +1,11 @@
 #pragma once
-// TruthPoseEstimator: the debugging stand-in for a visual-inertial estimator, selectable in
-// simulation only. Position, velocity and attitude are the simulator's TRUE state plus a documented
-// error model: slowly varying (Gauss-Markov) position and velocity error like a VIO's, and a
-// random-walk position drift that grows with distance flown (VINS-Mono drifts ~0.5-1 % of distance
-// in benign scenes). From the IMU seam it takes what any estimator takes from it: the body rate is
-// the latest gyro sample, and an IMU that falls silent makes the estimate unhealthy (the mission
-// holds before the tunnel and stops safely inside it).
+// TruthPoseEstimator: the debugging stand-in for a visual-inertial estimator, in simulation only
+// (today every simulated mission flies it). Position, velocity and attitude are the simulator's
+// TRUE state plus a documented error model: slowly varying (Gauss-Markov) position and velocity
+// error like a VIO's, and a random-walk position drift that grows with distance flown (VINS-Mono
+// drifts ~0.5-1 % of distance in benign scenes). From the IMU seam it takes what any estimator
+// takes from it: the body rate is the latest gyro sample, and an IMU that falls silent makes the
+// estimate unhealthy (the mission holds before the tunnel and stops safely inside it).
 #include <cstdint>
 #include <random>
 

@@ -3,9 +3,10 @@
 namespace tunnelfly::app {
 
 void declare_params(ParamSet& p, RunConfig& c) {
-  p.add(&c.physics_rate_hz, {"run.physics_rate_hz", 500.0, 5000.0, "Hz",
-                             "RK4 integration rate; >= 500 Hz resolves the ~30 ms motor lag and the "
-                             "rate loop (public simulators use 240 Hz-1 kHz)"});
+  p.add(&c.physics_rate_hz,
+        {"run.physics_rate_hz", 500.0, 5000.0, "Hz",
+         "RK4 integration rate; >= 500 Hz resolves the ~30 ms motor lag and the "
+         "rate loop (public simulators use 240 Hz-1 kHz)"});
   p.add(&c.log_rate_hz, {"run.log_rate_hz", 1.0, 1000.0, "Hz",
                          "rows per second of the per-step CSV written with --log-dir"});
   p.add(&c.settle_time_s, {"run.settle_time_s", 0.0, 30.0, "s",
@@ -24,8 +25,8 @@ void declare_params(ParamSet& p, ReferencePlanConfig& c) {
   p.add(&c.approach_length_m, {"reference.approach_length_m", 0.2, 5.0, "m",
                                "straight run-up on the entrance axis so the vehicle enters at "
                                "speed and aligned"});
-  p.add(&c.exit_length_m, {"reference.exit_length_m", 0.2, 5.0, "m",
-                           "run-out at cruise speed past the exit"});
+  p.add(&c.exit_length_m,
+        {"reference.exit_length_m", 0.2, 5.0, "m", "run-out at cruise speed past the exit"});
   p.add(&c.stop_length_m, {"reference.stop_length_m", 0.2, 5.0, "m",
                            "distance to decelerate to a hover after the run-out"});
   p.add(&c.waypoint_spacing_m, {"reference.waypoint_spacing_m", 0.05, 2.0, "m",

@@ -6,14 +6,14 @@
 #include "vehicle/app/ground_bridge_config.h"
 #include "vehicle/app/reference_trajectory.h"
 #include "vehicle/app/truth_pose_estimator.h"
-#include "vehicle/onboard/onboard_stack.h"
+#include "vehicle/onboard/onboard_config.h"
 #include "vehicle/sim/faults/fault_schedule.h"
-#include "vehicle/sim/sensors/camera_config.h"
-#include "vehicle/transport/vehicle_link.h"
 #include "vehicle/sim/flight_controller/sim_flight_controller.h"
 #include "vehicle/sim/physics/aero.h"
 #include "vehicle/sim/physics/imu.h"
 #include "vehicle/sim/physics/quadrotor_params.h"
+#include "vehicle/sim/sensors/camera_config.h"
+#include "vehicle/transport/vehicle_link.h"
 
 namespace tunnelfly::app {
 
@@ -21,11 +21,11 @@ namespace tunnelfly::app {
 // onboard::OnboardConfig).
 struct RunConfig {
   double physics_rate_hz = 1000.0;  // rigid-body integration (RK4): the airframe's base tick
-  double log_rate_hz = 50.0;      // per-step CSV rows
-  double settle_time_s = 2.0;    // hover after the trajectory ends before the flight is judged
-  double timeout_margin_s = 15.0; // extra time beyond the plan before a flight counts as timed out
+  double log_rate_hz = 50.0;        // per-step CSV rows
+  double settle_time_s = 2.0;       // hover after the trajectory ends before the flight is judged
+  double timeout_margin_s = 15.0;  // extra time beyond the plan before a flight counts as timed out
   double mission_time_limit_s = 150.0;  // autonomous mission: simulated time before a timeout
-  double stuck_window_s = 8.0;        // autonomous mission: no progress for this long = stuck
+  double stuck_window_s = 8.0;          // autonomous mission: no progress for this long = stuck
 };
 void declare_params(ParamSet& params, RunConfig& config);
 void declare_params(ParamSet& params, ReferencePlanConfig& config);

@@ -1,11 +1,28 @@
 #include "vehicle/onboard/onboard_config.h"
 
+#include <cmath>
+#include <stdexcept>
+
+#include "common/text/number_format.h"
+
 namespace tunnelfly::onboard {
 
 planning::PlannerConfig planner_on_map(planning::PlannerConfig c,
                                        const mapping::MapperConfig& mapping) {
   c.center_line.voxel_size_m = mapping.map.resolution_m;
   return c;
+}
+
+int64_t ticks_per_period(double tick_s, double rate_hz, const std::string& what) {
+  const double ratio = 1.0 / (tick_s * rate_hz);
+  const double whole = std::round(ratio);
+  if (!(whole >= 1.0) || std::abs(ratio - whole) > 1e-6 * whole) {
+    throw std::invalid_argument(
+        what + " = " + text::format_number("%g", rate_hz) + " Hz is not the airframe's tick rate " +
+        text::format_number("%g", 1.0 / tick_s) +
+        " Hz divided by a whole number (run.physics_rate_hz in simulation)");
+  }
+  return static_cast<int64_t>(whole);
 }
 
 void declare_params(ParamSet& p, OnboardConfig& c) {

@@ -2,7 +2,9 @@
 // The onboard stack's configuration: every onboard module's config struct and the scheduler's own
 // rates, declared once (declare_params) under the keys the modules define; and what a mission is
 // told before it flies (MissionSetup), which is not a parameter.
+#include <cstdint>
 #include <functional>
+#include <string>
 
 #include "common/math/types.h"
 #include "common/params/param_set.h"
@@ -48,5 +50,10 @@ planning::PlannerConfig planner_on_map(planning::PlannerConfig config,
                                        const mapping::MapperConfig& mapping);
 
 void declare_params(ParamSet& params, OnboardConfig& config);
+
+// How many airframe ticks of tick_s [s] one period of rate_hz is. It must be a whole number (to
+// 1e-6): otherwise std::invalid_argument naming `what` (the rate's key), the rate and the tick
+// rate.
+int64_t ticks_per_period(double tick_s, double rate_hz, const std::string& what);
 
 }  // namespace tunnelfly::onboard

@@ -33,7 +33,7 @@ OnboardStack::OnboardStack(const OnboardConfig& config, const MissionSetup& setu
   mission_.set_auto_confirm(setup.auto_confirm);
   const double tick_s = airframe.tick_s();
   tick_ns_ = std::llround(1e9 * tick_s);
-  ticks_per_control_ = std::max<int64_t>(1, std::llround(1.0 / (tick_s * config.control_rate_hz)));
+  ticks_per_control_ = ticks_per_period(tick_s, config.control_rate_hz, "run.control_rate_hz");
   frame_period_ns_ = std::llround(1e9 * camera.frame_period_s());
   if (config.feature_rate_hz > 0.0) {
     feature_period_ns_ = std::llround(1e9 / config.feature_rate_hz);

@@ -2,7 +2,8 @@
 // The onboard stack and its scheduler: estimation, mapping, entrance localisation, feature
 // tracking, planning, control and the mission, run at their rates on the airframe's ticks. It knows
 // the vehicle only through the seams of airframe.h and the estimator seam (common/types/
-// estimator.h), so the simulated airframe and a real one run the same scheduler:
+// estimator.h), plus one fault-injection hook a real airframe leaves empty
+// (MissionSetup::mapping_stalled), so the simulated airframe and a real one run the same scheduler:
 //   for (;;) { stack.tick(); airframe.advance(); }
 // Operator commands come in through handle_command() and events go out through take_events() (the
 // operator link's adapter, vehicle/app/ground_bridge.h, or a test). Other threads (the mapping

@@ -4,10 +4,13 @@
 //   camera blackout 0.5 s  -> map watchdog warning, the vehicle flies on; success, no contact
 //   mapping worker stalled -> map watchdog warning, the governor slows and the vehicle stops on
 //                             the known path, flies on when the map updates; success, no contact
-//   depth-noise burst x10  -> the mapping filter keeps the walls where they are; success, no contact
-//   depth-noise burst x100 -> the depth-quality gate maps none of it (a blackout); no contact
-//   IMU spike              -> nothing onboard reads the IMU today (the pose estimate is the
-//                             TruthPoseEstimator stand-in): the very same flight as without it
+//   depth-noise burst x10  -> the mapping filter keeps the walls where they are; success, no
+//   contact depth-noise burst x100 -> the depth-quality gate maps none of it (a blackout); no
+//   contact IMU spike              -> only the estimated body rate sees it, and nothing flies on
+//   that
+//                             (the TruthPoseEstimator stand-in): the very same flight as without it
+//   IMU dropout            -> the estimate is unhealthy: a safe stop in the tunnel (no contact);
+//                             before it a hold until the operator resumes, then success
 // The fault times are from a normal flight's log (docs/security.md, "Faults injected").
 #include <gtest/gtest.h>
 
@@ -28,17 +31,29 @@ constexpr uint64_t kSeed = 2;
 // simulated time and leaves it (s = 3.96 m) at 9.36 s (flight.csv of --log-dir).
 constexpr double kBendStartS = 7.4;
 
-MissionResult fly(const std::vector<std::string>& overrides) {
+VehicleConfig config_with(const std::vector<std::string>& overrides) {
   VehicleConfig config;
   ParamSet params;
   declare_all_params(params, config);
   for (const std::string& kv : overrides) params.apply_override(kv);
-  const sim::World world(sim::resolve_world("curved_2"));
+  return config;
+}
+
+MissionOptions mission_options() {
   MissionOptions options;
   options.flight.speed_mps = 1.0;
   options.flight.seed = kSeed;
   options.auto_confirm = true;
-  return fly_mission(world, config, options);
+  return options;
+}
+
+const sim::World& curved_2() {
+  static const sim::World world(sim::resolve_world("curved_2"));
+  return world;
+}
+
+MissionResult fly(const std::vector<std::string>& overrides) {
+  return fly_mission(curved_2(), config_with(overrides), mission_options());
 }
 
 std::string at(const char* key, double v) { return std::string(key) + "=" + std::to_string(v); }
@@ -62,6 +77,7 @@ TEST(MissionFaults, WithoutFaultsNothingIsInjectedAndTheMapNeverGoesStale) {
   EXPECT_EQ(r.faults.depth_frames_noised, 0);
   EXPECT_EQ(r.faults.imu_samples_spiked, 0);
   EXPECT_EQ(r.faults.mapping_ticks_stalled, 0);
+  EXPECT_EQ(r.faults.imu_samples_dropped, 0);
   EXPECT_EQ(r.map_stale_warnings, 0) << "the watchdog must not fire in a normal flight";
   EXPECT_EQ(r.depth_frames_rejected, 0) << "the depth-quality gate must pass a working sensor";
 }
@@ -89,9 +105,9 @@ TEST(MissionFaults, StalledMappingWorkerStopsTheVehicleUntilTheMapUpdates) {
 }
 
 TEST(MissionFaults, DepthNoiseBurstInTheBendCausesNoContact) {
-  const MissionResult r = fly({at("sim.fault.depth_noise_start_s", kBendStartS),
-                               "sim.fault.depth_noise_duration_s=1.5",
-                               "sim.fault.depth_noise_factor=10"});
+  const MissionResult r =
+      fly({at("sim.fault.depth_noise_start_s", kBendStartS), "sim.fault.depth_noise_duration_s=1.5",
+           "sim.fault.depth_noise_factor=10"});
   expect_safe_success(r, "depth noise x10 for 1.5 s");
   EXPECT_GT(r.faults.depth_frames_noised, 10);
   EXPECT_EQ(r.depth_frames_rejected, 0) << "10x the L515's noise still describes the walls";
@@ -101,9 +117,9 @@ TEST(MissionFaults, DepthNoiseBurstInTheBendCausesNoContact) {
 // into the wall (3 contacts, clearance abort). The depth-quality gate (mapping/depth_quality.h)
 // keeps such frames out, so the burst becomes a short blackout: warned, slowed, survived.
 TEST(MissionFaults, DepthNoiseBurstBeyondTheSensorIsNotMappedAndCausesNoContact) {
-  const MissionResult r = fly({at("sim.fault.depth_noise_start_s", kBendStartS),
-                               "sim.fault.depth_noise_duration_s=1.5",
-                               "sim.fault.depth_noise_factor=100"});
+  const MissionResult r =
+      fly({at("sim.fault.depth_noise_start_s", kBendStartS), "sim.fault.depth_noise_duration_s=1.5",
+           "sim.fault.depth_noise_factor=100"});
   expect_safe_success(r, "depth noise x100 for 1.5 s");
   EXPECT_GT(r.depth_frames_rejected, 10);
   EXPECT_GE(r.map_stale_warnings, 1);
@@ -120,6 +136,44 @@ TEST(MissionFaults, ImuSpikeReachesOnlyTheEstimatedRateSoTheFlightIsUnchanged) {
   EXPECT_EQ(r.flight.duration_s, baseline().flight.duration_s);
   EXPECT_EQ(r.flight.min_clearance_m, baseline().flight.min_clearance_m);
   EXPECT_EQ(r.replans, baseline().replans);
+}
+
+// The IMU falls silent in the bend: the estimator declares itself unhealthy (no pose can be
+// propagated without it) and the mission stops safely inside the tunnel, touching nothing.
+TEST(MissionFaults, ImuDropoutInTheTunnelIsASafeStop) {
+  const MissionResult r = fly({at("sim.fault.imu_dropout_start_s", kBendStartS + 0.5),
+                               "sim.fault.imu_dropout_duration_s=0.5"});
+  EXPECT_EQ(r.flight.outcome, "aborted") << r.failure_reason;
+  EXPECT_EQ(r.state_reached, "ABORT");
+  EXPECT_NE(r.abort_reason.find("IMU silent"), std::string::npos) << r.abort_reason;
+  EXPECT_EQ(r.flight.wall_contacts, 0) << r.failure_reason;
+  EXPECT_GT(r.flight.min_clearance_m, 0.0);
+  EXPECT_NEAR(r.faults.imu_samples_dropped, 200, 1) << "0.5 s at 400 Hz";
+}
+
+// Before the tunnel the same dropout holds the vehicle; once the IMU is back the operator resumes
+// and the mission flies the tunnel as if nothing had happened.
+TEST(MissionFaults, ImuDropoutBeforeTheTunnelHoldsUntilTheOperatorResumes) {
+  MissionFlight flight(
+      curved_2(),
+      config_with({"sim.fault.imu_dropout_start_s=1.0", "sim.fault.imu_dropout_duration_s=0.3"}),
+      mission_options());
+  bool warned = false;
+  CommandAck resume;
+  while (flight.step()) {
+    for (const mission::MissionEvent& e : flight.take_events()) {
+      warned = warned || e.text.find("IMU silent") != std::string::npos;
+    }
+    if (warned && resume.result != CommandResult::kAccepted && flight.estimate().healthy &&
+        flight.mission().held()) {
+      resume = flight.handle_command({1, CommandKind::kResume, 0.0, "test-operator"});
+    }
+  }
+  const MissionResult r = flight.result();
+  EXPECT_TRUE(warned) << "the hold names the IMU";
+  EXPECT_EQ(resume.result, CommandResult::kAccepted) << resume.reason;
+  expect_safe_success(r, "IMU dropout before the tunnel, then resume");
+  EXPECT_NEAR(r.faults.imu_samples_dropped, 120, 1) << "0.3 s at 400 Hz";
 }
 
 }  // namespace

@@ -26,6 +26,13 @@ TEST(TruthPoseEstimator, TheBodyRateIsTheLatestGyroSample) {
   EXPECT_EQ(e.state.w_body, Vec3(0.4, 0.5, 0.6));
 }
 
+TEST(TruthPoseEstimator, BeforeTheFirstSampleThereIsNoRate) {
+  RigidBodyState truth;
+  truth.w_body = Vec3(9, 9, 9);
+  TruthPoseEstimator estimator(TruthEstimatorConfig{}, 1, truth);
+  EXPECT_EQ(estimator.estimate(0.0).state.w_body, Vec3::Zero());
+}
+
 TEST(TruthPoseEstimator, AnImuSilentBeyondTheTimeoutMakesTheEstimateUnhealthy) {
   TruthEstimatorConfig config;
   config.imu_timeout_s = 0.05;

@@ -153,9 +153,13 @@ TEST(OnboardStack, TheCameraIsPolledOncePerFrameAndADroppedFrameIsNeverFetched) 
   EXPECT_EQ(rig.camera.arrivals_asked, 60);
   EXPECT_GT(rig.camera.depth_fetched, 0);  // the mapper takes frames at its rate
   EXPECT_LE(rig.camera.depth_fetched, 30);
-  // The wall was mapped at the estimated pose: the EDF knows the space in front of the vehicle.
-  rig.stack.mapping().settled_mapper();
+  // The wall was mapped at the estimated pose (-3, 0, 1): the planner's EDF knows the free space
+  // in front of the vehicle, the wall 1.5 m ahead, and not what lies behind it.
   EXPECT_GT(rig.stack.mapping().stats().frames, 0);
+  const mapping::DistanceField& field = rig.stack.mapping().distance_field();
+  EXPECT_TRUE(field.is_known(Vec3(-2.5, 0.0, 1.0)));
+  EXPECT_GT(field.distance(Vec3(-2.5, 0.0, 1.0)), 0.8);
+  EXPECT_LT(field.distance(Vec3(-1.6, 0.0, 1.0)), 0.2);
 }
 
 TEST(OnboardStack, AnUnhealthyEstimateHoldsTheMissionBeforeTheTunnel) {
@@ -163,13 +167,14 @@ TEST(OnboardStack, AnUnhealthyEstimateHoldsTheMissionBeforeTheTunnel) {
   rig.run(0.5);
   rig.estimator.healthy = false;
   rig.run(0.5);
-  bool warned = false;
+  bool held = false;
   for (const mission::MissionEvent& e : rig.stack.take_events()) {
-    warned = warned || (e.kind == mission::MissionEvent::Kind::kWarning &&
-                        e.text.find("test: lost") != std::string::npos);
+    held = held || (e.kind == mission::MissionEvent::Kind::kWarning &&
+                    e.text.find("test: lost") != std::string::npos &&
+                    e.text.find("holding") != std::string::npos);
   }
-  EXPECT_TRUE(warned);
-  EXPECT_NE(rig.stack.mission().state(), MissionState::kApproach);
+  EXPECT_TRUE(held) << "the mission names the estimator's reason and holds";
+  EXPECT_TRUE(rig.stack.mission().held());
 }
 
 TEST(OnboardStack, ThePlannersVoxelIsTheMapsResolution) {

@@ -10,8 +10,8 @@ void declare_window(ParamSet& p, const std::string& name, FaultWindow& w, const 
   const std::string k = "sim.fault." + name;
   p.add(&w.start_s, {k + "_start_s", -1.0, 3600.0, "s",
                      std::string("simulated time ") + what + " begins; -1 = never (default off)"});
-  p.add(&w.duration_s, {k + "_duration_s", 0.0, 60.0, "s",
-                        std::string("how long ") + what + " lasts"});
+  p.add(&w.duration_s,
+        {k + "_duration_s", 0.0, 60.0, "s", std::string("how long ") + what + " lasts"});
 }
 
 }  // namespace
@@ -21,8 +21,9 @@ void declare_params(ParamSet& p, FaultConfig& c) {
                  "the RGB-D driver delivers no depth or grey frame (a USB/firmware dropout)");
   declare_window(p, "depth_noise", c.depth_noise,
                  "depth noise is multiplied (sunlight, dust or a wet wall in front of the LiDAR)");
-  p.add(&c.depth_noise_factor, {"sim.fault.depth_noise_factor", 1.0, 100.0, "1",
-                                "range-noise std multiplier during the burst (10: ~2.5 cm at 1 m)"});
+  p.add(&c.depth_noise_factor,
+        {"sim.fault.depth_noise_factor", 1.0, 100.0, "1",
+         "range-noise std multiplier during the burst (10: ~2.5 cm at 1 m)"});
   declare_window(p, "imu_spike", c.imu_spike,
                  "IMU samples carry an outlier (a shock or a saturated MEMS sample)");
   p.add(&c.imu_spike_accel_mps2, {"sim.fault.imu_spike_accel_mps2", 0.0, 2000.0, "m/s^2",
@@ -32,6 +33,8 @@ void declare_params(ParamSet& p, FaultConfig& c) {
                                   "added to every gyro axis during the spike (2000 deg/s ~ 35)"});
   declare_window(p, "mapping_stall", c.mapping_stall,
                  "the mapping worker hands over no frame (a stalled thread: the map freezes)");
+  declare_window(p, "imu_dropout", c.imu_dropout,
+                 "the IMU delivers no samples (a bus fault, or the sensor resetting)");
 }
 
 FaultInjector::FaultInjector(const FaultConfig& config, uint64_t seed)
@@ -67,6 +70,12 @@ void FaultInjector::degrade_depth(DepthFrame& f, double sigma_1m_m, double range
       z = measured > 0.0 ? float(measured / len) : 0.0f;
     }
   }
+}
+
+bool FaultInjector::drop_imu_sample(double t_s) {
+  if (!config_.imu_dropout.active(t_s)) return false;
+  ++counts_.imu_samples_dropped;
+  return true;
 }
 
 void FaultInjector::spike_imu(ImuSample& s) {

@@ -25,10 +25,11 @@ struct FaultConfig {
   FaultWindow camera_blackout;  // the RGB-D driver delivers no depth and no grey frames
   FaultWindow depth_noise;      // depth noise multiplied by depth_noise_factor
   double depth_noise_factor = 10.0;
-  FaultWindow imu_spike;        // accelerometer and gyro samples carry a large outlier
+  FaultWindow imu_spike;  // accelerometer and gyro samples carry a large outlier
   double imu_spike_accel_mps2 = 150.0;
   double imu_spike_gyro_radps = 30.0;
-  FaultWindow mapping_stall;    // the mapping worker hands over no frame (the map freezes)
+  FaultWindow mapping_stall;  // the mapping worker hands over no frame (the map freezes)
+  FaultWindow imu_dropout;    // the IMU delivers no samples
 };
 void declare_params(ParamSet& params, FaultConfig& config);
 
@@ -38,6 +39,7 @@ struct FaultCounts {
   int depth_frames_noised = 0;
   int imu_samples_spiked = 0;
   int mapping_ticks_stalled = 0;
+  int imu_samples_dropped = 0;
 };
 
 class FaultInjector {
@@ -53,6 +55,8 @@ class FaultInjector {
   void degrade_depth(DepthFrame& frame, double sigma_1m_m, double range_exponent);
   // An accelerometer / gyro outlier on the sample (sign alternating per sample, every axis).
   void spike_imu(ImuSample& sample);
+  // The IMU driver loses the sample taken at t (a bus fault or a reset of the sensor).
+  bool drop_imu_sample(double t_s);
   const FaultCounts& counts() const { return counts_; }
 
  private:
