@@ -1,5 +1,5 @@
-# Onboard estimation: ArUco entrance localisation (paper Sec. III-A) and the VINS-Mono-style
-# feature tracker (KLT needs opencv_video). OpenCV stays inside the .cpp
+# Onboard estimation: ArUco entrance localisation (paper Sec. III-A), the VINS-Mono-style
+# feature tracker (KLT needs opencv_video) and IMU preintegration (the VIO being built). OpenCV stays inside the .cpp
 # files; public headers speak Eigen and the standard library. Never links the simulator or DDS.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d aruco video)
 
@@ -9,6 +9,7 @@ tunnelfly_module(estimation
     entrance_estimate.cpp
     entrance_localizer.cpp
     feature_tracker.cpp
+    imu_preintegration.cpp
     marker_detector.cpp
     marker_lifter.cpp
     robust_stats.cpp

@@ -16,3 +16,7 @@ tunnelfly_gtest(estimation_parts_test LABELS unit
 tunnelfly_gtest(estimation_features_test LABELS unit
   SOURCES feature_tracker_test.cpp
   LIBS tunnelfly::estimation)
+# IMU preintegration (the visual-inertial estimator's back end) on closed-form motions.
+tunnelfly_gtest(estimation_imu_test LABELS unit
+  SOURCES imu_preintegration_test.cpp
+  LIBS tunnelfly::estimation)

@@ -1,0 +1,155 @@
+// IMU preintegration against motions whose IMU readings and end states are known in closed form.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+#include <vector>
+
+#include "vehicle/estimation/imu_preintegration.h"
+
+namespace tunnelfly::estimation {
+namespace {
+
+constexpr double kRateHz = 400.0;
+
+// A trajectory: the body's state and its acceleration in the world at time t.
+struct Motion {
+  std::function<NavState(double)> state;
+  std::function<Vec3(double)> accel_world;
+  std::function<Vec3(double)> w_body;
+};
+
+ImuSample reading(const Motion& m, double t) {
+  const NavState x = m.state(t);
+  ImuSample s;
+  s.t_s = t;
+  s.specific_force_body = x.q_world_body.conjugate() * (m.accel_world(t) - gravity_world());
+  s.w_body = m.w_body(t);
+  return s;
+}
+
+ImuPreintegration integrate(const Motion& m, double duration_s, const Vec3& ba = Vec3::Zero(),
+                            const Vec3& bg = Vec3::Zero()) {
+  ImuPreintegration pre(reading(m, 0.0), ba, bg);
+  const int n = static_cast<int>(std::lround(duration_s * kRateHz));
+  for (int k = 1; k <= n; ++k) pre.add(reading(m, k / kRateHz));
+  return pre;
+}
+
+Quat yaw(double rad) { return Quat(Eigen::AngleAxisd(rad, Vec3::UnitZ())); }
+
+// On a circle of radius r at rate w, facing along the velocity.
+Motion circle(double r, double w) {
+  Motion m;
+  m.state = [=](double t) {
+    NavState x;
+    x.t_s = t;
+    x.p_world_body = r * Vec3(std::cos(w * t), std::sin(w * t), 0.0);
+    x.v_world = r * w * Vec3(-std::sin(w * t), std::cos(w * t), 0.0);
+    x.q_world_body = yaw(w * t + M_PI / 2);
+    return x;
+  };
+  m.accel_world = [=](double t) -> Vec3 {  // a Vec3, not an expression over a temporary
+    return -w * w * r * Vec3(std::cos(w * t), std::sin(w * t), 0.0);
+  };
+  m.w_body = [=](double) { return Vec3(0.0, 0.0, w); };
+  return m;
+}
+
+TEST(ImuPreintegration, AConstantAccelerationAtATiltIsIntegratedExactly) {
+  const Quat tilt = Quat(Eigen::AngleAxisd(0.3, Vec3(1, 2, 0).normalized()));
+  const Vec3 a(1.0, 0.5, -0.2);
+  Motion m;
+  m.state = [&](double t) {
+    NavState x;
+    x.t_s = t;
+    x.p_world_body = 0.5 * a * t * t;
+    x.v_world = a * t;
+    x.q_world_body = tilt;
+    return x;
+  };
+  m.accel_world = [&](double) { return a; };
+  m.w_body = [](double) { return Vec3::Zero(); };
+  const ImuPreintegration pre = integrate(m, 1.5);
+  const NavState j = pre.predict(m.state(0.0));
+  EXPECT_NEAR(pre.duration_s(), 1.5, 1e-12);
+  EXPECT_LT((j.p_world_body - m.state(1.5).p_world_body).norm(), 1e-9);
+  EXPECT_LT((j.v_world - m.state(1.5).v_world).norm(), 1e-9);
+  EXPECT_LT(j.q_world_body.angularDistance(tilt), 1e-12);
+}
+
+TEST(ImuPreintegration, ACircleFlownFacingForwardEndsWhereItShould) {
+  const Motion m = circle(1.5, 0.8);
+  const ImuPreintegration pre = integrate(m, 2.0);
+  const NavState j = pre.predict(m.state(0.0));
+  const NavState truth = m.state(2.0);
+  EXPECT_LT((j.p_world_body - truth.p_world_body).norm(), 1e-5) << "midpoint: ~1e-6 m";
+  EXPECT_LT((j.v_world - truth.v_world).norm(), 1e-5);
+  EXPECT_LT(j.q_world_body.angularDistance(truth.q_world_body), 1e-9);
+}
+
+TEST(ImuPreintegration, ABiasChangeIsFollowedToFirstOrder) {
+  const Motion m = circle(1.5, 0.8);
+  const Vec3 ba(0.02, -0.03, 0.01), bg(1e-3, -2e-3, 5e-4);
+  const ImuPreintegration at_zero = integrate(m, 1.0);
+  ImuPreintegration again = integrate(m, 1.0);
+  again.repropagate(ba, bg);
+  const Vec3 moved_p = again.delta_p() - at_zero.delta_p();
+  const Vec3 first_order_p = at_zero.corrected_delta_p(ba, bg) - at_zero.delta_p();
+  EXPECT_GT(moved_p.norm(), 5e-3) << "the bias change must matter for the test to mean anything";
+  EXPECT_LT((first_order_p - moved_p).norm(), 0.02 * moved_p.norm());
+  const Vec3 moved_v = again.delta_v() - at_zero.delta_v();
+  EXPECT_LT((at_zero.corrected_delta_v(ba, bg) - at_zero.delta_v() - moved_v).norm(),
+            0.02 * moved_v.norm());
+  const double moved_q = again.delta_q().angularDistance(at_zero.delta_q());
+  EXPECT_GT(moved_q, 1e-3);
+  EXPECT_LT(at_zero.corrected_delta_q(bg).angularDistance(again.delta_q()), 0.02 * moved_q);
+}
+
+// A still IMU reads gravity, so an attitude error (gyro noise) tilts it into the horizontal
+// velocity; along gravity only the accelerometer's own noise and bias walk remain:
+//   var(v_z) = na^2 T + wa^2 T^3 / 3,   var(v_x) = var(v_z) + g^2 ng^2 T^3 / 3.
+TEST(ImuPreintegration, TheVelocityVarianceOfAStillImuFollowsItsNoiseFigures) {
+  Motion still;
+  still.state = [](double t) {
+    NavState x;
+    x.t_s = t;
+    return x;
+  };
+  still.accel_world = [](double) { return Vec3::Zero(); };
+  still.w_body = [](double) { return Vec3::Zero(); };
+  const ImuPreintegration pre = integrate(still, 2.0);
+  const Mat15& P = pre.covariance();
+  EXPECT_LT((P - P.transpose()).norm(), 1e-15);
+  const ImuNoise n;
+  const double T = 2.0, g = 9.81;
+  const double var_vz = n.accel_noise_density * n.accel_noise_density * T +
+                        n.accel_bias_random_walk * n.accel_bias_random_walk * T * T * T / 3.0;
+  const double var_vx =
+      var_vz + g * g * n.gyro_noise_density * n.gyro_noise_density * T * T * T / 3.0;
+  EXPECT_NEAR(P(8, 8), var_vz, 0.02 * var_vz);
+  EXPECT_NEAR(P(6, 6), var_vx, 0.02 * var_vx);
+  EXPECT_NEAR(P(7, 7), var_vx, 0.02 * var_vx);
+  EXPECT_GT(P(0, 0), 0.0);
+  EXPECT_GT(P(3, 3), 0.0);
+  EXPECT_GT(P(12, 12), 0.0);
+  const ImuPreintegration longer = integrate(still, 4.0);
+  EXPECT_GT(longer.covariance()(0, 0), 4.0 * P(0, 0)) << "position variance grows faster than t";
+}
+
+TEST(ImuPreintegration, SamplesOutOfOrderOrNotFiniteAreRefused) {
+  ImuSample first;
+  first.specific_force_body = Vec3(0, 0, 9.81);
+  ImuPreintegration pre(first, Vec3::Zero(), Vec3::Zero());
+  ImuSample same = first;
+  EXPECT_THROW(pre.add(same), std::invalid_argument);
+  ImuSample nan = first;
+  nan.t_s = 0.01;
+  nan.w_body.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(pre.add(nan), std::invalid_argument);
+  EXPECT_EQ(pre.duration_s(), 0.0) << "a refused sample changes nothing";
+}
+
+}  // namespace
+}  // namespace tunnelfly::estimation

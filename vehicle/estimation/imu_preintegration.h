@@ -1,0 +1,81 @@
+#pragma once
+// IMU preintegration between two keyframes (Forster et al. 2017; VINS-Mono's midpoint form): the
+// samples between times i and j summarised as a relative motion (dp, dv, dq) in the body frame at
+// i, independent of the state at i, so a sliding-window optimiser can relinearise the states
+// without re-integrating. Biases enter to first order (the Jacobians below); a bias estimate that
+// moved far from the one integrated with calls for repropagate(). The covariance of the 15-vector
+// (dp, dtheta, dv, dba, dbg) follows the IMU's noise densities and bias random walks.
+//
+// Conventions: ImuSample::specific_force_body = R_world_body^T (a_world - g_world), with
+// g_world = (0, 0, -9.81) m/s^2 (at hover +9.81 along body z); w_body is the body rate.
+// Part of the visual-inertial estimator being built (issue 12); not yet in the flight loop.
+#include <vector>
+
+#include "common/math/types.h"
+#include "common/types/state.h"
+
+namespace tunnelfly::estimation {
+
+struct ImuNoise {  // the IMU's datasheet figures (defaults: BMI088-class, as the simulated IMU)
+  double accel_noise_density = 1.7e-3;     // [m/s^2/sqrt(Hz)]
+  double gyro_noise_density = 2.44e-4;     // [rad/s/sqrt(Hz)]
+  double accel_bias_random_walk = 2.0e-4;  // [m/s^3/sqrt(Hz)]
+  double gyro_bias_random_walk = 2.0e-5;   // [rad/s^2/sqrt(Hz)]
+};
+
+// Position, velocity and attitude of the body in the world, at one time.
+struct NavState {
+  double t_s = 0.0;
+  Vec3 p_world_body = Vec3::Zero();
+  Vec3 v_world = Vec3::Zero();
+  Quat q_world_body = Quat::Identity();
+};
+
+using Mat15 = Eigen::Matrix<double, 15, 15>;
+
+class ImuPreintegration {
+ public:
+  // Starts at the first sample; biases are those the integration uses (held constant over it).
+  ImuPreintegration(const ImuSample& first, const Vec3& accel_bias, const Vec3& gyro_bias,
+                    const ImuNoise& noise = {});
+
+  // Integrates to the next sample (midpoint rule between the previous sample and this one).
+  // Throws std::invalid_argument for a sample not later than the last or with non-finite values.
+  void add(const ImuSample& sample);
+  // Integrates the same samples again with new biases (after a large bias update).
+  void repropagate(const Vec3& accel_bias, const Vec3& gyro_bias);
+
+  double duration_s() const { return dt_s_; }
+  const Vec3& delta_p() const { return dp_; }
+  const Vec3& delta_v() const { return dv_; }
+  const Quat& delta_q() const { return dq_; }
+  const Mat15& covariance() const { return covariance_; }
+
+  // The deltas for other biases, to first order in the bias change (what an optimiser uses).
+  Vec3 corrected_delta_p(const Vec3& accel_bias, const Vec3& gyro_bias) const;
+  Vec3 corrected_delta_v(const Vec3& accel_bias, const Vec3& gyro_bias) const;
+  Quat corrected_delta_q(const Vec3& gyro_bias) const;
+
+  // The state at the last sample from the state at the first (with the integration's biases).
+  NavState predict(const NavState& at_first) const;
+
+ private:
+  void reset();
+  void integrate(const ImuSample& from, const ImuSample& to);
+
+  ImuNoise noise_;
+  Vec3 ba_, bg_;
+  std::vector<ImuSample> samples_;
+  double dt_s_ = 0.0;
+  Vec3 dp_ = Vec3::Zero(), dv_ = Vec3::Zero();
+  Quat dq_ = Quat::Identity();
+  Mat3 dp_dba_ = Mat3::Zero(), dp_dbg_ = Mat3::Zero();
+  Mat3 dv_dba_ = Mat3::Zero(), dv_dbg_ = Mat3::Zero();
+  Mat3 dq_dbg_ = Mat3::Zero();
+  Mat15 covariance_ = Mat15::Zero();
+};
+
+// The world's gravity [m/s^2] in the conventions above.
+inline Vec3 gravity_world() { return Vec3(0.0, 0.0, -9.81); }
+
+}  // namespace tunnelfly::estimation
