@@ -13,6 +13,7 @@ tunnelfly_module(estimation
     marker_detector.cpp
     marker_lifter.cpp
     robust_stats.cpp
+    static_initializer.cpp
   PUBLIC_LIBS tunnelfly::common
   PRIVATE_LIBS ${OpenCV_LIBS})
 target_include_directories(tunnelfly_estimation SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -16,7 +16,7 @@ tunnelfly_gtest(estimation_parts_test LABELS unit
 tunnelfly_gtest(estimation_features_test LABELS unit
   SOURCES feature_tracker_test.cpp
   LIBS tunnelfly::estimation)
-# IMU preintegration (the visual-inertial estimator's back end) on closed-form motions.
+# IMU preintegration and static initialisation (the visual-inertial estimator's back end).
 tunnelfly_gtest(estimation_imu_test LABELS unit
-  SOURCES imu_preintegration_test.cpp
+  SOURCES imu_preintegration_test.cpp static_initializer_test.cpp
   LIBS tunnelfly::estimation)
