@@ -37,6 +37,8 @@ class SimulatedVehicle : public onboard::Airframe {
   const RigidBodyState& true_state() const { return quad_.state(); }
   double clearance_m() const { return quad_.clearance(); }
   const sim::QuadrotorSim& physics() const { return quad_; }
+  // The IMU's true biases now (truth, for judging an estimator's initialisation).
+  const sim::ImuModel& imu_model() const { return imu_model_; }
   // The IMU spike of sim.fault.* acts on the samples above.
   const sim::FaultCounts& fault_counts() const { return imu_faults_.counts(); }
   // The flight is over: a hard impact, or the integration left the finite numbers (a model fault

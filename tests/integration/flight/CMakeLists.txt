@@ -11,3 +11,7 @@ tunnelfly_gtest(vehicle_cli_test LABELS integration TIMEOUT 300
       "TUNNELFLY_GROUND_BIN=$<TARGET_FILE:tunnelfly-ground>")
 add_dependencies(vehicle_cli_test tunnelfly-vehicle tunnelfly-sweep tunnelfly-worldgen
   tunnelfly-ground)
+# Static initialisation of the VIO on the simulated IMU of a hovering vehicle (against its truth).
+tunnelfly_gtest(static_init_hover_test LABELS integration TIMEOUT 300
+  SOURCES static_init_hover_test.cpp
+  LIBS tunnelfly::app)
