@@ -1,6 +1,7 @@
 #include "vehicle/estimation/static_initializer.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "common/text/number_format.h"
 
@@ -29,6 +30,16 @@ MeanStd mean_std(const std::deque<ImuSample>& samples, Get get) {
 StaticInitializer::StaticInitializer(const StaticInitConfig& config) : config_(config) {}
 
 void StaticInitializer::add(const ImuSample& sample) {
+  if (!std::isfinite(sample.t_s) || !sample.specific_force_body.allFinite() ||
+      !sample.w_body.allFinite()) {
+    throw std::invalid_argument("StaticInitializer: IMU sample at t = " +
+                                text::format_number("%g", sample.t_s) + " s is not finite");
+  }
+  if (!window_.empty() && !(sample.t_s > window_.back().t_s)) {
+    throw std::invalid_argument(
+        "StaticInitializer: sample at t = " + text::format_number("%.6f", sample.t_s) +
+        " s is not later than the last");
+  }
   window_.push_back(sample);
   while (window_.size() > 2 && window_.back().t_s - window_[1].t_s >= config_.window_s) {
     window_.pop_front();

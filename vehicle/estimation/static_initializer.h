@@ -4,7 +4,10 @@
 // force is gravity seen from the body, which gives roll and pitch; the mean body rate is the gyro
 // bias; the accelerometer bias is observable only along gravity (its horizontal part cannot be
 // told from a tilt). Yaw is unobservable from the IMU: the caller gives it (the estimator's world
-// frame is anchored at start-up). The window is refused while the vehicle moves.
+// frame is anchored at start-up). The window is refused while the vehicle rotates or shakes, or
+// while the specific force is not gravity's size. A steady horizontal acceleration is not seen
+// (|f| grows only by a^2 / 2g): the caller must know the vehicle holds its position (before
+// take-off, or hovering on a position hold), as VINS-Mono's static start assumes.
 // Part of the visual-inertial estimator being built (issue 12); not yet in the flight loop, so its
 // settings are a plain config without parameter keys yet.
 #include <deque>
@@ -34,7 +37,8 @@ struct StaticInitResult {
 class StaticInitializer {
  public:
   explicit StaticInitializer(const StaticInitConfig& config = {});
-  // Samples in time order; the window keeps the last window_s of them.
+  // Samples in time order; the window keeps the last window_s of them. A sample not later than
+  // the last, or not finite, throws std::invalid_argument and changes nothing.
   void add(const ImuSample& sample);
   StaticInitResult result(double yaw_rad) const;
 

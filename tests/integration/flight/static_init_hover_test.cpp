@@ -4,6 +4,7 @@
 // along gravity match the simulator's truth: hovering is still enough to initialise a VIO.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>

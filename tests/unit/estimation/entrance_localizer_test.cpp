@@ -326,10 +326,10 @@ TEST(EntranceLocalizer, ConfidenceFollowsTheStandardErrorOfTheEstimate) {
   const double rho = std::exp(-1.0 / 15.0);  // 0.5 s correlation at 30 Hz
   for (uint64_t seed = 1; seed <= 5; ++seed) {
     const EntranceEstimate white = estimate_entrance(shifted_frames(60, 0.0, 0.01, seed), config);
-    const EntranceEstimate short_window = estimate_entrance(shifted_frames(60, rho, 0.01, seed),
-                                                            config);
-    const EntranceEstimate long_window = estimate_entrance(shifted_frames(600, rho, 0.01, seed),
-                                                           config);
+    const EntranceEstimate short_window =
+        estimate_entrance(shifted_frames(60, rho, 0.01, seed), config);
+    const EntranceEstimate long_window =
+        estimate_entrance(shifted_frames(600, rho, 0.01, seed), config);
     ASSERT_TRUE(white.valid && short_window.valid && long_window.valid) << white.status;
     EXPECT_GT(white.confidence, 0.85) << "seed " << seed;
     EXPECT_GT(short_window.standard_error_m, 2.0 * white.standard_error_m) << "seed " << seed;

@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -136,6 +138,84 @@ TEST(ImuPreintegration, TheVelocityVarianceOfAStillImuFollowsItsNoiseFigures) {
   EXPECT_GT(P(12, 12), 0.0);
   const ImuPreintegration longer = integrate(still, 4.0);
   EXPECT_GT(longer.covariance()(0, 0), 4.0 * P(0, 0)) << "position variance grows faster than t";
+}
+
+// Each noise term alone, where its variance has a closed form: velocity random walk of the
+// accelerometer noise integrates to na^2 T^3 / 3 in position; the bias walks to w^2 T^3 / 3 in
+// velocity (accelerometer) and in attitude (gyro).
+TEST(ImuPreintegration, EachNoiseTermAloneHasItsClosedFormVariance) {
+  ImuSample s;
+  s.specific_force_body = -gravity_world();
+  const double T = 2.0;
+  const auto covariance = [&](const ImuNoise& noise) {
+    ImuPreintegration pre(s, Vec3::Zero(), Vec3::Zero(), noise);
+    for (int k = 1; k <= std::lround(T * kRateHz); ++k) {
+      s.t_s = k / kRateHz;
+      pre.add(s);
+    }
+    s.t_s = 0.0;
+    return pre.covariance();
+  };
+  const double T3 = T * T * T / 3.0;
+  const Mat15 accel_noise = covariance({1e-2, 0.0, 0.0, 0.0});
+  EXPECT_NEAR(accel_noise(2, 2), 1e-4 * T3, 0.01 * 1e-4 * T3) << "position, along gravity";
+  EXPECT_NEAR(accel_noise(8, 8), 1e-4 * T, 0.01 * 1e-4 * T);
+  const Mat15 accel_walk = covariance({0.0, 0.0, 1e-2, 0.0});
+  EXPECT_NEAR(accel_walk(8, 8), 1e-4 * T3, 0.01 * 1e-4 * T3) << "velocity from the bias walk";
+  EXPECT_NEAR(accel_walk(11, 11), 1e-4 * T, 0.01 * 1e-4 * T) << "the bias itself";
+  const Mat15 gyro_walk = covariance({0.0, 0.0, 0.0, 1e-3});
+  EXPECT_NEAR(gyro_walk(5, 5), 1e-6 * T3, 0.01 * 1e-6 * T3) << "yaw from the gyro bias walk";
+}
+
+// The covariance against the spread of many noisy integrations of a still, level IMU: diagonal
+// and the cross terms whose sign a wrong Jacobian would flip (a tilt error about y shows up as
+// velocity along x; about x, along -y).
+TEST(ImuPreintegration, TheCovarianceMatchesAMonteCarloOfTheNoiseItModels) {
+  const ImuNoise noise{5e-3, 5e-3, 0.0, 0.0};
+  const double T = 1.0;
+  const int n = static_cast<int>(std::lround(T * kRateHz)), runs = 400;
+  ImuSample still;
+  still.specific_force_body = -gravity_world();
+  const auto run = [&](std::mt19937_64* rng) {
+    std::normal_distribution<double> g(0.0, 1.0);
+    const double sa = rng ? noise.accel_noise_density * std::sqrt(kRateHz) : 0.0;
+    const double sg = rng ? noise.gyro_noise_density * std::sqrt(kRateHz) : 0.0;
+    const auto sample = [&](int k) {
+      ImuSample s = still;
+      s.t_s = k / kRateHz;
+      if (rng) {
+        s.specific_force_body += sa * Vec3(g(*rng), g(*rng), g(*rng));
+        s.w_body += sg * Vec3(g(*rng), g(*rng), g(*rng));
+      }
+      return s;
+    };
+    ImuPreintegration pre(sample(0), Vec3::Zero(), Vec3::Zero(), noise);
+    for (int k = 1; k <= n; ++k) pre.add(sample(k));
+    return pre;
+  };
+  const ImuPreintegration nominal = run(nullptr);
+  std::mt19937_64 rng(3);
+  Eigen::Matrix<double, 9, 9> spread = Eigen::Matrix<double, 9, 9>::Zero();
+  for (int r = 0; r < runs; ++r) {
+    const ImuPreintegration noisy = run(&rng);
+    const Eigen::AngleAxisd dtheta(nominal.delta_q().conjugate() * noisy.delta_q());
+    Eigen::Matrix<double, 9, 1> e;
+    e << noisy.delta_p() - nominal.delta_p(), dtheta.angle() * dtheta.axis(),
+        noisy.delta_v() - nominal.delta_v();
+    spread += e * e.transpose() / runs;
+  }
+  const Mat15& P = nominal.covariance();
+  for (int i : {0, 2, 3, 5, 6, 8}) {
+    EXPECT_NEAR(spread(i, i), P(i, i), 0.2 * P(i, i)) << "variance " << i;
+  }
+  const auto correlation = [](const auto& m, int i, int j) {
+    return m(i, j) / std::sqrt(m(i, i) * m(j, j));
+  };
+  EXPECT_GT(correlation(P, 6, 4), 0.3);
+  EXPECT_NEAR(correlation(spread, 6, 4), correlation(P, 6, 4), 0.15) << "v_x with theta_y";
+  EXPECT_LT(correlation(P, 7, 3), -0.3);
+  EXPECT_NEAR(correlation(spread, 7, 3), correlation(P, 7, 3), 0.15) << "v_y with theta_x";
+  EXPECT_NEAR(correlation(spread, 0, 6), correlation(P, 0, 6), 0.15) << "p_x with v_x";
 }
 
 TEST(ImuPreintegration, SamplesOutOfOrderOrNotFiniteAreRefused) {

@@ -65,8 +65,8 @@ TEST(RobustStats, EffectiveSampleCountSeesCorrelation) {
     const double white = effective_sample_count(ar1_series(150, 0.0, 0.01, seed));
     EXPECT_GT(white, 100.0) << "seed " << seed;
     EXPECT_LE(white, 150.0);
-    const double correlated = effective_sample_count(ar1_series(150, std::exp(-1.0 / 15.0), 0.01,
-                                                                seed));
+    const double correlated =
+        effective_sample_count(ar1_series(150, std::exp(-1.0 / 15.0), 0.01, seed));
     EXPECT_GT(correlated, 1.5) << "seed " << seed;
     EXPECT_LT(correlated, 15.0) << "seed " << seed;
   }

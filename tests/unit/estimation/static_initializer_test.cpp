@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <stdexcept>
 
 #include "vehicle/estimation/imu_preintegration.h"
 #include "vehicle/estimation/static_initializer.h"
@@ -75,6 +77,17 @@ TEST(StaticInitializer, AMovingOrAcceleratingVehicleOrAShortWindowIsRefused) {
   const StaticInitResult short_window = still(attitude(0.0, 0.0, 0.0), 0.5).result(0.0);
   EXPECT_FALSE(short_window.ready);
   EXPECT_NE(short_window.why_not.find("window"), std::string::npos) << short_window.why_not;
+}
+
+TEST(StaticInitializer, SamplesOutOfOrderOrNotFiniteAreRefused) {
+  StaticInitializer init;
+  ImuSample s;
+  s.t_s = 1.0;
+  init.add(s);
+  EXPECT_THROW(init.add(s), std::invalid_argument);
+  s.t_s = 1.1;
+  s.w_body.y() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(init.add(s), std::invalid_argument);
 }
 
 }  // namespace
