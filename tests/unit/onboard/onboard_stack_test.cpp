@@ -67,19 +67,13 @@ class WallCamera : public RgbdCameraDriver {
   }
   DepthFrame depth() override {
     ++depth_fetched;
-    DepthFrame f;
-    f.t_s = airframe_.now_s();
-    f.intrinsics = intrinsics_;
-    f.extrinsics = extrinsics_;
+    DepthFrame f = stamped<DepthFrame>();
     f.depth_m.assign(size_t(64) * 48, 1.5f);
     return f;
   }
   GreyFrame grey() override {
     ++grey_fetched;
-    GreyFrame f;
-    f.t_s = airframe_.now_s();
-    f.intrinsics = intrinsics_;
-    f.extrinsics = extrinsics_;
+    GreyFrame f = stamped<GreyFrame>();
     f.pixels.assign(size_t(64) * 48, 128);
     f.exposure_s = 0.005;
     return f;
@@ -89,6 +83,16 @@ class WallCamera : public RgbdCameraDriver {
   int arrivals_asked = 0, depth_fetched = 0, grey_fetched = 0;
 
  private:
+  // A frame of this camera, now (both images share the lens and the mount).
+  template <typename Frame>
+  Frame stamped() const {
+    Frame f;
+    f.t_s = airframe_.now_s();
+    f.intrinsics = intrinsics_;
+    f.extrinsics = extrinsics_;
+    return f;
+  }
+
   const Airframe& airframe_;
   CameraIntrinsics intrinsics_;
   CameraExtrinsics extrinsics_;
