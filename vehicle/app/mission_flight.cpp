@@ -99,9 +99,13 @@ MissionFlight::MissionFlight(const sim::World& world, const VehicleConfig& confi
       faults_(config.faults, options.flight.seed * 15485863 + 3),
       camera_(world, config.camera, options.flight.seed * 104729 + 2, vehicle_.true_state(),
               faults_),
-      estimator_(config.estimator, options.flight.seed * 7919 + 1, vehicle_.true_state()),
+      truth_estimator_(config.estimator, options.flight.seed * 7919 + 1, vehicle_.true_state()),
+      vio_(config.estimator.stand_in
+               ? nullptr
+               : std::make_unique<estimation::VisualInertialOdometry>(
+                     config.onboard.vio, world.spec().start_position, world.spec().start_yaw_rad)),
       stack_(onboard_config(config, world), mission_setup(world, options, faults_), vehicle_,
-             camera_, estimator_) {
+             camera_, vio_ ? static_cast<PoseEstimator&>(*vio_) : truth_estimator_) {
   check_imu_timeout(config);
   steps_per_log_ =
       std::max<int64_t>(1, std::llround(config.run.physics_rate_hz / config.run.log_rate_hz));

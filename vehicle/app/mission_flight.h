@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -19,6 +20,7 @@
 #include "vehicle/app/simulated_vehicle.h"
 #include "vehicle/app/truth_pose_estimator.h"
 #include "vehicle/app/vehicle_config.h"
+#include "vehicle/estimation/visual_inertial_odometry.h"
 #include "vehicle/onboard/onboard_stack.h"
 #include "vehicle/sim/faults/fault_schedule.h"
 
@@ -95,6 +97,8 @@ class MissionFlight {
   const ReferenceState& reference() const { return stack_.reference(); }
   std::vector<mission::MissionEvent> take_events() { return stack_.take_events(); }
   onboard::OnboardStack& stack() { return stack_; }
+  // The VIO when it is the mission's estimator (estimator.truth_stand_in = 0), else null.
+  const estimation::VisualInertialOdometry* vio() const { return vio_.get(); }
 
  private:
   void judge_step();
@@ -107,7 +111,8 @@ class MissionFlight {
   SimulatedVehicle vehicle_;
   sim::FaultInjector faults_;  // camera, depth and mapping-worker faults (sim.fault.*)
   SimulatedCamera camera_;
-  TruthPoseEstimator estimator_;
+  TruthPoseEstimator truth_estimator_;
+  std::unique_ptr<estimation::VisualInertialOdometry> vio_;  // unless estimator.truth_stand_in
   onboard::OnboardStack stack_;
 
   int64_t step_ = 0;

@@ -7,6 +7,10 @@
 namespace tunnelfly::app {
 
 void declare_params(ParamSet& p, TruthEstimatorConfig& c) {
+  p.add_int(&c.stand_in, {"estimator.truth_stand_in", 0, 1, "1",
+                          "1: the mission flies the TruthPoseEstimator (true state plus an error "
+                          "model; debugging); 0: the visual-inertial odometry "
+                          "(estimation.vio.*, needs run.feature_rate_hz > 0)"});
   p.add(&c.position_noise_m, {"estimator.truth.position_noise_m", 0.0, 0.2, "m",
                               "std of the slowly varying position error (VIO-like, mm level)"});
   p.add(&c.velocity_noise_mps, {"estimator.truth.velocity_noise_mps", 0.0, 0.5, "m/s",

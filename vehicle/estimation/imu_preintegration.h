@@ -8,7 +8,7 @@
 //
 // Conventions: ImuSample::specific_force_body = R_world_body^T (a_world - g_world), with
 // g_world = (0, 0, -9.81) m/s^2 (at hover +9.81 along body z); w_body is the body rate.
-// Part of the visual-inertial estimator being built (issue 12); not yet in the flight loop.
+// The visual-inertial odometry's IMU factor (vio_factors.h) is built from it.
 #include <vector>
 
 #include "common/math/types.h"
@@ -50,6 +50,14 @@ class ImuPreintegration {
   const Vec3& delta_v() const { return dv_; }
   const Quat& delta_q() const { return dq_; }
   const Mat15& covariance() const { return covariance_; }
+  // The biases integrated with, and the deltas' first-order sensitivity to them.
+  const Vec3& accel_bias() const { return ba_; }
+  const Vec3& gyro_bias() const { return bg_; }
+  const Mat3& dp_dba() const { return dp_dba_; }
+  const Mat3& dp_dbg() const { return dp_dbg_; }
+  const Mat3& dv_dba() const { return dv_dba_; }
+  const Mat3& dv_dbg() const { return dv_dbg_; }
+  const Mat3& dq_dbg() const { return dq_dbg_; }
 
   // The deltas for other biases, to first order in the bias change (what an optimiser uses).
   Vec3 corrected_delta_p(const Vec3& accel_bias, const Vec3& gyro_bias) const;

@@ -30,15 +30,16 @@ void declare_params(ParamSet& p, OnboardConfig& c) {
                              "pose estimate, SE(3) controller, trajectory server and mission "
                              "(>= 100 Hz); a whole number of airframe ticks"});
   p.add(&c.feature_rate_hz, {"run.feature_rate_hz", 0.0, 30.0, "Hz",
-                             "VIO front-end (KLT) tracking on grey frames, for the paper's "
-                             "tracked-features metric; 0 = off: a blurred 640x480 grey frame costs "
-                             "~45 ms of CPU, so the speed-selection experiments turn it on (30)"});
+                             "VIO front-end (KLT) tracking on grey frames: the visual-inertial "
+                             "odometry's frame rate and the paper's tracked-features metric; 0 = "
+                             "off (only with an estimator that uses no frames)"});
   control::declare_params(p, c.se3);
   control::declare_params(p, c.trajectory);
   mapping::declare_params(p, c.mapping);
   mapping::declare_params(p, c.depth_quality);
   estimation::declare_params(p, c.entrance);
   estimation::declare_params(p, c.features);
+  estimation::declare_params(p, c.vio);
   planning::declare_params(p, c.planner);
   mission::declare_params(p, c.mission);
 }

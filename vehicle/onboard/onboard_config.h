@@ -12,6 +12,7 @@
 #include "vehicle/control/trajectory_server.h"
 #include "vehicle/estimation/entrance_config.h"
 #include "vehicle/estimation/feature_tracker.h"
+#include "vehicle/estimation/vio_config.h"
 #include "vehicle/mapping/depth_quality.h"
 #include "vehicle/mapping/mapping_config.h"
 #include "vehicle/mission/mission_config.h"
@@ -29,6 +30,7 @@ struct OnboardConfig {
   mapping::DepthQualityConfig depth_quality;
   estimation::EntranceLocalizerConfig entrance;  // the installed markers included
   estimation::FeatureTrackerConfig features;
+  estimation::VioConfig vio;  // the visual-inertial odometry (used when it is the estimator)
   planning::PlannerConfig planner;  // its voxel is the map's (see planner_on_map)
   mission::MissionConfig mission;
 };

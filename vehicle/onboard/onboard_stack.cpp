@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "common/log/log.h"
+#include "vehicle/estimation/visual_frame.h"
 
 namespace tunnelfly::onboard {
 namespace {
@@ -37,6 +39,10 @@ OnboardStack::OnboardStack(const OnboardConfig& config, const MissionSetup& setu
   frame_period_ns_ = std::llround(1e9 * camera.frame_period_s());
   if (config.feature_rate_hz > 0.0) {
     feature_period_ns_ = std::llround(1e9 / config.feature_rate_hz);
+  } else if (estimator.uses_frames()) {
+    throw std::invalid_argument(
+        "run.feature_rate_hz = 0, but the pose estimator tracks camera features: set a frame "
+        "rate (e.g. 15 Hz)");
   }
   server_.hold(setup.p_world_start, setup.yaw_start_rad);
 }
@@ -94,10 +100,16 @@ void OnboardStack::mission_tick() {
   account("mission_planning", t0);
 }
 
-void OnboardStack::track_features(const GreyFrame& grey) {
-  const auto t0 = std::chrono::steady_clock::now();
+void OnboardStack::track_features(const GreyFrame& grey, const DepthFrame& depth) {
+  auto t0 = std::chrono::steady_clock::now();
   const estimation::FeatureTrackResult r = tracker_.track(grey);
   account("feature_tracking", t0);
+  if (estimator_.uses_frames()) {
+    t0 = std::chrono::steady_clock::now();
+    estimator_.add_frame(
+        estimation::make_visual_frame(tracker_.features(), r.tracked, grey, depth));
+    account("estimator_frames", t0);
+  }
   if (r.tracked == 0 && r.detected_new == r.total) return;  // the first frame only detects
   tracked_features_ = r.tracked;
   // The paper's metric: the minimum over the flight in the tunnel.
@@ -157,7 +169,7 @@ void OnboardStack::camera_tick() {
   auto t0 = std::chrono::steady_clock::now();
   DepthFrame depth = camera_.depth();
   account("render_depth", t0);
-  if (map) map_frame(depth, localise);
+  if (map) map_frame(depth, localise || (track && estimator_.uses_frames()));
   collect_mapping_costs();
   if (!localise && !track) return;
   t0 = std::chrono::steady_clock::now();
@@ -165,7 +177,7 @@ void OnboardStack::camera_tick() {
   account("render_grey", t0);
   if (track) {
     next_feature_ns_ = now_ns + feature_period_ns_ - frame_period_ns_ / 2;
-    track_features(grey);
+    track_features(grey, depth);
   }
   if (!localise) return;
   t0 = std::chrono::steady_clock::now();

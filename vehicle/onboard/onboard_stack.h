@@ -69,7 +69,7 @@ class OnboardStack {
   void mission_tick();
   void camera_tick();
   void map_frame(DepthFrame& depth, bool keep_copy);
-  void track_features(const GreyFrame& grey);
+  void track_features(const GreyFrame& grey, const DepthFrame& depth);
   void collect_mapping_costs();
   double edf_clearance() const;
   void account(const char* module, std::chrono::steady_clock::time_point since);

@@ -1,0 +1,86 @@
+#pragma once
+// The back end of the visual-inertial odometry: a sliding window of the last frames, each with
+// its state (pose, velocity, biases), joined by preintegrated IMU factors and by the observations
+// of landmarks (3-D points in the world, initialised from the registered depth where a feature is
+// first seen). Every frame is a keyframe. Each new frame is predicted with the IMU, the window is
+// solved (Levenberg-Marquardt on Ceres, landmarks eliminated by the Schur complement), outlying
+// observations are dropped, and when the window is full its oldest frame is marginalised into a
+// prior on the next (VINS-Mono's scheme, except that the oldest frame's visual observations are
+// dropped rather than marginalised: the prior carries the IMU chain only, and stays sparse).
+#include <deque>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "common/types/estimator.h"
+#include "vehicle/estimation/imu_preintegration.h"
+#include "vehicle/estimation/vio_config.h"
+#include "vehicle/estimation/vio_factors.h"
+
+namespace tunnelfly::estimation {
+
+// What the last solve saw.
+struct WindowStats {
+  int frames = 0;
+  int landmarks = 0;                 // in the solve (seen by two frames or more)
+  int newest_constraints = 0;        // observations of such landmarks in the newest frame
+  int outliers_dropped = 0;          // in the last solve
+  double reprojection_rms_px = 0.0;  // of the newest frame's observations, after the solve
+  double depth_rms_m = 0.0;
+  int iterations = 0;
+};
+
+class SlidingWindow {
+ public:
+  explicit SlidingWindow(const VioConfig& config);
+  ~SlidingWindow();
+
+  // The first frame: its state and 1-sigma uncertainty (tangent order of vio_factors.h).
+  void start(const VisualFrame& frame, const FrameParams& x, const Vec15& sigmas);
+  // A later frame with the IMU since the newest frame (integrated with the newest frame's biases).
+  void add(const VisualFrame& frame, const ImuPreintegration& imu_from_newest);
+
+  bool empty() const { return frames_.empty(); }
+  const FrameParams& newest() const { return frames_.back().x; }
+  double newest_t_s() const { return frames_.back().t_s; }
+  const WindowStats& stats() const { return stats_; }
+
+ private:
+  struct Frame {
+    int64_t serial = 0;
+    double t_s = 0.0;
+    FrameParams x;
+    std::unique_ptr<ImuPreintegration> imu_from_previous;  // null for the oldest
+    CameraExtrinsics extrinsics;
+    double focal_px = 1.0;
+  };
+  struct Observation {
+    int64_t frame_serial = 0;
+    FeatureObservation feature;
+  };
+  struct Landmark {
+    std::array<double, 3> p_world{};
+    std::vector<Observation> observations;
+  };
+
+  void push_frame(const VisualFrame& frame, const FrameParams& x,
+                  std::unique_ptr<ImuPreintegration> imu);
+  void associate(const VisualFrame& frame);
+  void repropagate_if_biases_moved();
+  void solve();
+  void drop_outliers();
+  void marginalize_oldest();
+  void measure_newest();
+  const Frame* frame_by_serial(int64_t serial) const;
+  double sigma_norm(const Frame& f) const;
+  double sigma_depth(double depth_m) const;
+
+  VioConfig config_;
+  std::deque<Frame> frames_;
+  std::map<int64_t, Landmark> landmarks_;  // by feature id
+  FramePrior prior_;                       // on frames_.front()
+  int64_t next_serial_ = 0;
+  WindowStats stats_;
+};
+
+}  // namespace tunnelfly::estimation

@@ -1,0 +1,86 @@
+#include "vehicle/estimation/vio_config.h"
+
+#include <string>
+
+namespace tunnelfly::estimation {
+namespace {
+
+void declare_window(ParamSet& p, const std::string& k, VioConfig& c) {
+  p.add_int(&c.window_size, {k + "window_size", 3, 30, "1",
+                             "Frames in the sliding window (VINS-Mono 10); the oldest is "
+                             "marginalised into a prior when a frame arrives."});
+  p.add_int(&c.max_iterations, {k + "max_iterations", 1, 50, "1",
+                                "Levenberg-Marquardt iterations per frame (VINS-Mono 8); the "
+                                "window starts from the last solution, so few are needed."});
+}
+
+void declare_vision(ParamSet& p, const std::string& k, VioConfig& c) {
+  p.add(&c.pixel_sigma_px, {k + "pixel_sigma", 0.1, 10.0, "px",
+                            "1-sigma feature position noise (VINS-Mono: 1.5 px at 460 px focal)."});
+  p.add(&c.depth_sigma_1m_m,
+        {k + "depth_sigma_1m", 1e-4, 0.2, "m",
+         "1-sigma feature depth noise at 1 m, growing linearly with depth: the L515's range "
+         "noise (2.5 mm) plus sampling the depth image at a feature on a slanted wall."});
+  p.add(&c.huber_sigmas, {k + "huber_sigmas", 0.5, 10.0, "1",
+                          "Huber loss knee of the visual residuals, in sigmas."});
+  p.add(&c.outlier_sigmas, {k + "outlier_sigmas", 2.0, 50.0, "1",
+                            "After a solve, an observation whose residual exceeds this many sigmas "
+                            "is dropped (a mistracked feature)."});
+  p.add(&c.min_depth_m, {k + "min_depth", 0.1, 2.0, "m",
+                         "Nearest depth a landmark is initialised from (the L515's 0.25 m)."});
+  p.add(&c.max_depth_m, {k + "max_depth", 0.5, 20.0, "m",
+                         "Farthest depth a landmark is initialised from: range noise grows and "
+                         "the far tunnel is dark."});
+}
+
+void declare_imu(ParamSet& p, const std::string& k, VioConfig& c) {
+  p.add(&c.imu.accel_noise_density,
+        {k + "accel_noise_density", 1e-5, 1.0, "m/s^2/sqrt(Hz)",
+         "Accelerometer white noise assumed by the preintegration: the BMI088 datasheet's "
+         "1.7e-3 inflated x10 for rotor vibration, as VIO configurations do."});
+  p.add(&c.imu.gyro_noise_density,
+        {k + "gyro_noise_density", 1e-6, 0.1, "rad/s/sqrt(Hz)",
+         "Gyro white noise assumed (BMI088 2.44e-4, inflated x10 for vibration)."});
+  p.add(&c.imu.accel_bias_random_walk, {k + "accel_bias_random_walk", 1e-7, 0.1, "m/s^3/sqrt(Hz)",
+                                        "Accelerometer bias random walk."});
+  p.add(&c.imu.gyro_bias_random_walk,
+        {k + "gyro_bias_random_walk", 1e-8, 0.01, "rad/s^2/sqrt(Hz)", "Gyro bias random walk."});
+}
+
+void declare_init(ParamSet& p, const std::string& k, VioConfig& c) {
+  p.add(&c.init.window_s, {k + "init_window", 0.1, 5.0, "s",
+                           "IMU samples averaged by the static initialisation (gravity, biases) "
+                           "while the vehicle holds still before the mission."});
+  p.add(&c.init.max_gyro_std_radps, {k + "init_max_gyro_std", 1e-3, 1.0, "rad/s",
+                                     "Still enough to initialise: gyro std per axis below this."});
+  p.add(&c.init.max_accel_std_mps2,
+        {k + "init_max_accel_std", 0.01, 5.0, "m/s^2",
+         "Still enough: accelerometer std per axis below this (hover vibration passes)."});
+}
+
+void declare_health(ParamSet& p, const std::string& k, VioConfig& c) {
+  p.add_int(&c.min_features, {k + "min_features", 3, 500, "1",
+                              "Fewer landmark observations in a frame: the estimate is degraded "
+                              "(it runs on the IMU alone)."});
+  p.add(&c.lost_after_s, {k + "lost_after", 0.05, 10.0, "s",
+                          "Degraded for longer than this: lost. IMU-only position error grows as "
+                          "t^2 (about 1 cm after 0.5 s at a 0.05 m/s^2 bias error)."});
+  p.add(&c.frame_timeout_s,
+        {k + "frame_timeout", 0.05, 5.0, "s", "No camera frame for longer than this: degraded."});
+  p.add(&c.imu_timeout_s, {k + "imu_timeout", 0.005, 1.0, "s",
+                           "No IMU sample for longer than this: lost (more than two sample "
+                           "gaps at 400 Hz)."});
+}
+
+}  // namespace
+
+void declare_params(ParamSet& p, VioConfig& c) {
+  const std::string k = "estimation.vio.";
+  declare_window(p, k, c);
+  declare_vision(p, k, c);
+  declare_imu(p, k, c);
+  declare_init(p, k, c);
+  declare_health(p, k, c);
+}
+
+}  // namespace tunnelfly::estimation

@@ -1,0 +1,33 @@
+#pragma once
+// Settings of the visual-inertial odometry (visual_inertial_odometry.h), declared once under
+// "estimation.vio.*" with default, range, unit and reasoning.
+#include "common/params/param_set.h"
+#include "vehicle/estimation/imu_preintegration.h"
+#include "vehicle/estimation/static_initializer.h"
+
+namespace tunnelfly::estimation {
+
+struct VioConfig {
+  // Sliding window (VINS-Mono keeps 10 keyframes; here every tracked frame is one).
+  int window_size = 10;
+  int max_iterations = 6;  // Levenberg-Marquardt iterations per frame (VINS-Mono: 8)
+  // Measurement noise.
+  double pixel_sigma_px = 1.5;     // feature position (KLT + blur) [px]
+  double depth_sigma_1m_m = 0.01;  // feature depth at 1 m (range noise + registration) [m]
+  double huber_sigmas = 2.0;       // Huber loss knee, in sigmas of the visual residual
+  double outlier_sigmas = 6.0;     // an observation further off after a solve is dropped
+  double min_depth_m = 0.25, max_depth_m = 6.0;  // landmarks initialised only within
+  // IMU calibration: the BMI088 datasheet's white noise x10 for rotor vibration, its bias walks.
+  ImuNoise imu{1.7e-2, 2.44e-3, 2.0e-4, 2.0e-5};
+  // Static initialisation while holding still before the mission.
+  StaticInitConfig init;
+  // Health.
+  int min_features = 12;         // fewer visual constraints in a frame: degraded (IMU only)
+  double lost_after_s = 0.5;     // degraded for longer: lost (the mission stops or holds)
+  double frame_timeout_s = 0.3;  // no camera frame for longer: degraded
+  double imu_timeout_s = 0.05;   // no IMU sample for longer: lost
+};
+
+void declare_params(ParamSet& params, VioConfig& config);
+
+}  // namespace tunnelfly::estimation

@@ -1,0 +1,218 @@
+#include "vehicle/estimation/visual_inertial_odometry.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "common/text/number_format.h"
+#include "vehicle/estimation/sliding_window.h"
+
+namespace tunnelfly::estimation {
+namespace {
+
+Quat exp_quat(const Vec3& phi) {
+  const double a = phi.norm();
+  if (a < 1e-12) return Quat(1.0, 0.5 * phi.x(), 0.5 * phi.y(), 0.5 * phi.z()).normalized();
+  return Quat(Eigen::AngleAxisd(a, phi / a));
+}
+
+ImuSample lerp(const ImuSample& a, const ImuSample& b, double t_s) {
+  const double u = b.t_s > a.t_s ? (t_s - a.t_s) / (b.t_s - a.t_s) : 0.0;
+  ImuSample s;
+  s.t_s = t_s;
+  s.specific_force_body = (1.0 - u) * a.specific_force_body + u * b.specific_force_body;
+  s.w_body = (1.0 - u) * a.w_body + u * b.w_body;
+  return s;
+}
+
+// One midpoint step of the navigation equations (as the preintegration integrates).
+void step(NavState& x, const ImuSample& a, const ImuSample& b, const Vec3& ba, const Vec3& bg) {
+  const double dt = b.t_s - a.t_s;
+  if (!(dt > 0.0)) return;
+  const Quat q_next =
+      (x.q_world_body * exp_quat((0.5 * (a.w_body + b.w_body) - bg) * dt)).normalized();
+  const Vec3 acc = 0.5 * (x.q_world_body * (a.specific_force_body - ba) +
+                          q_next * (b.specific_force_body - ba)) +
+                   gravity_world();
+  x.p_world_body += x.v_world * dt + 0.5 * acc * dt * dt;
+  x.v_world += acc * dt;
+  x.q_world_body = q_next;
+  x.t_s = b.t_s;
+}
+
+// Roll and pitch from one specific-force sample, with the given yaw (before initialisation).
+Quat level_from(const Vec3& f_body, double yaw_rad) {
+  const Quat tilt = Quat::FromTwoVectors(f_body.normalized(), Vec3::UnitZ());
+  const Mat3 R = tilt.toRotationMatrix();
+  const double yaw_now = std::atan2(R(1, 0), R(0, 0));
+  return (Eigen::AngleAxisd(yaw_rad - yaw_now, Vec3::UnitZ()) * tilt).normalized();
+}
+
+// The window's first frame: anchored in the world (position, yaw: the gauge), roll and pitch from
+// the static initialisation (~2 mrad), at rest, biases as initialised.
+Vec15 start_sigmas() {
+  Vec15 s;
+  s << Vec3::Constant(1e-3), Vec3::Constant(1e-3), Vec3::Constant(0.05), Vec3::Constant(0.05),
+      Vec3::Constant(2e-3);
+  return s;
+}
+
+}  // namespace
+
+VisualInertialOdometry::VisualInertialOdometry(const VioConfig& config, const Vec3& p_world_start,
+                                               double yaw_start_rad)
+    : config_(config),
+      p_world_start_(p_world_start),
+      yaw_start_rad_(yaw_start_rad),
+      init_(config.init),
+      window_(std::make_unique<SlidingWindow>(config)) {}
+
+VisualInertialOdometry::~VisualInertialOdometry() = default;
+
+const WindowStats& VisualInertialOdometry::window_stats() const { return window_->stats(); }
+
+void VisualInertialOdometry::add_imu(const ImuSample& s) {
+  if (!imu_.empty() && !(s.t_s > imu_.back().t_s)) {
+    throw std::invalid_argument(
+        "VisualInertialOdometry: IMU sample at t = " + text::format_number("%.6f", s.t_s) +
+        " s is not after the last (" + text::format_number("%.6f", imu_.back().t_s) + " s)");
+  }
+  if (!initialised_) {
+    try_initialise(s);
+    return;
+  }
+  imu_.push_back(s);
+  step(propagated_, imu_[imu_.size() - 2], s, accel_bias_, gyro_bias_);
+}
+
+void VisualInertialOdometry::try_initialise(const ImuSample& s) {
+  init_.add(s);  // refuses a non-finite sample before it is kept
+  imu_.push_back(s);
+  prune_imu(s.t_s - config_.init.window_s - 0.1);
+  if (s.t_s - imu_.front().t_s < config_.init.window_s) {
+    init_why_not_ = "averaging the IMU while holding still";
+    return;
+  }
+  const StaticInitResult r = init_.result(yaw_start_rad_);
+  if (!r.ready) {
+    init_why_not_ = r.why_not;
+    return;
+  }
+  propagated_ = NavState{s.t_s, p_world_start_, Vec3::Zero(), r.q_world_body};
+  accel_bias_ = r.accel_bias;
+  gyro_bias_ = r.gyro_bias;
+  initialised_ = true;
+  prune_imu(s.t_s - 0.1);
+}
+
+void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
+  if (!initialised_ || imu_.empty()) return;
+  if (last_frame_t_s_ >= 0.0 && !(frame.t_s > last_frame_t_s_)) return;  // a repeated frame
+  last_frame_t_s_ = frame.t_s;
+  if (window_->empty()) {
+    if (frame.t_s < propagated_.t_s - 0.1) return;  // older than the initialisation
+    NavState x = propagated_;
+    if (frame.t_s > x.t_s) {
+      x = preintegrate(x.t_s, frame.t_s, accel_bias_, gyro_bias_).predict(x);
+    } else {
+      x.t_s = frame.t_s;  // within a sample or two of it: the vehicle holds still
+    }
+    window_->start(frame, FrameParams::from(x, accel_bias_, gyro_bias_), start_sigmas());
+  } else {
+    if (!(frame.t_s > window_->newest_t_s())) return;
+    const FrameParams& newest = window_->newest();
+    window_->add(frame, preintegrate(window_->newest_t_s(), frame.t_s, newest.accel_bias(),
+                                     newest.gyro_bias()));
+  }
+  last_constraints_ = window_->stats().newest_constraints;
+  repropagate_from_window();
+}
+
+ImuPreintegration VisualInertialOdometry::preintegrate(double t_from, double t_to, const Vec3& ba,
+                                                       const Vec3& bg) const {
+  ImuPreintegration m(sample_at(t_from), ba, bg, config_.imu);
+  for (const ImuSample& s : imu_) {
+    if (s.t_s > t_from && s.t_s < t_to) m.add(s);
+  }
+  m.add(sample_at(t_to));
+  return m;
+}
+
+// The IMU at t_s, interpolated between the samples around it (held beyond the ends).
+ImuSample VisualInertialOdometry::sample_at(double t_s) const {
+  if (t_s <= imu_.front().t_s) return lerp(imu_.front(), imu_.front(), t_s);
+  for (size_t k = 1; k < imu_.size(); ++k) {
+    if (imu_[k].t_s >= t_s) return lerp(imu_[k - 1], imu_[k], t_s);
+  }
+  return lerp(imu_.back(), imu_.back(), t_s);
+}
+
+void VisualInertialOdometry::repropagate_from_window() {
+  const double t_n = window_->newest_t_s();
+  const FrameParams& x = window_->newest();
+  accel_bias_ = x.accel_bias();
+  gyro_bias_ = x.gyro_bias();
+  propagated_ = x.nav(t_n);
+  ImuSample prev = sample_at(t_n);
+  for (const ImuSample& s : imu_) {
+    if (s.t_s <= t_n) continue;
+    step(propagated_, prev, s, accel_bias_, gyro_bias_);
+    prev = s;
+  }
+  prune_imu(t_n - 0.1);
+}
+
+void VisualInertialOdometry::prune_imu(double keep_from_s) {
+  while (imu_.size() > 2 && imu_[1].t_s < keep_from_s) imu_.pop_front();
+}
+
+PoseEstimate VisualInertialOdometry::estimate(double t_s) {
+  PoseEstimate out;
+  if (!initialised_) {
+    out.state.t_s = t_s;
+    out.state.p_world_body = p_world_start_;
+    if (!imu_.empty()) {
+      out.state.q_world_body = level_from(imu_.back().specific_force_body, yaw_start_rad_);
+      out.state.w_body = imu_.back().w_body;
+    }
+    out.healthy = false;
+    out.health = "initialising: " + init_why_not_;
+    return out;
+  }
+  out.state.t_s = t_s;
+  const double ahead = std::max(0.0, t_s - propagated_.t_s);
+  out.state.p_world_body = propagated_.p_world_body + propagated_.v_world * ahead;
+  out.state.v_world = propagated_.v_world;
+  out.state.q_world_body = propagated_.q_world_body;
+  out.state.w_body = imu_.back().w_body - gyro_bias_;
+  update_health(t_s, out);
+  return out;
+}
+
+void VisualInertialOdometry::update_health(double t_s, PoseEstimate& out) {
+  const double imu_gap = t_s - imu_.back().t_s;
+  if (imu_gap > config_.imu_timeout_s) {
+    out.healthy = false;
+    out.health = "lost: no IMU sample for " + text::significant3(imu_gap) + " s";
+    return;
+  }
+  std::string why;
+  const double frame_gap = last_frame_t_s_ < 0.0 ? 1e9 : t_s - last_frame_t_s_;
+  if (window_->empty() || frame_gap > config_.frame_timeout_s) {
+    why = window_->empty() ? "no camera frame yet"
+                           : "no camera frame for " + text::significant3(frame_gap) + " s";
+  } else if (last_constraints_ < config_.min_features) {
+    why = std::to_string(last_constraints_) + " landmark observations (fewer than " +
+          std::to_string(config_.min_features) + ")";
+  }
+  if (why.empty()) {
+    degraded_since_s_ = -1.0;
+    out.health = "ok";
+    return;
+  }
+  if (degraded_since_s_ < 0.0) degraded_since_s_ = t_s;
+  const double degraded_for = t_s - degraded_since_s_;
+  out.healthy = degraded_for <= config_.lost_after_s;
+  out.health = (out.healthy ? "degraded: " : "lost: ") + why;
+}
+
+}  // namespace tunnelfly::estimation

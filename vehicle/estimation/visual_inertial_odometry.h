@@ -1,0 +1,69 @@
+#pragma once
+// The onboard visual-inertial odometry (the paper flies VINS-Mono; this is the same structure with
+// the RGB-D camera's depth): static initialisation while the vehicle holds still, a sliding-window
+// back end over the tracked features (sliding_window.h), and between camera frames the newest
+// window state propagated with every IMU sample, so estimate() answers at the control rate.
+//
+// Health, as the mission reads it (PoseEstimate::healthy / health):
+//   initialising  - before the static initialisation succeeds (not healthy);
+//   ok            - the last frame gave at least estimation.vio.min_features landmark constraints;
+//   degraded      - fewer, or no frame for estimation.vio.frame_timeout: the IMU carries the
+//                   estimate alone (still healthy, the reason in `health`);
+//   lost          - degraded for longer than estimation.vio.lost_after, or the IMU silent for
+//                   estimation.vio.imu_timeout (not healthy: the mission holds or stops).
+// The world frame is the start: position and yaw given at construction, roll and pitch from
+// gravity.
+#include <deque>
+#include <memory>
+#include <string>
+
+#include "common/types/estimator.h"
+#include "vehicle/estimation/imu_preintegration.h"
+#include "vehicle/estimation/static_initializer.h"
+#include "vehicle/estimation/vio_config.h"
+
+namespace tunnelfly::estimation {
+
+class SlidingWindow;
+struct WindowStats;
+
+class VisualInertialOdometry : public PoseEstimator {
+ public:
+  VisualInertialOdometry(const VioConfig& config, const Vec3& p_world_start, double yaw_start_rad);
+  ~VisualInertialOdometry() override;
+
+  void add_imu(const ImuSample& sample) override;
+  void add_frame(const VisualFrame& frame) override;
+  bool uses_frames() const override { return true; }
+  PoseEstimate estimate(double t_s) override;
+
+  bool initialised() const { return initialised_; }
+  const WindowStats& window_stats() const;
+
+ private:
+  void try_initialise(const ImuSample& sample);
+  void propagate_to(const ImuSample& sample);
+  void repropagate_from_window();
+  ImuPreintegration preintegrate(double t_from, double t_to, const Vec3& accel_bias,
+                                 const Vec3& gyro_bias) const;
+  ImuSample sample_at(double t_s) const;
+  void prune_imu(double keep_from_s);
+  void update_health(double t_s, PoseEstimate& out);
+
+  VioConfig config_;
+  Vec3 p_world_start_;
+  double yaw_start_rad_;
+  StaticInitializer init_;
+  std::string init_why_not_ = "no IMU sample yet";
+  bool initialised_ = false;
+  std::unique_ptr<SlidingWindow> window_;
+  std::deque<ImuSample> imu_;  // since shortly before the newest window frame
+  // The newest state propagated to the last IMU sample, with the window's biases.
+  NavState propagated_;
+  Vec3 accel_bias_ = Vec3::Zero(), gyro_bias_ = Vec3::Zero();
+  double last_frame_t_s_ = -1.0;
+  int last_constraints_ = 0;
+  double degraded_since_s_ = -1.0;  // < 0: not degraded
+};
+
+}  // namespace tunnelfly::estimation
