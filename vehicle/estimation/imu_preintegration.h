@@ -7,7 +7,8 @@
 // (dp, dtheta, dv, dba, dbg) follows the IMU's noise densities and bias random walks.
 //
 // Conventions: ImuSample::specific_force_body = R_world_body^T (a_world - g_world), with
-// g_world = (0, 0, -9.81) m/s^2 (at hover +9.81 along body z); w_body is the body rate.
+// g_world = (0, 0, -kGravity) m/s^2, standard gravity (at hover +9.81 along body z); w_body is the
+// body rate.
 // The visual-inertial odometry's IMU factor (vio_factors.h) is built from it.
 #include <vector>
 
@@ -84,6 +85,6 @@ class ImuPreintegration {
 };
 
 // The world's gravity [m/s^2] in the conventions above.
-inline Vec3 gravity_world() { return Vec3(0.0, 0.0, -9.81); }
+inline Vec3 gravity_world() { return Vec3(0.0, 0.0, -kGravity); }
 
 }  // namespace tunnelfly::estimation

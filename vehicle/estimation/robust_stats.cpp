@@ -7,7 +7,7 @@ namespace tunnelfly::estimation {
 namespace {
 
 constexpr double kRobustSigmaPerMad = 1.4826;  // MAD -> sigma for Gaussian noise
-constexpr double kMaxAutocorrelation = 0.99;    // keeps n_eff finite for a frozen series
+constexpr double kMaxAutocorrelation = 0.99;   // keeps n_eff finite for a frozen series
 
 // Pooled lag-1 autocorrelation of the three axes about the series mean; 0 for a constant series.
 double lag1_autocorrelation(const std::vector<Vec3>& series) {

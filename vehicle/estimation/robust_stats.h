@@ -25,9 +25,10 @@ double median(std::vector<double> values);  // 0 for an empty set
 
 // How many independent samples a time-ordered series is worth. Successive marker positions share
 // the pose estimate's slowly varying error, so 60 frames over 2 s may hold only a few independent
-// looks. AR(1) model: n_eff = n (1 - rho) / (1 + rho), rho the lag-1 autocorrelation pooled over the
-// axes, corrected for its small-sample bias (E[rho_hat] ~ rho - (1 + 4 rho) / n, Kendall/Marriott-
-// Pope) so a short series is not taken for a white one; rho is clamped to [0, 0.99]. In [1, n].
+// looks. AR(1) model: n_eff = n (1 - rho) / (1 + rho), rho the lag-1 autocorrelation pooled over
+// the axes, corrected for its small-sample bias (E[rho_hat] ~ rho - (1 + 4 rho) / n,
+// Kendall/Marriott- Pope) so a short series is not taken for a white one; rho is clamped to [0,
+// 0.99]. In [1, n].
 double effective_sample_count(const std::vector<Vec3>& series);
 
 }  // namespace tunnelfly::estimation

@@ -105,7 +105,30 @@ double SlidingWindow::sigma_depth(double depth_m) const {
   return config_.depth_sigma_1m_m * std::max(depth_m, config_.min_depth_m);
 }
 
+// Ceres orders the blocks of each elimination group by their addresses, and the order changes
+// the solution's rounding: the solve works on contiguous copies (frames in window order,
+// landmarks in id order), so the same inputs give the same flight on every run.
 void SlidingWindow::solve() {
+  std::vector<FrameParams> x;
+  x.reserve(frames_.size());
+  for (const Frame& f : frames_) x.push_back(f.x);
+  std::vector<Landmark*> used;
+  for (auto& [id, l] : landmarks_) {
+    if (l.observations.size() >= 2) used.push_back(&l);  // one observation says nothing of poses
+  }
+  std::vector<std::array<double, 3>> p(used.size());
+  for (size_t k = 0; k < used.size(); ++k) p[k] = used[k]->p_world;
+  run_solver(x, used, p);
+  for (size_t k = 0; k < frames_.size(); ++k) {
+    frames_[k].x = x[k];
+    Eigen::Map<Eigen::Vector4d>(frames_[k].x.q.data()).normalize();  // unit to round-off
+  }
+  for (size_t k = 0; k < used.size(); ++k) used[k]->p_world = p[k];
+  stats_.landmarks = static_cast<int>(used.size());
+}
+
+void SlidingWindow::run_solver(std::vector<FrameParams>& x, const std::vector<Landmark*>& used,
+                               std::vector<std::array<double, 3>>& p) {
   static ceres::EigenQuaternionManifold quaternion;
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -113,33 +136,28 @@ void SlidingWindow::solve() {
   ceres::Problem problem(po);
   ceres::HuberLoss huber(config_.huber_sigmas);
   auto* ordering = new ceres::ParameterBlockOrdering;
-  for (Frame& f : frames_) {
-    problem.AddParameterBlock(f.x.p.data(), 3);
-    problem.AddParameterBlock(f.x.q.data(), 4, &quaternion);
-    problem.AddParameterBlock(f.x.vb.data(), 9);
-    for (double* b : {f.x.p.data(), f.x.q.data(), f.x.vb.data()}) ordering->AddElementToGroup(b, 1);
+  for (FrameParams& f : x) {
+    problem.AddParameterBlock(f.p.data(), 3);
+    problem.AddParameterBlock(f.q.data(), 4, &quaternion);
+    problem.AddParameterBlock(f.vb.data(), 9);
+    for (double* b : {f.p.data(), f.q.data(), f.vb.data()}) ordering->AddElementToGroup(b, 1);
   }
-  Frame& first = frames_.front();
-  problem.AddResidualBlock(make_prior_factor(prior_), nullptr, first.x.p.data(), first.x.q.data(),
-                           first.x.vb.data());
-  for (size_t k = 1; k < frames_.size(); ++k) {
-    Frame& a = frames_[k - 1];
-    Frame& b = frames_[k];
-    problem.AddResidualBlock(make_imu_factor(*b.imu_from_previous), nullptr, a.x.p.data(),
-                             a.x.q.data(), a.x.vb.data(), b.x.p.data(), b.x.q.data(),
-                             b.x.vb.data());
+  problem.AddResidualBlock(make_prior_factor(prior_), nullptr, x[0].p.data(), x[0].q.data(),
+                           x[0].vb.data());
+  for (size_t k = 1; k < x.size(); ++k) {
+    problem.AddResidualBlock(make_imu_factor(*frames_[k].imu_from_previous), nullptr,
+                             x[k - 1].p.data(), x[k - 1].q.data(), x[k - 1].vb.data(),
+                             x[k].p.data(), x[k].q.data(), x[k].vb.data());
   }
-  int in_solve = 0;
-  for (auto& [id, l] : landmarks_) {
-    if (l.observations.size() < 2) continue;  // one observation says nothing about the poses
-    ++in_solve;
-    problem.AddParameterBlock(l.p_world.data(), 3);
-    ordering->AddElementToGroup(l.p_world.data(), 0);
-    for (const Observation& o : l.observations) {
-      Frame& f = frames_[static_cast<size_t>(o.frame_serial - frames_.front().serial)];
+  for (size_t k = 0; k < used.size(); ++k) {
+    problem.AddParameterBlock(p[k].data(), 3);
+    ordering->AddElementToGroup(p[k].data(), 0);
+    for (const Observation& o : used[k]->observations) {
+      const size_t i = static_cast<size_t>(o.frame_serial - frames_.front().serial);
+      const Frame& f = frames_[i];
       problem.AddResidualBlock(make_feature_factor(o.feature, f.extrinsics, sigma_norm(f),
                                                    sigma_depth(o.feature.depth_m)),
-                               &huber, f.x.p.data(), f.x.q.data(), l.p_world.data());
+                               &huber, x[i].p.data(), x[i].q.data(), p[k].data());
     }
   }
   ceres::Solver::Options options;
@@ -150,10 +168,6 @@ void SlidingWindow::solve() {
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  for (Frame& f : frames_) {  // keep the quaternions unit (the manifold does to round-off)
-    Eigen::Map<Eigen::Vector4d>(f.x.q.data()).normalize();
-  }
-  stats_.landmarks = in_solve;
   stats_.iterations = static_cast<int>(summary.iterations.size());
 }
 

@@ -7,6 +7,7 @@
 // observations are dropped, and when the window is full its oldest frame is marginalised into a
 // prior on the next (VINS-Mono's scheme, except that the oldest frame's visual observations are
 // dropped rather than marginalised: the prior carries the IMU chain only, and stays sparse).
+#include <array>
 #include <deque>
 #include <map>
 #include <memory>
@@ -68,6 +69,8 @@ class SlidingWindow {
   void associate(const VisualFrame& frame);
   void repropagate_if_biases_moved();
   void solve();
+  void run_solver(std::vector<FrameParams>& x, const std::vector<Landmark*>& used,
+                  std::vector<std::array<double, 3>>& p);
   void drop_outliers();
   void marginalize_oldest();
   void measure_newest();

@@ -8,7 +8,7 @@
 namespace tunnelfly::estimation {
 namespace {
 
-constexpr double kGravityMps2 = 9.81;
+constexpr double kGravityMps2 = kGravity;  // the world's standard gravity (common/math/types.h)
 
 struct MeanStd {
   Vec3 mean = Vec3::Zero();

@@ -8,8 +8,8 @@
 // while the specific force is not gravity's size. A steady horizontal acceleration is not seen
 // (|f| grows only by a^2 / 2g): the caller must know the vehicle holds its position (before
 // take-off, or hovering on a position hold), as VINS-Mono's static start assumes.
-// Part of the visual-inertial estimator being built (issue 12); not yet in the flight loop, so its
-// settings are a plain config without parameter keys yet.
+// The visual-inertial odometry runs it before its first frame; its settings are declared under
+// estimation.vio.init_* (vio_config.cpp).
 #include <deque>
 #include <string>
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/log/log.h"
 #include "common/text/number_format.h"
 #include "vehicle/estimation/sliding_window.h"
 
@@ -123,8 +124,18 @@ void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
     window_->add(frame, preintegrate(window_->newest_t_s(), frame.t_s, newest.accel_bias(),
                                      newest.gyro_bias()));
   }
-  last_constraints_ = window_->stats().newest_constraints;
+  const WindowStats& w = window_->stats();
+  last_constraints_ = w.newest_constraints;
   repropagate_from_window();
+  int with_depth = 0;
+  for (const FeatureObservation& f : frame.features) with_depth += f.depth_m > 0.0 ? 1 : 0;
+  log::debug("vio t=" + text::format_number("%.3f", frame.t_s) +
+             " features=" + std::to_string(frame.features.size()) +
+             " tracked=" + std::to_string(frame.tracked) + " depth=" + std::to_string(with_depth) +
+             " constraints=" + std::to_string(w.newest_constraints) + " landmarks=" +
+             std::to_string(w.landmarks) + " outliers=" + std::to_string(w.outliers_dropped) +
+             " reproj_px=" + text::significant3(w.reprojection_rms_px) +
+             " iters=" + std::to_string(w.iterations));
 }
 
 ImuPreintegration VisualInertialOdometry::preintegrate(double t_from, double t_to, const Vec3& ba,

@@ -22,3 +22,7 @@ target_compile_definitions(mission_flight_test PRIVATE
 tunnelfly_gtest(mission_fault_test LABELS integration TIMEOUT 1800
   SOURCES mission_fault_test.cpp
   LIBS tunnelfly::app)
+# The mission on the visual-inertial odometry (deploy/params/vio.yaml), faults included.
+tunnelfly_gtest(mission_vio_test LABELS integration TIMEOUT 1800
+  SOURCES mission_vio_test.cpp
+  LIBS tunnelfly::app)

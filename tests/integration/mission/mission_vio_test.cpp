@@ -1,0 +1,120 @@
+// GIVEN the autonomous mission flying on the visual-inertial odometry (deploy/params/vio.yaml:
+// features tracked on the simulated grey camera at 15 Hz with registered depth, a sliding window on
+// Ceres) instead of the truth stand-in WHEN it flies a tunnel, or the camera goes dark THEN it
+// flies the tunnel without touching it on an estimate a few centimetres from the truth, rides a
+// short blackout out on the IMU (degraded), and stops safely when the blackout makes it lost.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "vehicle/app/mission_flight.h"
+#include "vehicle/app/vehicle_config.h"
+#include "vehicle/sim/world/world.h"
+
+namespace tunnelfly::app {
+namespace {
+
+// The keys of deploy/params/vio.yaml (the preset's file is the user's way in; the test spells
+// them out so it does not depend on the working directory).
+const std::vector<std::string> kVio = {"estimator.truth_stand_in=0", "run.feature_rate_hz=15",
+                                       "camera.grey.width=320", "camera.grey.height=240"};
+
+VehicleConfig vio_config(std::vector<std::string> extra = {}) {
+  VehicleConfig config;
+  ParamSet params;
+  declare_all_params(params, config);
+  for (const std::string& kv : kVio) params.apply_override(kv);
+  for (const std::string& kv : extra) params.apply_override(kv);
+  return config;
+}
+
+MissionOptions options(uint64_t seed) {
+  MissionOptions o;
+  o.flight.speed_mps = 1.0;
+  o.flight.seed = seed;
+  o.auto_confirm = true;
+  return o;
+}
+
+const sim::World& world(const char* name) {
+  static const sim::World straight(sim::resolve_world("straight"));
+  static const sim::World curved_2(sim::resolve_world("curved_2"));
+  return std::string(name) == "straight" ? straight : curved_2;
+}
+
+struct VioFlight {
+  MissionResult result;
+  double position_rmse_m = 0.0;  // estimate vs truth at the control rate, whole flight
+  bool was_degraded = false, was_lost = false;
+};
+
+VioFlight fly(const char* world_name, uint64_t seed, std::vector<std::string> extra = {}) {
+  MissionFlight flight(world(world_name), vio_config(std::move(extra)), options(seed));
+  EXPECT_NE(flight.vio(), nullptr) << "estimator.truth_stand_in=0 flies the VIO";
+  VioFlight out;
+  double sum2 = 0.0;
+  int n = 0;
+  while (flight.step()) {
+    if (!flight.stack().controlled_last_tick() || !flight.vio()->initialised()) continue;
+    const PoseEstimate& e = flight.estimate();
+    sum2 += (e.state.p_world_body - flight.truth().p_world_body).squaredNorm();
+    ++n;
+    out.was_degraded = out.was_degraded || e.health.rfind("degraded", 0) == 0;
+    out.was_lost = out.was_lost || e.health.rfind("lost", 0) == 0;
+  }
+  out.result = flight.result();
+  out.position_rmse_m = n > 0 ? std::sqrt(sum2 / n) : INFINITY;
+  return out;
+}
+
+// Position RMSE over the whole flight (hover, approach, tunnel, exit), measured at 1 m/s: straight
+// seed 3 3.2 cm, curved_2 seed 2 6.3 cm (most of it a tilt the IMU cannot tell from its horizontal
+// bias while the vehicle flies level: ~2.5 mrad, 2.5 mm of height per metre flown; see
+// docs/estimation.md). 10 cm holds both with room and is far below what a broken estimator gives
+// (no depth, a wrong extrinsic, a sign error in a factor): those leave the tunnel's 0.3 m.
+constexpr double kMaxPositionRmseM = 0.10;
+
+TEST(VioMission, FliesTheStraightTunnelOnItsOwnEstimate) {
+  const VioFlight f = fly("straight", 3);
+  EXPECT_EQ(f.result.flight.outcome, "success") << f.result.failure_reason;
+  EXPECT_EQ(f.result.flight.wall_contacts, 0);
+  EXPECT_LT(f.position_rmse_m, kMaxPositionRmseM);
+  EXPECT_FALSE(f.was_lost);
+  EXPECT_GT(f.result.min_tracked_features, 0) << "the front end ran in the tunnel";
+}
+
+TEST(VioMission, FliesTheBendOnItsOwnEstimate) {
+  const VioFlight f = fly("curved_2", 2);
+  EXPECT_EQ(f.result.flight.outcome, "success") << f.result.failure_reason;
+  EXPECT_EQ(f.result.flight.wall_contacts, 0);
+  EXPECT_LT(f.position_rmse_m, kMaxPositionRmseM);
+}
+
+// 0.4 s without frames: the VIO carries the pose on the IMU (degraded after 0.3 s) and is back on
+// its features before it would be lost (0.3 + 0.5 s).
+TEST(VioMission, AShortCameraBlackoutInTheTunnelIsRiddenOutOnTheImu) {
+  const VioFlight f =
+      fly("curved_2", 2,
+          {"sim.fault.camera_blackout_start_s=9", "sim.fault.camera_blackout_duration_s=0.4"});
+  EXPECT_EQ(f.result.flight.outcome, "success") << f.result.failure_reason;
+  EXPECT_EQ(f.result.flight.wall_contacts, 0);
+  EXPECT_TRUE(f.was_degraded) << "0.4 s without frames exceeds estimation.vio.frame_timeout";
+  EXPECT_FALSE(f.was_lost);
+  EXPECT_GT(f.result.faults.camera_frames_dropped, 0);
+}
+
+// 1.5 s without frames in the bend: the VIO declares itself lost and the mission stops safely.
+TEST(VioMission, ALongCameraBlackoutInTheTunnelIsASafeStop) {
+  const VioFlight f =
+      fly("curved_2", 2,
+          {"sim.fault.camera_blackout_start_s=9", "sim.fault.camera_blackout_duration_s=1.5"});
+  EXPECT_EQ(f.result.flight.outcome, "aborted") << f.result.failure_reason;
+  EXPECT_TRUE(f.was_lost);
+  EXPECT_NE(f.result.abort_reason.find("lost"), std::string::npos) << f.result.abort_reason;
+  EXPECT_EQ(f.result.flight.wall_contacts, 0) << f.result.failure_reason;
+}
+
+}  // namespace
+}  // namespace tunnelfly::app
