@@ -12,12 +12,14 @@ constexpr double kEdgeFraction = 0.03;  // neighbour depth differing by more: a 
 
 void check_registered(const GreyFrame& grey, const DepthFrame& depth) {
   const double dp = (grey.extrinsics.p_body_cam - depth.extrinsics.p_body_cam).norm();
-  const double dR = (grey.extrinsics.R_body_cam - depth.extrinsics.R_body_cam).norm();
+  const double dR =
+      Eigen::AngleAxisd(grey.extrinsics.R_body_cam.transpose() * depth.extrinsics.R_body_cam)
+          .angle();
   if (dp > 1e-3 || dR > 1e-3) {
     throw std::invalid_argument(
         "make_visual_frame: depth and grey cameras are not registered (mounts differ by " +
         std::to_string(dp) + " m, " + std::to_string(dR) +
-        " in rotation); the estimator needs depth registered to the grey image");
+        " rad; limits 1 mm, 1 mrad): the estimator needs depth registered to the grey image");
   }
   const CameraIntrinsics& k = depth.intrinsics;
   if (k.width <= 0 || k.height <= 0 ||

@@ -1,5 +1,8 @@
-// Prints the real-time factor of whole flights. Usage: flight_bench [reference|mission|all] [runs]
-// Real-time factor = simulated seconds / wall seconds of the whole flight loop (median of runs).
+// Prints the real-time factor of whole flights. Usage: flight_bench [reference|mission|vio|all]
+// [runs] Real-time factor = simulated seconds / wall seconds of the whole flight loop (median of
+// runs). "vio" flies the mission on the visual-inertial odometry (the keys of
+// deploy/params/vio.yaml) and also prints the VIO's cost per tracked frame: front end (KLT) and
+// back end (sliding window).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -45,10 +48,12 @@ void bench_reference(const std::string& world_name, double speed, int runs) {
       world_name.c_str(), speed, median(rtf), median(cpu_rtf), runs);
 }
 
-void bench_mission(const std::string& world_name, double speed, int runs) {
+void bench_mission(const std::string& world_name, double speed, int runs,
+                   const std::vector<std::string>& overrides = {}) {
   app::VehicleConfig config;
   ParamSet params;
   app::declare_all_params(params, config);
+  for (const std::string& kv : overrides) params.apply_override(kv);
   const sim::World world(sim::resolve_world(world_name));
   std::vector<double> rtf, cpu_rtf;
   std::map<std::string, double> modules;
@@ -76,7 +81,17 @@ void bench_mission(const std::string& world_name, double speed, int runs) {
                                                     : "wall (main thread)";
     std::printf("    %-22s %7.3f s %s per simulated s\n", k.c_str(), v / sim_total, what);
   }
+  if (config.onboard.feature_rate_hz <= 0.0) return;
+  // One tracked frame per feature period over the whole flight.
+  const double frames = sim_total * config.onboard.feature_rate_hz;
+  const double front = modules["feature_tracking"] / frames * 1e3;
+  const double back = modules["estimator_frames"] / frames * 1e3;
+  std::printf("    per tracked frame: front end %.2f ms + back end %.2f ms = %.2f ms\n", front,
+              back, front + back);
 }
+
+const std::vector<std::string> kVioPreset = {"estimator.truth_stand_in=0", "run.feature_rate_hz=15",
+                                             "camera.grey.width=320", "camera.grey.height=240"};
 
 }  // namespace
 
@@ -91,6 +106,11 @@ int main(int argc, char** argv) {
   }
   if (what == "mission" || what == "all") {
     for (const char* world : {"straight", "curved_2", "vent_1"}) bench_mission(world, 1.0, runs);
+  }
+  if (what == "vio" || what == "all") {
+    for (const char* world : {"straight", "curved_2", "vent_1"}) {
+      bench_mission(world, 1.0, runs, kVioPreset);
+    }
   }
   return 0;
 }

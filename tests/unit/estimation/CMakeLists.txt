@@ -20,3 +20,8 @@ tunnelfly_gtest(estimation_features_test LABELS unit
 tunnelfly_gtest(estimation_imu_test LABELS unit
   SOURCES imu_preintegration_test.cpp static_initializer_test.cpp
   LIBS tunnelfly::estimation)
+# The visual-inertial odometry: its Ceres factors and marginalisation, the estimator on a synthetic
+# tube flight, and the front end's features with registered depth.
+tunnelfly_gtest(estimation_vio_test LABELS unit
+  SOURCES vio_factors_test.cpp visual_inertial_odometry_test.cpp visual_frame_test.cpp
+  LIBS tunnelfly::estimation)
