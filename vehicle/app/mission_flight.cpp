@@ -128,6 +128,7 @@ bool MissionFlight::step() {
   const ReferenceState& ref = stack_.reference();
   if (stack_.controlled_last_tick()) {
     errors_.add(truth().p_world_body - ref.p_world, tunnel_frame_at(world_, ref.p_world));
+    judge_estimate();
     if (estimate_tum_) {
       estimate_tum_->write(stack_.estimate().state);
       truth_tum_->write(truth());
@@ -137,6 +138,19 @@ bool MissionFlight::step() {
   judge_step();
   over_ = finished();
   return !over_;
+}
+
+// The estimate against the truth, once the estimator first says it is healthy (before that it is
+// initialising and does not claim a pose).
+void MissionFlight::judge_estimate() {
+  const PoseEstimate& e = stack_.estimate();
+  if (!estimate_last_truth_ && !e.healthy) return;
+  const Vec3& p = truth().p_world_body;
+  if (estimate_last_truth_) result_.estimate_path_m += (p - *estimate_last_truth_).norm();
+  estimate_last_truth_ = p;
+  estimate_last_error_ = e.state.p_world_body - p;
+  estimate_sq_sum_ += estimate_last_error_.squaredNorm();
+  ++estimate_samples_;
 }
 
 // The truth beside the seams, after the physics step: the CSV row, clearance, tunnel speed.
@@ -232,6 +246,10 @@ MissionResult MissionFlight::result() const {
   r.module_wall_s["physics"] = vehicle_.physics_wall_s();
   r.mapping_ms = onboard.mapping_ms;
   r.min_tracked_features = onboard.min_tracked_features;
+  if (estimate_samples_ > 0) {
+    r.estimate_rmse_m = std::sqrt(estimate_sq_sum_ / static_cast<double>(estimate_samples_));
+    r.estimate_end_error_m = estimate_last_error_.norm();
+  }
   r.depth_frames_rejected = onboard.depth_frames_rejected;
   r.flight.wall_contacts = static_cast<int>(vehicle_.physics().contacts().size());
   r.flight.duration_s = now_s();

@@ -53,6 +53,11 @@ struct MissionResult {
   onboard::CostStats mapping_ms;
   double tunnel_time_s = 0.0;  // IN_TUNNEL entry to EXIT
   int min_tracked_features = -1;
+  // The onboard estimate against the truth at the control rate, from the first healthy estimate:
+  // position RMSE, the error at the end, and the true path flown meanwhile (drift = end / path).
+  double estimate_rmse_m = std::numeric_limits<double>::quiet_NaN();
+  double estimate_end_error_m = std::numeric_limits<double>::quiet_NaN();
+  double estimate_path_m = 0.0;
   // Where the time went [s]: main-thread wall time per module, except mapping_cpu and
   // mapping_worker_wall (the mapping worker's thread CPU and wall time per insert) and
   // mapping_wait (main thread blocked on it at hand-over).
@@ -121,6 +126,11 @@ class MissionFlight {
   // --log-dir: estimate.tum and truth.tum at every control tick (the same timestamps).
   std::optional<TumTrajectoryLog> estimate_tum_, truth_tum_;
   TrackingErrorAccumulator errors_;
+  void judge_estimate();
+  double estimate_sq_sum_ = 0.0;  // squared position errors of the estimate
+  int64_t estimate_samples_ = 0;
+  Vec3 estimate_last_error_ = Vec3::Zero();
+  std::optional<Vec3> estimate_last_truth_;
   MissionResult result_;
   double t_done_candidate_ = -1.0;
   Vec3 progress_anchor_ = Vec3::Zero();

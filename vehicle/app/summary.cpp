@@ -45,6 +45,11 @@ std::string mission_summary_json(const std::string& world, const MissionOptions&
   j["mapping_ms"] = {{"p50", r.mapping_ms.percentile(0.5)}, {"p99", r.mapping_ms.percentile(0.99)}};
   j["tunnel_time_s"] = r.tunnel_time_s;
   j["min_tracked_features"] = r.min_tracked_features;
+  if (std::isfinite(r.estimate_rmse_m)) {
+    j["estimate"] = {{"rmse_m", r.estimate_rmse_m},
+                     {"end_error_m", r.estimate_end_error_m},
+                     {"path_m", r.estimate_path_m}};
+  }
   if (!r.abort_reason.empty()) j["abort_reason"] = r.abort_reason;
   if (!r.failure_reason.empty()) j["failure_reason"] = r.failure_reason;
   j["min_tunnel_speed_mps"] = std::isfinite(r.min_tunnel_speed_mps)

@@ -89,7 +89,9 @@ struct ImuFunctor {
   }
 };
 
-template <int kResiduals>
+// Always three residuals, the third zero without a depth: every row block that holds a landmark
+// then has the same shape (3 rows, 3-dof landmark, 3-dof position and rotation), so Ceres' Schur
+// eliminator runs its fixed-size <3, 3, 3> specialisation instead of the dynamic one.
 struct FeatureFunctor {
   FeatureObservation obs;
   CameraExtrinsics ext;
@@ -102,7 +104,7 @@ struct FeatureFunctor {
     const V3<T> p_cam = ext.R_body_cam.transpose().cast<T>() * (p_body - ext.p_body_cam.cast<T>());
     residual[0] = (p_cam.x() / p_cam.z() - T(obs.x_norm)) / T(sigma_norm);
     residual[1] = (p_cam.y() / p_cam.z() - T(obs.y_norm)) / T(sigma_norm);
-    if constexpr (kResiduals == 3) residual[2] = (p_cam.z() - T(obs.depth_m)) / T(sigma_depth);
+    residual[2] = obs.depth_m > 0.0 ? (p_cam.z() - T(obs.depth_m)) / T(sigma_depth) : T(0);
     return true;
   }
 };
@@ -180,21 +182,16 @@ ceres::CostFunction* make_imu_factor(const ImuPreintegration& m) {
 
 ceres::CostFunction* make_feature_factor(const FeatureObservation& obs, const CameraExtrinsics& ext,
                                          double sigma_norm, double sigma_depth_m) {
-  if (obs.depth_m > 0.0) {
-    return new ceres::AutoDiffCostFunction<FeatureFunctor<3>, 3, 3, 4, 3>(
-        new FeatureFunctor<3>{obs, ext, sigma_norm, sigma_depth_m});
-  }
-  return new ceres::AutoDiffCostFunction<FeatureFunctor<2>, 2, 3, 4, 3>(
-      new FeatureFunctor<2>{obs, ext, sigma_norm, sigma_depth_m});
+  return new ceres::AutoDiffCostFunction<FeatureFunctor, 3, 3, 4, 3>(
+      new FeatureFunctor{obs, ext, sigma_norm, sigma_depth_m});
 }
 
 Eigen::Vector3d feature_residual(const FeatureObservation& obs, const CameraExtrinsics& ext,
                                  double sigma_norm, double sigma_depth_m, const FrameParams& x,
                                  const Vec3& landmark) {
   Eigen::Vector3d r = Eigen::Vector3d::Zero();
-  FeatureFunctor<3>{obs, ext, sigma_norm, sigma_depth_m}(x.p.data(), x.q.data(), landmark.data(),
+  FeatureFunctor{obs, ext, sigma_norm, sigma_depth_m}(x.p.data(), x.q.data(), landmark.data(),
                                                          r.data());
-  if (!(obs.depth_m > 0.0)) r.z() = 0.0;
   return r;
 }
 

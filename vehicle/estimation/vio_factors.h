@@ -49,8 +49,8 @@ ceres::CostFunction* make_prior_factor(const FramePrior& prior);
 // Blocks (p_i, q_i, vb_i, p_j, q_j, vb_j); 15 residuals whitened by the preintegration's
 // covariance (VINS-Mono's IMU factor). The preintegration is copied.
 ceres::CostFunction* make_imu_factor(const ImuPreintegration& preintegration);
-// Blocks (p, q, landmark p_world [3]); 3 residuals (image x, y and depth, whitened), or 2 when the
-// observation has no depth.
+// Blocks (p, q, landmark p_world [3]); 3 residuals: image x, y and depth, whitened (the depth
+// residual is 0 when the observation has no depth).
 ceres::CostFunction* make_feature_factor(const FeatureObservation& observation,
                                          const CameraExtrinsics& extrinsics, double sigma_norm,
                                          double sigma_depth_m);

@@ -203,7 +203,7 @@ void VisualInertialOdometry::update_health(double t_s, PoseEstimate& out) {
   const double imu_gap = t_s - imu_.back().t_s;
   if (imu_gap > config_.imu_timeout_s) {
     out.healthy = false;
-    out.health = "lost: no IMU sample for " + text::significant3(imu_gap) + " s";
+    out.health = "lost: IMU silent for " + text::significant3(imu_gap) + " s";
     return;
   }
   std::string why;

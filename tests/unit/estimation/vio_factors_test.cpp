@@ -318,13 +318,15 @@ TEST(FeatureFactor, ZeroAtTheObservedRayAndDepthResidualIsTheDepthErrorOverSigma
   EXPECT_NEAR(rb(1), 0.0, 1e-9);
   EXPECT_NEAR(rb(2), 0.0, 1e-9);
 
-  // Without depth: two residuals, still zero on the ray at any range.
+  // Without depth: the depth residual is a constant zero (three rows, so the Schur eliminator keeps
+  // its fixed-size kernel), and the image residuals are still zero on the ray at any range.
   FeatureObservation no_depth = obs;
   no_depth.depth_m = 0.0;
   const std::unique_ptr<ceres::CostFunction> f2(
       make_feature_factor(no_depth, e, sigma_norm, sigma_depth));
-  ASSERT_EQ(f2->num_residuals(), 2);
+  ASSERT_EQ(f2->num_residuals(), 3);
   EXPECT_LT(eval(*f2, farther).norm(), 1e-9);
+  EXPECT_EQ(eval(*f2, beside)(2), 0.0);
   EXPECT_NEAR(eval(*f2, beside)(0), 0.01 / obs.depth_m / sigma_norm, 1e-9);
   EXPECT_EQ(feature_residual(no_depth, e, sigma_norm, sigma_depth, x, farther).z(), 0.0);
 }

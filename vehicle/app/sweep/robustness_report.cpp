@@ -48,7 +48,11 @@ void write_csv_row(std::ostream& out, const SweepFlight& f) {
       << fmt("%.2f", m.replan_ms_p50) << ',' << fmt("%.2f", m.replan_ms_p99) << ','
       << fmt("%.4f", or_nan(m.entrance_error_m)) << ','
       << fmt("%.3f", or_nan(m.entrance_normal_error_deg)) << ',' << fmt("%.4f", r.rmse.lateral)
-      << ',' << fmt("%.2f", r.realtime_factor) << ',' << csv_quote(failure_reason(f)) << '\n';
+      << ',' << fmt("%.2f", r.realtime_factor) << ','
+      << (m.min_tracked_features < 0 ? std::string() : std::to_string(m.min_tracked_features))
+      << ',' << fmt("%.4f", or_nan(m.estimate_rmse_m)) << ','
+      << fmt("%.4f", or_nan(m.estimate_end_error_m)) << ',' << fmt("%.3f", m.estimate_path_m) << ','
+      << csv_quote(failure_reason(f)) << '\n';
 }
 
 // "min / p5 / p50" of a figure over the flights that have it.
@@ -155,7 +159,8 @@ void write_robustness_csv(std::ostream& out, const std::vector<SweepFlight>& fli
   out << "world,section,size_m,speed_mps,seed,outcome,state_reached,wall_contacts,"
          "min_clearance_m,duration_s,tunnel_time_s,min_tunnel_speed_mps,governor_slowdowns,"
          "recoveries,replans,replan_ms_p50,replan_ms_p99,entrance_error_m,"
-         "entrance_normal_error_deg,rmse_lateral_m,realtime_factor,failure_reason\n";
+         "entrance_normal_error_deg,rmse_lateral_m,realtime_factor,min_tracked_features,"
+         "estimate_rmse_m,estimate_end_error_m,estimate_path_m,failure_reason\n";
   for (const SweepFlight& f : flights) write_csv_row(out, f);
 }
 

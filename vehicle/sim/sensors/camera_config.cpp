@@ -10,10 +10,9 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 void declare_image(ParamSet& p, const std::string& prefix, PinholeConfig& c, const char* why) {
-  p.add_int(&c.width, {prefix + "width", 16, 2048, "px",
-                       std::string("image width; ") + why, true});
-  p.add_int(&c.height, {prefix + "height", 12, 1536, "px",
-                        std::string("image height; ") + why, true});
+  p.add_int(&c.width, {prefix + "width", 16, 2048, "px", std::string("image width; ") + why, true});
+  p.add_int(&c.height,
+            {prefix + "height", 12, 1536, "px", std::string("image height; ") + why, true});
   p.add(&c.hfov_rad, {prefix + "hfov", 10 * kDeg, 150 * kDeg, "rad",
                       "horizontal field of view; L515 depth and RGB are both ~70 deg wide"});
   p.add(&c.vfov_rad, {prefix + "vfov", 10 * kDeg, 120 * kDeg, "rad",
@@ -86,18 +85,18 @@ void declare_grey_sensor(ParamSet& p, const std::string& k, GreyCameraConfig& c)
                             "shortest auto exposure (rolling-shutter sensors reach ~0.1 ms)"});
   p.add(&c.exposure_max_s, {k + "exposure_max", 1e-5, 0.1, "s",
                             "longest auto exposure; below the 33 ms frame period at 30 Hz"});
-  p.add(&c.ae_target_dn, {k + "ae_target", 10, 245, "DN",
-                          "auto exposure aims the image mean at this 8-bit level"});
+  p.add(&c.ae_target_dn,
+        {k + "ae_target", 10, 245, "DN", "auto exposure aims the image mean at this 8-bit level"});
   p.add(&c.ae_gain, {k + "ae_gain", 0.0, 1.0, "1",
                      "fraction of the log-brightness error the AE corrects each frame"});
   p.add(&c.sensitivity_e_per_lux_s,
         {k + "sensitivity", 1.0, 1e6, "e-/(lx*s)",
          "electrons per pixel per lux-second on an albedo-1 Lambertian surface (lens included); "
          "1200 puts 500 lx on albedo 0.5 at 8 ms near mid-scale"});
-  p.add(&c.full_well_e, {k + "full_well", 100, 1e6, "e-",
-                         "electrons at 255 DN; ~6000 e- for a 1.4 um pixel"});
-  p.add(&c.read_noise_e, {k + "read_noise", 0.0, 100.0, "e-",
-                          "1-sigma read noise; small CMOS sensors ~2-5 e-"});
+  p.add(&c.full_well_e,
+        {k + "full_well", 100, 1e6, "e-", "electrons at 255 DN; ~6000 e- for a 1.4 um pixel"});
+  p.add(&c.read_noise_e,
+        {k + "read_noise", 0.0, 100.0, "e-", "1-sigma read noise; small CMOS sensors ~2-5 e-"});
   p.add_int(&c.blur_subframes, {k + "blur_subframes", 1, 32, "1",
                                 "ray passes averaged across the exposure for motion blur; cost "
                                 "scales linearly, 1 disables blur",
@@ -109,7 +108,10 @@ void declare_grey_sensor(ParamSet& p, const std::string& k, GreyCameraConfig& c)
 void declare_params(ParamSet& params, RgbdCameraConfig& config) {
   declare_depth(params, config.depth);
   const std::string k = "camera.grey.";
-  declare_image(params, k, config.grey.image, "640x480 suffices for ArUco at 2 m and for VIO");
+  declare_image(params, k, config.grey.image,
+                "640x480 suffices for ArUco at 2 m, also off axis (at 320x240 a marker "
+                "seen obliquely from 2.5 m is lost); the VIO preset (deploy/params/vio.yaml) "
+                "uses 320x240 for render cost");
   declare_mount(params, k, config.grey.mount);
   declare_grey_lighting(params, k, config.grey);
   declare_grey_sensor(params, k, config.grey);
