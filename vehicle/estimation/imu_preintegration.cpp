@@ -61,6 +61,14 @@ void ImuPreintegration::add(const ImuSample& sample) {
   integrate(samples_[samples_.size() - 2], sample);
 }
 
+void ImuPreintegration::widen(double factor) {
+  if (!(factor >= 1.0)) {
+    throw std::invalid_argument("ImuPreintegration::widen: factor " +
+                                text::format_number("%g", factor) + " is below 1");
+  }
+  widening_ = factor;
+}
+
 void ImuPreintegration::reset() {
   dt_s_ = 0.0;
   dp_ = dv_ = Vec3::Zero();

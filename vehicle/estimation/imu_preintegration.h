@@ -43,6 +43,11 @@ class ImuPreintegration {
   // Integrates to the next sample (midpoint rule between the previous sample and this one).
   // Throws std::invalid_argument for a sample not later than the last or with non-finite values.
   void add(const ImuSample& sample);
+  // Marks the deltas (not the bias walks) `factor` >= 1 times less certain than covariance() says:
+  // the samples did not cover the interval (the IMU fell silent), so the deltas say little. Kept
+  // apart from the covariance, whose inverse would lose its precision.
+  void widen(double factor);
+  double widening() const { return widening_; }
   // Integrates the same samples again with new biases (after a large bias update).
   void repropagate(const Vec3& accel_bias, const Vec3& gyro_bias);
 
@@ -82,6 +87,7 @@ class ImuPreintegration {
   Mat3 dv_dba_ = Mat3::Zero(), dv_dbg_ = Mat3::Zero();
   Mat3 dq_dbg_ = Mat3::Zero();
   Mat15 covariance_ = Mat15::Zero();
+  double widening_ = 1.0;
 };
 
 // The world's gravity [m/s^2] in the conventions above.

@@ -4,6 +4,7 @@
 #include <ceres/manifold.h>
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <memory>
 
 namespace tunnelfly::estimation {
@@ -37,6 +38,10 @@ struct PriorFunctor {
   }
 };
 
+// Added to every variance of a preintegration before it is inverted; far below any real variance
+// of a 400 Hz IMU over a frame interval (>= 1e-9 in m^2, rad^2, (m/s)^2).
+constexpr double kCovarianceFloor = 1e-14;
+
 // Everything the IMU residual needs from a preintegration, as plain numbers.
 struct ImuFunctor {
   double T_s;
@@ -59,8 +64,13 @@ struct ImuFunctor {
         dv_dbg(m.dv_dbg()),
         dq_dbg(m.dq_dbg()) {
     // The information's Cholesky factor, transposed: r^T Sigma^-1 r = |L^T r|^2.
-    const Mat15 info = m.covariance().inverse();
+    // A floor on the variances: an interval of one IMU step has a rank-12 covariance (12 noise
+    // inputs, 15 states), which no inverse survives (the IMU falling silent makes such steps).
+    const Mat15 info = (m.covariance() + kCovarianceFloor * Mat15::Identity()).inverse();
     sqrt_info = Eigen::LLT<Mat15>(0.5 * (info + info.transpose())).matrixL().transpose();
+    // Rows 0..8 (position, rotation, velocity) whiten the deltas: a widened preintegration's
+    // deltas weigh 1/sqrt(widening) as much.
+    sqrt_info.topRows<9>() /= std::sqrt(m.widening());
   }
 
   template <typename T>
@@ -191,7 +201,7 @@ Eigen::Vector3d feature_residual(const FeatureObservation& obs, const CameraExtr
                                  const Vec3& landmark) {
   Eigen::Vector3d r = Eigen::Vector3d::Zero();
   FeatureFunctor{obs, ext, sigma_norm, sigma_depth_m}(x.p.data(), x.q.data(), landmark.data(),
-                                                         r.data());
+                                                      r.data());
   return r;
 }
 

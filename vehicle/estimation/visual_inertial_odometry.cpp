@@ -25,6 +25,9 @@ ImuSample lerp(const ImuSample& a, const ImuSample& b, double t_s) {
   return s;
 }
 
+// How much less an IMU factor over a silent IMU is trusted (its deltas' covariance x this).
+constexpr double kSilentImuWidening = 1e6;
+
 // One midpoint step of the navigation equations (as the preintegration integrates).
 void step(NavState& x, const ImuSample& a, const ImuSample& b, const Vec3& ba, const Vec3& bg) {
   const double dt = b.t_s - a.t_s;
@@ -82,7 +85,23 @@ void VisualInertialOdometry::add_imu(const ImuSample& s) {
     return;
   }
   imu_.push_back(s);
-  step(propagated_, imu_[imu_.size() - 2], s, accel_bias_, gyro_bias_);
+  const ImuSample& prev = imu_[imu_.size() - 2];
+  if (s.t_s - prev.t_s > config_.imu_timeout_s) {
+    propagated_.t_s = s.t_s;  // nothing to integrate across a silence: coast on the last state
+    return;
+  }
+  step(propagated_, prev, s, accel_bias_, gyro_bias_);
+}
+
+// Whether the samples around [t_from, t_to] leave a gap longer than the IMU timeout (including a
+// silence that lasts beyond t_to).
+bool VisualInertialOdometry::imu_silent_within(double t_from, double t_to) const {
+  if (t_to - imu_.back().t_s > config_.imu_timeout_s) return true;
+  for (size_t k = 1; k < imu_.size(); ++k) {
+    if (imu_[k].t_s < t_from || imu_[k - 1].t_s > t_to) continue;
+    if (imu_[k].t_s - imu_[k - 1].t_s > config_.imu_timeout_s) return true;
+  }
+  return false;
 }
 
 void VisualInertialOdometry::try_initialise(const ImuSample& s) {
@@ -145,6 +164,9 @@ ImuPreintegration VisualInertialOdometry::preintegrate(double t_from, double t_t
     if (s.t_s > t_from && s.t_s < t_to) m.add(s);
   }
   m.add(sample_at(t_to));
+  // The IMU fell silent inside the interval: sample_at() held its last sample, which is a guess,
+  // so the window leans on the features for this step (a pose the mission can still stop on).
+  if (imu_silent_within(t_from, t_to)) m.widen(kSilentImuWidening);
   return m;
 }
 
@@ -166,7 +188,11 @@ void VisualInertialOdometry::repropagate_from_window() {
   ImuSample prev = sample_at(t_n);
   for (const ImuSample& s : imu_) {
     if (s.t_s <= t_n) continue;
-    step(propagated_, prev, s, accel_bias_, gyro_bias_);
+    if (s.t_s - prev.t_s <= config_.imu_timeout_s) {
+      step(propagated_, prev, s, accel_bias_, gyro_bias_);
+    } else {
+      propagated_.t_s = s.t_s;  // across a silence: coast
+    }
     prev = s;
   }
   prune_imu(t_n - 0.1);
@@ -194,7 +220,9 @@ PoseEstimate VisualInertialOdometry::estimate(double t_s) {
   out.state.p_world_body = propagated_.p_world_body + propagated_.v_world * ahead;
   out.state.v_world = propagated_.v_world;
   out.state.q_world_body = propagated_.q_world_body;
-  out.state.w_body = imu_.back().w_body - gyro_bias_;
+  // A silent IMU's last rate is stale: report none rather than a wrong one to the controller.
+  const bool silent = t_s - imu_.back().t_s > config_.imu_timeout_s;
+  out.state.w_body = silent ? Vec3::Zero() : Vec3(imu_.back().w_body - gyro_bias_);
   update_health(t_s, out);
   return out;
 }

@@ -47,6 +47,7 @@ class VisualInertialOdometry : public PoseEstimator {
   ImuPreintegration preintegrate(double t_from, double t_to, const Vec3& accel_bias,
                                  const Vec3& gyro_bias) const;
   ImuSample sample_at(double t_s) const;
+  bool imu_silent_within(double t_from, double t_to) const;
   void prune_imu(double keep_from_s);
   void update_health(double t_s, PoseEstimate& out);
 

@@ -116,5 +116,17 @@ TEST(VioMission, ALongCameraBlackoutInTheTunnelIsASafeStop) {
   EXPECT_EQ(f.result.flight.wall_contacts, 0) << f.result.failure_reason;
 }
 
+// The IMU falls silent for 0.5 s in the bend: the VIO is lost at once (no pose can be propagated)
+// and the mission stops; the window keeps placing the vehicle on its features while it brakes
+// (the silent interval's IMU factor is widened, not trusted), so the stop touches nothing.
+TEST(VioMission, AnImuDropoutInTheTunnelIsASafeStopOnTheFeatures) {
+  const VioFlight f = fly(
+      "curved_2", 2, {"sim.fault.imu_dropout_start_s=7.9", "sim.fault.imu_dropout_duration_s=0.5"});
+  EXPECT_EQ(f.result.flight.outcome, "aborted") << f.result.failure_reason;
+  EXPECT_NE(f.result.abort_reason.find("IMU silent"), std::string::npos) << f.result.abort_reason;
+  EXPECT_EQ(f.result.flight.wall_contacts, 0) << f.result.failure_reason;
+  EXPECT_LT(f.position_rmse_m, kMaxPositionRmseM) << "the stop is flown on a pose, not a guess";
+}
+
 }  // namespace
 }  // namespace tunnelfly::app

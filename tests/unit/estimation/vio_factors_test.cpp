@@ -331,5 +331,33 @@ TEST(FeatureFactor, ZeroAtTheObservedRayAndDepthResidualIsTheDepthErrorOverSigma
   EXPECT_EQ(feature_residual(no_depth, e, sigma_norm, sigma_depth, x, farther).z(), 0.0);
 }
 
+// One IMU step has a rank-12 covariance (12 noise inputs, 15 states); the factor must still be
+// finite (the IMU falling silent between two frames leaves such intervals). Widening the deltas by
+// 1e6 weighs their residual 1000x less and leaves the bias-walk rows as they were.
+TEST(ImuFactor, OneStepAndWidenedIntervalsGiveFiniteWeightedResiduals) {
+  ImuSample a, b;
+  a.t_s = 1.0;
+  b.t_s = 1.066;
+  a.specific_force_body = b.specific_force_body = Vec3(0.0, 0.0, 9.80665);
+  ImuPreintegration m(a, Vec3::Zero(), Vec3::Zero());
+  m.add(b);
+  FrameParams xi, xj;
+  xj.p = {0.01, 0.0, 0.0};  // 1 cm off the prediction (which is at rest)
+  xj.vb[3] = 0.01;          // and an accelerometer bias step
+  const std::unique_ptr<ceres::CostFunction> plain(make_imu_factor(m));
+  const Eigen::VectorXd r = residual(*plain, {&xi, &xj});
+  ASSERT_TRUE(r.allFinite()) << r.transpose();
+  EXPECT_GT(r.head<9>().norm(), 1.0);
+  ImuPreintegration widened = m;
+  widened.widen(1e6);
+  EXPECT_EQ(widened.widening(), 1e6);
+  const std::unique_ptr<ceres::CostFunction> weak(make_imu_factor(widened));
+  const Eigen::VectorXd rw = residual(*weak, {&xi, &xj});
+  ASSERT_TRUE(rw.allFinite());
+  EXPECT_NEAR(rw.head<9>().norm(), r.head<9>().norm() / 1e3, 1e-9 * r.head<9>().norm());
+  EXPECT_NEAR((rw.tail<6>() - r.tail<6>()).norm(), 0.0, 1e-9 * r.tail<6>().norm());
+  EXPECT_THROW(widened.widen(0.5), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace tunnelfly::estimation
