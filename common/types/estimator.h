@@ -27,6 +27,14 @@ struct FeatureObservation {
   int track_length = 1;  // frames observed, including this one
 };
 
+// Where the estimator expects a tracked feature in the next image [px], from its pose and the
+// feature's landmark: the front end starts its search there (VINS-Fusion predicts likewise), so
+// fast motion does not outrun the tracker's search range.
+struct FeaturePrediction {
+  int64_t id = 0;
+  double u_px = 0.0, v_px = 0.0;
+};
+
 // The front end's output for one camera frame (vehicle/onboard feeds it to the estimator).
 struct VisualFrame {
   double t_s = 0.0;             // mid-exposure time, on the IMU's clock [s]
@@ -46,6 +54,12 @@ class PoseEstimator {
   virtual void add_frame(const VisualFrame& frame) { (void)frame; }
   // Whether add_frame() is used: the stack then tracks features at run.feature_rate_hz for it.
   virtual bool uses_frames() const { return false; }
+  // The features it expects in an image taken at t_s with this camera (none by default).
+  virtual std::vector<FeaturePrediction> predict_features(double t_s, const CameraIntrinsics& k,
+                                                          const CameraExtrinsics& e) const {
+    (void)t_s, (void)k, (void)e;
+    return {};
+  }
   // The estimate at t_s, the airframe clock's now (a VIO propagates its latest state with the IMU
   // to it). Called at the control rate.
   virtual PoseEstimate estimate(double t_s) = 0;

@@ -8,6 +8,8 @@
 #include <opencv2/video/tracking.hpp>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "common/text/number_format.h"
 
@@ -129,7 +131,10 @@ struct FeatureTracker::Impl {
   void check_frame(const GreyFrame& frame) const;
   cv::Mat prepare(const GreyFrame& frame) const;
   std::vector<cv::Mat> pyramid(const cv::Mat& image) const;
-  std::vector<cv::Point2f> track_klt(const std::vector<cv::Mat>& current, const cv::Size& size);
+  std::vector<cv::Point2f> seed_points(const std::vector<FeaturePrediction>& predictions,
+                                       const cv::Size& size) const;
+  std::vector<cv::Point2f> track_klt(const std::vector<cv::Mat>& current, const cv::Size& size,
+                                     const std::vector<FeaturePrediction>& predictions);
   void reject_with_fundamental(std::vector<cv::Point2f>* previous_points,
                                const CameraIntrinsics& intrinsics);
   void prune_crowded(const cv::Size& size, double min_distance_px, cv::Mat* free_mask);
@@ -199,18 +204,41 @@ std::vector<cv::Mat> FeatureTracker::Impl::pyramid(const cv::Mat& image) const {
   return levels;
 }
 
+// KLT's starting points in the current image: each feature's prediction where there is one inside
+// the image, else where it was.
+std::vector<cv::Point2f> FeatureTracker::Impl::seed_points(
+    const std::vector<FeaturePrediction>& predictions, const cv::Size& size) const {
+  std::vector<cv::Point2f> seeds = tracks.points;
+  if (predictions.empty()) return seeds;
+  std::unordered_map<int64_t, cv::Point2f> by_id;
+  for (const FeaturePrediction& p : predictions) {
+    const cv::Point2f q(static_cast<float>(p.u_px / downscale()),
+                        static_cast<float>(p.v_px / downscale()));
+    if (q.x >= 0.0f && q.y >= 0.0f && q.x < size.width && q.y < size.height) by_id[p.id] = q;
+  }
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    const auto it = by_id.find(tracks.ids[i]);
+    if (it != by_id.end()) seeds[i] = it->second;
+  }
+  return seeds;
+}
+
 // KLT from the previous pyramid into the current one; drops lost and out-of-border features and
 // returns the previous positions of the survivors.
-std::vector<cv::Point2f> FeatureTracker::Impl::track_klt(const std::vector<cv::Mat>& current,
-                                                         const cv::Size& size) {
+std::vector<cv::Point2f> FeatureTracker::Impl::track_klt(
+    const std::vector<cv::Mat>& current, const cv::Size& size,
+    const std::vector<FeaturePrediction>& predictions) {
   std::vector<cv::Point2f> previous_points = tracks.points;
   if (tracks.size() == 0) return previous_points;
-  std::vector<cv::Point2f> current_points;
+  std::vector<cv::Point2f> current_points = seed_points(predictions, size);
   std::vector<uchar> status;
   std::vector<float> error;
   const cv::Size window(config.klt_window_px, config.klt_window_px);
-  cv::calcOpticalFlowPyrLK(previous_pyramid, current, previous_points, current_points, status,
-                           error, window, config.pyramid_levels);
+  cv::calcOpticalFlowPyrLK(
+      previous_pyramid, current, previous_points, current_points, status, error, window,
+      config.pyramid_levels,
+      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01),
+      cv::OPTFLOW_USE_INITIAL_FLOW);
   if (config.flow_back) {
     // VINS-Fusion's forward-backward check: a feature must track back to where it came from,
     // which rejects KLT "successes" on blur, noise and unrelated texture.
@@ -334,7 +362,8 @@ FeatureTracker::~FeatureTracker() = default;
 FeatureTracker::FeatureTracker(FeatureTracker&&) noexcept = default;
 FeatureTracker& FeatureTracker::operator=(FeatureTracker&&) noexcept = default;
 
-FeatureTrackResult FeatureTracker::track(const GreyFrame& frame) {
+FeatureTrackResult FeatureTracker::track(const GreyFrame& frame,
+                                         const std::vector<FeaturePrediction>& predictions) {
   Impl& s = *impl_;
   s.check_frame(frame);
   const cv::Mat image = s.prepare(frame);
@@ -345,7 +374,7 @@ FeatureTrackResult FeatureTracker::track(const GreyFrame& frame) {
   FeatureTrackResult result;
   result.t_s = frame.t_s;
   if (s.has_previous) {
-    std::vector<cv::Point2f> previous_points = s.track_klt(current, image.size());
+    std::vector<cv::Point2f> previous_points = s.track_klt(current, image.size(), predictions);
     s.reject_with_fundamental(&previous_points, frame.intrinsics);
     double flow_sum = 0.0;
     for (size_t i = 0; i < s.tracks.size(); ++i) {

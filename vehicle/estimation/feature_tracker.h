@@ -15,6 +15,7 @@
 
 #include "common/math/types.h"
 #include "common/params/param_set.h"
+#include "common/types/estimator.h"
 #include "common/types/sensor.h"
 
 namespace tunnelfly::estimation {
@@ -66,7 +67,10 @@ class FeatureTracker {
   // the first after reset()) only detects. Throws std::invalid_argument for an empty frame, a
   // pixel buffer that does not match width*height, a size different from the previous frame or a
   // time stamp that is not after the previous one.
-  FeatureTrackResult track(const GreyFrame& frame);
+  // `predictions` (by feature id, full-resolution pixels) seed KLT's search for those features;
+  // the others start where they were.
+  FeatureTrackResult track(const GreyFrame& frame,
+                           const std::vector<FeaturePrediction>& predictions = {});
 
   // Forgets all features (e.g. after the estimator re-initialises).
   void reset();

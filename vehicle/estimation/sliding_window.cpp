@@ -91,6 +91,15 @@ void SlidingWindow::repropagate_if_biases_moved() {
   }
 }
 
+std::vector<std::pair<int64_t, Vec3>> SlidingWindow::landmark_positions() const {
+  std::vector<std::pair<int64_t, Vec3>> out;
+  out.reserve(landmarks_.size());
+  for (const auto& [id, l] : landmarks_) {
+    out.emplace_back(id, Vec3(l.p_world[0], l.p_world[1], l.p_world[2]));
+  }
+  return out;
+}
+
 const SlidingWindow::Frame* SlidingWindow::frame_by_serial(int64_t serial) const {
   const int64_t k = serial - frames_.front().serial;
   if (k < 0 || k >= static_cast<int64_t>(frames_.size())) return nullptr;

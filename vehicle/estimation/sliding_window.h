@@ -45,6 +45,8 @@ class SlidingWindow {
   const FrameParams& newest() const { return frames_.back().x; }
   double newest_t_s() const { return frames_.back().t_s; }
   const WindowStats& stats() const { return stats_; }
+  // Every landmark's id (the feature's) and position in the world.
+  std::vector<std::pair<int64_t, Vec3>> landmark_positions() const;
 
  private:
   struct Frame {

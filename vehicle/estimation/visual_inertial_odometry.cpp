@@ -60,6 +60,15 @@ Vec15 start_sigmas() {
   return s;
 }
 
+// A window restarted after a blackout: anchored at the IMU's prediction (position and yaw stay the
+// gauge), tilt as the IMU kept it, velocity and biases as they were, less certain.
+Vec15 restart_sigmas() {
+  Vec15 s;
+  s << Vec3::Constant(1e-3), Vec3::Constant(2e-3), Vec3::Constant(0.1), Vec3::Constant(0.05),
+      Vec3::Constant(2e-3);
+  return s;
+}
+
 }  // namespace
 
 VisualInertialOdometry::VisualInertialOdometry(const VioConfig& config, const Vec3& p_world_start,
@@ -140,8 +149,18 @@ void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
   } else {
     if (!(frame.t_s > window_->newest_t_s())) return;
     const FrameParams& newest = window_->newest();
-    window_->add(frame, preintegrate(window_->newest_t_s(), frame.t_s, newest.accel_bias(),
-                                     newest.gyro_bias()));
+    const ImuPreintegration imu =
+        preintegrate(window_->newest_t_s(), frame.t_s, newest.accel_bias(), newest.gyro_bias());
+    if (frame.t_s - window_->newest_t_s() > config_.frame_timeout_s) {
+      // After a blackout the window's landmarks are out of view and its newest frame is long
+      // past: start a new window at the IMU's prediction (the pose carries on without a jump)
+      // rather than join the new features to stale frames through one long IMU factor.
+      const NavState x = imu.predict(newest.nav(window_->newest_t_s()));
+      window_->start(frame, FrameParams::from(x, newest.accel_bias(), newest.gyro_bias()),
+                     restart_sigmas());
+    } else {
+      window_->add(frame, imu);
+    }
   }
   const WindowStats& w = window_->stats();
   last_constraints_ = w.newest_constraints;
@@ -200,6 +219,22 @@ void VisualInertialOdometry::repropagate_from_window() {
 
 void VisualInertialOdometry::prune_imu(double keep_from_s) {
   while (imu_.size() > 2 && imu_[1].t_s < keep_from_s) imu_.pop_front();
+}
+
+std::vector<FeaturePrediction> VisualInertialOdometry::predict_features(
+    double t_s, const CameraIntrinsics& k, const CameraExtrinsics& e) const {
+  std::vector<FeaturePrediction> out;
+  if (!initialised_ || window_->empty()) return out;
+  const double ahead = t_s - propagated_.t_s;  // a frame is stamped mid-exposure, near the sample
+  const Vec3 p_wb = propagated_.p_world_body + propagated_.v_world * ahead;
+  const Mat3 R_cw = (propagated_.q_world_body.toRotationMatrix() * e.R_body_cam).transpose();
+  const Vec3 p_wc = p_wb + propagated_.q_world_body * e.p_body_cam;
+  for (const auto& [id, p_world] : window_->landmark_positions()) {
+    const Vec3 c = R_cw * (p_world - p_wc);
+    if (c.z() < 0.1) continue;
+    out.push_back({id, k.fx * c.x() / c.z() + k.cx, k.fy * c.y() / c.z() + k.cy});
+  }
+  return out;
 }
 
 PoseEstimate VisualInertialOdometry::estimate(double t_s) {

@@ -36,6 +36,9 @@ class VisualInertialOdometry : public PoseEstimator {
   void add_frame(const VisualFrame& frame) override;
   bool uses_frames() const override { return true; }
   PoseEstimate estimate(double t_s) override;
+  // Each landmark projected with the propagated pose (nearer than 0.1 m or behind: none).
+  std::vector<FeaturePrediction> predict_features(double t_s, const CameraIntrinsics& k,
+                                                  const CameraExtrinsics& e) const override;
 
   bool initialised() const { return initialised_; }
   const WindowStats& window_stats() const;

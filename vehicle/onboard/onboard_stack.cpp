@@ -102,7 +102,8 @@ void OnboardStack::mission_tick() {
 
 void OnboardStack::track_features(const GreyFrame& grey, const DepthFrame& depth) {
   auto t0 = std::chrono::steady_clock::now();
-  const estimation::FeatureTrackResult r = tracker_.track(grey);
+  const estimation::FeatureTrackResult r =
+      tracker_.track(grey, estimator_.predict_features(grey.t_s, grey.intrinsics, grey.extrinsics));
   account("feature_tracking", t0);
   if (estimator_.uses_frames()) {
     t0 = std::chrono::steady_clock::now();

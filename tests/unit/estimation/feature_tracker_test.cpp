@@ -165,6 +165,28 @@ TEST(FeatureTracker, DownscaledTrackingReportsFullResolutionFlow) {
   EXPECT_NEAR(r.mean_flow_px, std::hypot(1.2, 0.8), 0.1);
 }
 
+// A jump beyond KLT's reach (pyramid level 3 with a 21 px window reaches ~80 px; 150 px is lost)
+// is tracked when the estimator predicts where each feature went, and only then.
+TEST(FeatureTracker, APredictedJumpBeyondTheSearchRangeIsTracked) {
+  const double jump_px = 150.0;
+  FeatureTracker blind(FeatureTrackerConfig{}), seeded(FeatureTrackerConfig{});
+  const int first = blind.track(textured(0.0, 0.0, 0.0)).total;
+  seeded.track(textured(0.0, 0.0, 0.0));
+  std::vector<FeaturePrediction> predictions;
+  for (const TrackedFeature& f : seeded.features()) {
+    predictions.push_back({f.id, f.u_px + jump_px, f.v_px});
+  }
+  const GreyFrame moved = textured(1.0 / 30.0, jump_px, 0.0);
+  const FeatureTrackResult without = blind.track(moved);
+  const FeatureTrackResult with = seeded.track(moved, predictions);
+  std::printf("jump %.0f px: tracked %d without a prediction, %d with, of %d\n", jump_px,
+              without.tracked, with.tracked, first);
+  EXPECT_LT(without.tracked, first / 10);
+  // Features that moved out of the image cannot be tracked: about 150 / 320 of them left.
+  EXPECT_GT(with.tracked, first / 3);
+  EXPECT_NEAR(with.mean_flow_px, jump_px, 0.5);
+}
+
 TEST(FeatureTracker, MotionBlurTracksFewerThanASharpFrame) {
   int first = 0;
   const GreyFrame a = textured(0.0, 0.0, 0.0);
