@@ -18,12 +18,6 @@ Mat3 skew(const Vec3& v) {
   return m;
 }
 
-Quat exp_quat(const Vec3& phi) {
-  const double angle = phi.norm();
-  if (angle < 1e-12) return Quat(1.0, 0.5 * phi.x(), 0.5 * phi.y(), 0.5 * phi.z()).normalized();
-  return Quat(Eigen::AngleAxisd(angle, phi / angle));
-}
-
 // Right Jacobian of SO(3): how a small change of phi moves Exp(phi), seen on its right.
 Mat3 right_jacobian(const Vec3& phi) {
   const double a = phi.norm();
@@ -41,6 +35,12 @@ void check_sample(const ImuSample& s) {
 }
 
 }  // namespace
+
+Quat exp_quat(const Vec3& phi) {
+  const double angle = phi.norm();
+  if (angle < 1e-12) return Quat(1.0, 0.5 * phi.x(), 0.5 * phi.y(), 0.5 * phi.z()).normalized();
+  return Quat(Eigen::AngleAxisd(angle, phi / angle));
+}
 
 ImuPreintegration::ImuPreintegration(const ImuSample& first, const Vec3& accel_bias,
                                      const Vec3& gyro_bias, const ImuNoise& noise)

@@ -90,6 +90,9 @@ class ImuPreintegration {
   double widening_ = 1.0;
 };
 
+// The rotation by the rotation vector phi [rad] (SO(3) exponential), as the integration uses it.
+Quat exp_quat(const Vec3& phi);
+
 // The world's gravity [m/s^2] in the conventions above.
 inline Vec3 gravity_world() { return Vec3(0.0, 0.0, -kGravity); }
 

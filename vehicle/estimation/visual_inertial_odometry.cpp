@@ -10,12 +10,6 @@
 namespace tunnelfly::estimation {
 namespace {
 
-Quat exp_quat(const Vec3& phi) {
-  const double a = phi.norm();
-  if (a < 1e-12) return Quat(1.0, 0.5 * phi.x(), 0.5 * phi.y(), 0.5 * phi.z()).normalized();
-  return Quat(Eigen::AngleAxisd(a, phi / a));
-}
-
 ImuSample lerp(const ImuSample& a, const ImuSample& b, double t_s) {
   const double u = b.t_s > a.t_s ? (t_s - a.t_s) / (b.t_s - a.t_s) : 0.0;
   ImuSample s;
