@@ -1,5 +1,6 @@
 #include "vehicle/estimation/imu_preintegration.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -67,6 +68,13 @@ void ImuPreintegration::widen(double factor) {
                                 text::format_number("%g", factor) + " is below 1");
   }
   widening_ = factor;
+}
+
+void ImuPreintegration::append(const ImuPreintegration& later) {
+  for (const ImuSample& s : later.samples_) {
+    if (s.t_s > samples_.back().t_s) add(s);  // its first sample is this one's last
+  }
+  widening_ = std::max(widening_, later.widening_);
 }
 
 void ImuPreintegration::reset() {

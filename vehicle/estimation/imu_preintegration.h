@@ -48,6 +48,10 @@ class ImuPreintegration {
   // apart from the covariance, whose inverse would lose its precision.
   void widen(double factor);
   double widening() const { return widening_; }
+  // Continues with the samples of `later`, which starts where this one ends (a keyframe between
+  // them was dropped): afterwards this spans both intervals, integrated with this one's biases.
+  // The widening is the larger of the two.
+  void append(const ImuPreintegration& later);
   // Integrates the same samples again with new biases (after a large bias update).
   void repropagate(const Vec3& accel_bias, const Vec3& gyro_bias);
 

@@ -31,6 +31,7 @@ SlidingWindow::~SlidingWindow() = default;
 void SlidingWindow::start(const VisualFrame& frame, const FrameParams& x, const Vec15& sigmas) {
   frames_.clear();
   landmarks_.clear();
+  pending_.clear();
   prior_ = independent_prior(x, sigmas);
   push_frame(frame, x, nullptr);
   associate(frame);
@@ -47,7 +48,13 @@ void SlidingWindow::add(const VisualFrame& frame, const ImuPreintegration& imu) 
   solve();
   drop_outliers();
   measure_newest();
-  while (static_cast<int>(frames_.size()) > config_.window_size) marginalize_oldest();
+  while (static_cast<int>(frames_.size()) > config_.window_size) {
+    if (second_newest_is_keyframe()) {
+      marginalize_oldest();
+    } else {
+      drop_second_newest();
+    }
+  }
 }
 
 void SlidingWindow::push_frame(const VisualFrame& frame, const FrameParams& x,
@@ -62,22 +69,74 @@ void SlidingWindow::push_frame(const VisualFrame& frame, const FrameParams& x,
   frames_.push_back(std::move(f));
 }
 
-// Known features add an observation; a new one becomes a landmark where its depth is trusted.
+// Known features add an observation; a new one becomes a landmark where its depth is trusted, and
+// waits for triangulation where it has none.
 void SlidingWindow::associate(const VisualFrame& frame) {
   const Frame& f = frames_.back();
+  stats_.triangulated = 0;
   for (const FeatureObservation& obs : frame.features) {
     auto it = landmarks_.find(obs.id);
     if (it != landmarks_.end()) {
       it->second.observations.push_back({f.serial, obs});
       continue;
     }
-    if (!(obs.depth_m >= config_.min_depth_m && obs.depth_m <= config_.max_depth_m)) continue;
+    if (!(obs.depth_m >= config_.min_depth_m && obs.depth_m <= config_.max_depth_m)) {
+      pending_[obs.id].push_back({f.serial, obs});
+      try_triangulate(obs.id);
+      continue;
+    }
     Landmark l;
     const Vec3 p = landmark_from_depth(obs, f.extrinsics, f.x);
     l.p_world = {p.x(), p.y(), p.z()};
+    auto earlier = pending_.find(obs.id);  // its depth-less observations still constrain poses
+    if (earlier != pending_.end()) {
+      l.observations = std::move(earlier->second);
+      pending_.erase(earlier);
+    }
     l.observations.push_back({f.serial, obs});
     landmarks_.emplace(obs.id, std::move(l));
   }
+}
+
+// The midpoint of the closest approach of the rays from the feature's oldest and newest
+// observation in the window, at the frames' current estimates. Refused while the rays meet at
+// less than triangulation_min_angle (the depth along them is then ill-conditioned) or the point
+// lies outside [min_depth, max_depth] along either ray.
+void SlidingWindow::try_triangulate(int64_t id) {
+  std::vector<Observation>& obs = pending_[id];
+  if (obs.size() < 2) return;
+  const Frame* a = frame_by_serial(obs.front().frame_serial);
+  const Frame* b = frame_by_serial(obs.back().frame_serial);
+  if (a == nullptr || b == nullptr) return;
+  auto ray = [](const Frame& f, const FeatureObservation& o, Vec3* origin) -> Vec3 {
+    const NavState s = f.x.nav(0.0);
+    *origin = s.p_world_body + s.q_world_body * f.extrinsics.p_body_cam;
+    return (s.q_world_body * (f.extrinsics.R_body_cam * Vec3(o.x_norm, o.y_norm, 1.0)))
+        .normalized();
+  };
+  Vec3 ca, cb;
+  const Vec3 da = ray(*a, obs.front().feature, &ca), db = ray(*b, obs.back().feature, &cb);
+  const double cos_angle = da.dot(db);
+  if (cos_angle > std::cos(config_.triangulation_min_angle_rad)) return;
+  // Minimise |ca + s da - (cb + t db)|: the 2x2 normal equations of the two ray lengths.
+  const Vec3 w = ca - cb;
+  const double denom = 1.0 - cos_angle * cos_angle;
+  const double s = (cos_angle * db.dot(w) - da.dot(w)) / denom;
+  const double t = (db.dot(w) - cos_angle * da.dot(w)) / denom;
+  const double z_a =
+      s * da.dot(a->x.nav(0.0).q_world_body * (a->extrinsics.R_body_cam * Vec3::UnitZ()));
+  const double z_b =
+      t * db.dot(b->x.nav(0.0).q_world_body * (b->extrinsics.R_body_cam * Vec3::UnitZ()));
+  for (double z : {z_a, z_b}) {
+    if (!(z >= config_.min_depth_m && z <= config_.max_depth_m)) return;
+  }
+  const Vec3 p = 0.5 * (ca + s * da + cb + t * db);
+  Landmark l;
+  l.p_world = {p.x(), p.y(), p.z()};
+  l.observations = std::move(obs);
+  pending_.erase(id);
+  landmarks_.emplace(id, std::move(l));
+  ++stats_.triangulated;
 }
 
 void SlidingWindow::repropagate_if_biases_moved() {
@@ -100,10 +159,17 @@ std::vector<std::pair<int64_t, Vec3>> SlidingWindow::landmark_positions() const 
   return out;
 }
 
+// Serials rise along the window but have gaps where a frame was dropped.
+size_t SlidingWindow::index_of(int64_t serial) const {
+  const auto it = std::lower_bound(frames_.begin(), frames_.end(), serial,
+                                   [](const Frame& f, int64_t s) { return f.serial < s; });
+  return static_cast<size_t>(it - frames_.begin());
+}
+
 const SlidingWindow::Frame* SlidingWindow::frame_by_serial(int64_t serial) const {
-  const int64_t k = serial - frames_.front().serial;
-  if (k < 0 || k >= static_cast<int64_t>(frames_.size())) return nullptr;
-  return &frames_[static_cast<size_t>(k)];
+  const size_t k = index_of(serial);
+  if (k >= frames_.size() || frames_[k].serial != serial) return nullptr;
+  return &frames_[k];
 }
 
 double SlidingWindow::sigma_norm(const Frame& f) const {
@@ -162,7 +228,7 @@ void SlidingWindow::run_solver(std::vector<FrameParams>& x, const std::vector<La
     problem.AddParameterBlock(p[k].data(), 3);
     ordering->AddElementToGroup(p[k].data(), 0);
     for (const Observation& o : used[k]->observations) {
-      const size_t i = static_cast<size_t>(o.frame_serial - frames_.front().serial);
+      const size_t i = index_of(o.frame_serial);
       const Frame& f = frames_[i];
       problem.AddResidualBlock(make_feature_factor(o.feature, f.extrinsics, sigma_norm(f),
                                                    sigma_depth(o.feature.depth_m)),
@@ -227,13 +293,56 @@ void SlidingWindow::marginalize_oldest() {
   Frame& oldest = frames_[0];
   Frame& next = frames_[1];
   prior_ = marginalize_first(prior_, *next.imu_from_previous, oldest.x, next.x);
-  const int64_t gone = oldest.serial;
-  for (auto& [id, l] : landmarks_) {
-    std::erase_if(l.observations, [gone](const Observation& o) { return o.frame_serial == gone; });
-  }
-  std::erase_if(landmarks_, [](const auto& kv) { return kv.second.observations.empty(); });
+  erase_observations_of(oldest.serial);
   next.imu_from_previous.reset();
   frames_.pop_front();
+  ++stats_.keyframes_marginalized;
+}
+
+void SlidingWindow::erase_observations_of(int64_t serial) {
+  auto of_serial = [serial](const Observation& o) { return o.frame_serial == serial; };
+  for (auto& [id, l] : landmarks_) std::erase_if(l.observations, of_serial);
+  std::erase_if(landmarks_, [](const auto& kv) { return kv.second.observations.empty(); });
+  for (auto& [id, o] : pending_) std::erase_if(o, of_serial);
+  std::erase_if(pending_, [](const auto& kv) { return kv.second.empty(); });
+}
+
+// VINS-Mono's rule, on the second-newest frame against the keyframe before it: a keyframe if the
+// features they share moved by keyframe_parallax_px on average, or fewer than half of its features
+// are shared (the view changed), or keyframe_max_interval_s passed (biases and IMU noise grow with
+// the interval a preintegration spans).
+bool SlidingWindow::second_newest_is_keyframe() const {
+  const Frame& f = frames_[frames_.size() - 2];
+  const Frame& before = frames_[frames_.size() - 3];
+  if (f.t_s - before.t_s >= config_.keyframe_max_interval_s) return true;
+  int seen = 0, shared = 0;
+  double parallax_norm = 0.0;
+  for (const auto& [id, l] : landmarks_) {
+    const FeatureObservation* in_f = nullptr;
+    const FeatureObservation* in_before = nullptr;
+    for (const Observation& o : l.observations) {
+      if (o.frame_serial == f.serial) in_f = &o.feature;
+      if (o.frame_serial == before.serial) in_before = &o.feature;
+    }
+    if (in_f == nullptr) continue;
+    ++seen;
+    if (in_before == nullptr) continue;
+    ++shared;
+    parallax_norm += std::hypot(in_f->x_norm - in_before->x_norm, in_f->y_norm - in_before->y_norm);
+  }
+  if (shared == 0 || 2 * shared < seen) return true;
+  return parallax_norm / shared * f.focal_px >= config_.keyframe_parallax_px;
+}
+
+// The second-newest frame goes without a prior: its IMU interval is joined to the newest frame's
+// (the IMU information is kept whole) and its visual observations are dropped.
+void SlidingWindow::drop_second_newest() {
+  const size_t k = frames_.size() - 2;
+  frames_[k].imu_from_previous->append(*frames_[k + 1].imu_from_previous);
+  frames_[k + 1].imu_from_previous = std::move(frames_[k].imu_from_previous);
+  erase_observations_of(frames_[k].serial);
+  frames_.erase(frames_.begin() + static_cast<std::ptrdiff_t>(k));
+  ++stats_.frames_dropped;
 }
 
 }  // namespace tunnelfly::estimation

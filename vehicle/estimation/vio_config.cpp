@@ -8,7 +8,17 @@ namespace {
 void declare_window(ParamSet& p, const std::string& k, VioConfig& c) {
   p.add_int(&c.window_size, {k + "window_size", 3, 30, "1",
                              "Frames in the sliding window (VINS-Mono 10); the oldest is "
-                             "marginalised into a prior when a frame arrives."});
+                             "marginalised into a prior when a keyframe arrives."});
+  p.add(&c.keyframe_parallax_px,
+        {k + "keyframe_parallax", 0.5, 100.0, "px",
+         "Mean motion of the shared features that makes a frame a keyframe; with less, and most "
+         "features shared, the frame is dropped from the window instead of the oldest keyframe "
+         "(VINS-Mono: 10 px at 460 px focal, the same angle as 5 px at the 320x240 camera's "
+         "228 px)."});
+  p.add(&c.keyframe_max_interval_s,
+        {k + "keyframe_max_interval", 0.05, 5.0, "s",
+         "A frame this long after the keyframe before it is a keyframe whatever its parallax: "
+         "the window spans at most window_size times this while hovering."});
   p.add_int(&c.max_iterations, {k + "max_iterations", 1, 50, "1",
                                 "Levenberg-Marquardt iterations per frame (VINS-Mono 8); the "
                                 "window starts from the last solution, so few are needed."});
@@ -31,6 +41,12 @@ void declare_vision(ParamSet& p, const std::string& k, VioConfig& c) {
   p.add(&c.max_depth_m, {k + "max_depth", 0.5, 20.0, "m",
                          "Farthest depth a landmark is initialised from: range noise grows and "
                          "the far tunnel is dark."});
+  p.add(&c.triangulation_min_angle_rad,
+        {k + "triangulation_min_angle", 0.005, 0.5, "rad",
+         "A feature without a registered depth (invalid pixel, depth edge, a noisy depth camera) "
+         "becomes a landmark once the rays of its oldest and newest observation in the window "
+         "meet at this angle: 0.035 rad (2 deg) puts the depth error near 1.5 px / (228 px x "
+         "0.035) = 19 % at the 320x240 camera, which the window's later frames refine."});
 }
 
 void declare_imu(ParamSet& p, const std::string& k, VioConfig& c) {

@@ -8,15 +8,18 @@
 namespace tunnelfly::estimation {
 
 struct VioConfig {
-  // Sliding window (VINS-Mono keeps 10 keyframes; here every tracked frame is one).
+  // Sliding window of keyframes (VINS-Mono keeps 10; its keyframe rule below).
   int window_size = 10;
-  int max_iterations = 6;  // Levenberg-Marquardt iterations per frame (VINS-Mono: 8)
+  double keyframe_parallax_px = 5.0;     // mean feature motion that makes a keyframe [px]
+  double keyframe_max_interval_s = 0.5;  // a keyframe at least this often [s]
+  int max_iterations = 6;                // Levenberg-Marquardt iterations per frame (VINS-Mono: 8)
   // Measurement noise.
   double pixel_sigma_px = 1.5;     // feature position (KLT + blur) [px]
   double depth_sigma_1m_m = 0.01;  // feature depth at 1 m (range noise + registration) [m]
   double huber_sigmas = 2.0;       // Huber loss knee, in sigmas of the visual residual
   double outlier_sigmas = 6.0;     // an observation further off after a solve is dropped
   double min_depth_m = 0.25, max_depth_m = 6.0;  // landmarks initialised only within
+  double triangulation_min_angle_rad = 0.035;    // rays of a depth-less feature meet at least
   // IMU calibration: the BMI088 datasheet's white noise x10 for rotor vibration, its bias walks.
   ImuNoise imu{1.7e-2, 2.44e-3, 2.0e-4, 2.0e-5};
   // Static initialisation while holding still before the mission.
