@@ -20,7 +20,7 @@ struct TruthEstimatorConfig {
   double noise_time_constant_s = 0.5;  // correlation time of both
   double drift_per_metre = 0.003;      // random-walk position drift std per sqrt(metre flown)
   double imu_timeout_s = 0.05;         // no IMU sample for longer: the estimate is unhealthy
-  int stand_in = 1;  // 1: missions fly this stand-in; 0: the visual-inertial odometry
+  int stand_in = 0;  // 1: missions fly this stand-in; 0: the visual-inertial odometry
 };
 void declare_params(ParamSet& params, TruthEstimatorConfig& config);
 

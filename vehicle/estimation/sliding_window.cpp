@@ -32,6 +32,7 @@ void SlidingWindow::start(const VisualFrame& frame, const FrameParams& x, const 
   frames_.clear();
   landmarks_.clear();
   pending_.clear();
+  stats_ = {};
   prior_ = independent_prior(x, sigmas);
   push_frame(frame, x, nullptr);
   associate(frame);
@@ -55,6 +56,7 @@ void SlidingWindow::add(const VisualFrame& frame, const ImuPreintegration& imu) 
       drop_second_newest();
     }
   }
+  stats_.frames = static_cast<int>(frames_.size());
 }
 
 void SlidingWindow::push_frame(const VisualFrame& frame, const FrameParams& x,

@@ -241,7 +241,10 @@ PoseEstimate VisualInertialOdometry::estimate(double t_s) {
       out.state.w_body = imu_.back().w_body;
     }
     out.healthy = false;
-    out.health = "initialising: " + init_why_not_;
+    const double imu_gap = imu_.empty() ? 0.0 : t_s - imu_.back().t_s;
+    out.health = "initialising: " + (imu_gap > config_.imu_timeout_s
+                                         ? "IMU silent for " + text::significant3(imu_gap) + " s"
+                                         : init_why_not_);
     return out;
   }
   out.state.t_s = t_s;

@@ -23,7 +23,7 @@ namespace tunnelfly::onboard {
 // Every onboard module's configuration, and the scheduler's own rates.
 struct OnboardConfig {
   double control_rate_hz = 200.0;  // pose estimate, SE(3) controller, trajectory server, mission
-  double feature_rate_hz = 0.0;    // feature tracking on grey frames: the VIO's rate (0 = off)
+  double feature_rate_hz = 15.0;   // feature tracking on grey frames: the VIO's rate (0 = off)
   control::Se3ControllerConfig se3;
   control::TrajectoryServerConfig trajectory;
   mapping::MapperConfig mapping;

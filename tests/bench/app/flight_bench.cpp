@@ -1,8 +1,8 @@
 // Prints the real-time factor of whole flights. Usage: flight_bench [reference|mission|vio|all]
 // [runs] Real-time factor = simulated seconds / wall seconds of the whole flight loop (median of
-// runs). "vio" flies the mission on the visual-inertial odometry (the keys of
-// deploy/params/vio.yaml) and also prints the VIO's cost per tracked frame: front end (KLT) and
-// back end (sliding window).
+// runs). "mission" flies it on the truth stand-in (deploy/params/truth_stand_in.yaml: the cost of
+// everything but the estimator); "vio" on the visual-inertial odometry (the default estimator),
+// and also prints the VIO's cost per tracked frame: front end (KLT) and back end (sliding window).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -105,7 +105,9 @@ int main(int argc, char** argv) {
     bench_reference("open", 1.0, runs);
   }
   if (what == "mission" || what == "all") {
-    for (const char* world : {"straight", "curved_2", "vent_1"}) bench_mission(world, 1.0, runs);
+    for (const char* world : {"straight", "curved_2", "vent_1"}) {
+      bench_mission(world, 1.0, runs, {"estimator.truth_stand_in=1"});
+    }
   }
   if (what == "vio" || what == "all") {
     for (const char* world : {"straight", "curved_2", "vent_1"}) {

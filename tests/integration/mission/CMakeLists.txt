@@ -13,6 +13,7 @@ tunnelfly_gtest(mission_flight_test LABELS integration TIMEOUT 1800
     unseen_a "Unseen/*/gen_0:Unseen/*/gen_1:Unseen/*/gen_2:Unseen/*/gen_3:Unseen/*/gen_4:Unseen/*/gen_5"
     unseen_b "Unseen/*/gen_6:Unseen/*/gen_7:Unseen/*/gen_8:Unseen/*/gen_9:Unseen/*/gen_10:Unseen/*/gen_11"
     speeds_user "Mission.StraightTunnelAtOtherSpeeds:Mission.UserMadeWorldFiles"
+    two_mps "Mission.StraightTunnelAtTwoMetresPerSecond"
     determinism "Mission.SameSeedSameFlight:Mission.MappingThreadOrInlineSameFlight")
 target_compile_definitions(mission_flight_test PRIVATE
   TUNNELFLY_MISSION_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/worlds")

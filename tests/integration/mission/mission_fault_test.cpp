@@ -6,9 +6,9 @@
 //                             the known path, flies on when the map updates; success, no contact
 //   depth-noise burst x10  -> the mapping filter keeps the walls where they are; success, no
 //   contact depth-noise burst x100 -> the depth-quality gate maps none of it (a blackout); no
-//   contact IMU spike              -> only the estimated body rate sees it, and nothing flies on
-//   that
-//                             (the TruthPoseEstimator stand-in): the very same flight as without it
+//   contact IMU spike              -> the VIO absorbs it: success, no contact; on the
+//                             TruthPoseEstimator stand-in only the estimated body rate sees it: the
+//                             very same flight as without it
 //   IMU dropout            -> the estimate is unhealthy: a safe stop in the tunnel (no contact);
 //                             before it a hold until the operator resumes, then success
 // The fault times are from a normal flight's log (docs/security.md, "Faults injected").
@@ -125,17 +125,29 @@ TEST(MissionFaults, DepthNoiseBurstBeyondTheSensorIsNotMappedAndCausesNoContact)
   EXPECT_GE(r.map_stale_warnings, 1);
 }
 
-// Honest about today's seam: the estimator (TruthPoseEstimator) reads the IMU only for the body
-// rate and its health, and nothing downstream flies on the estimated rate, so the spike must change
-// nothing in the flight.
-TEST(MissionFaults, ImuSpikeReachesOnlyTheEstimatedRateSoTheFlightIsUnchanged) {
+// The debugging stand-in (TruthPoseEstimator) reads the IMU only for the body rate and its health,
+// and nothing downstream flies on the estimated rate, so the spike must change nothing there.
+TEST(MissionFaults, ImuSpikeReachesOnlyTheStandInsEstimatedRateSoTheFlightIsUnchanged) {
+  const MissionResult base = fly({"estimator.truth_stand_in=1"});
+  const MissionResult r =
+      fly({"estimator.truth_stand_in=1", at("sim.fault.imu_spike_start_s", kBendStartS + 0.5),
+           "sim.fault.imu_spike_duration_s=0.02"});
+  expect_safe_success(r, "IMU spike, stand-in");
+  EXPECT_EQ(r.faults.imu_samples_spiked, 8) << "0.02 s at 400 Hz";
+  EXPECT_EQ(r.flight.duration_s, base.flight.duration_s);
+  EXPECT_EQ(r.flight.min_clearance_m, base.flight.min_clearance_m);
+  EXPECT_EQ(r.replans, base.replans);
+}
+
+// The VIO integrates the spike (8 samples of a saturated accelerometer and gyro): the IMU factor
+// over that interval is wrong, the window's visual constraints pull the estimate back, and the
+// flight goes on without contact; the estimate error stays within what a normal flight shows.
+TEST(MissionFaults, ImuSpikeIsAbsorbedByTheVisualInertialOdometry) {
   const MissionResult r = fly({at("sim.fault.imu_spike_start_s", kBendStartS + 0.5),
                                "sim.fault.imu_spike_duration_s=0.02"});
-  expect_safe_success(r, "IMU spike");
+  expect_safe_success(r, "IMU spike, VIO");
   EXPECT_EQ(r.faults.imu_samples_spiked, 8) << "0.02 s at 400 Hz";
-  EXPECT_EQ(r.flight.duration_s, baseline().flight.duration_s);
-  EXPECT_EQ(r.flight.min_clearance_m, baseline().flight.min_clearance_m);
-  EXPECT_EQ(r.replans, baseline().replans);
+  EXPECT_LT(r.estimate_rmse_m, 0.10) << "the bound of the VIO flights (mission_vio_test)";
 }
 
 // The IMU falls silent in the bend: the estimator declares itself unhealthy (no pose can be
@@ -152,11 +164,12 @@ TEST(MissionFaults, ImuDropoutInTheTunnelIsASafeStop) {
 }
 
 // Before the tunnel the same dropout holds the vehicle; once the IMU is back the operator resumes
-// and the mission flies the tunnel as if nothing had happened.
+// and the mission flies the tunnel as if nothing had happened. At t = 2 s the vehicle holds to
+// settle (the VIO initialised from the still IMU of its first second).
 TEST(MissionFaults, ImuDropoutBeforeTheTunnelHoldsUntilTheOperatorResumes) {
   MissionFlight flight(
       curved_2(),
-      config_with({"sim.fault.imu_dropout_start_s=1.0", "sim.fault.imu_dropout_duration_s=0.3"}),
+      config_with({"sim.fault.imu_dropout_start_s=2.0", "sim.fault.imu_dropout_duration_s=0.3"}),
       mission_options());
   bool warned = false;
   CommandAck resume;

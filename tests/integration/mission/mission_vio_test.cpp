@@ -1,4 +1,4 @@
-// GIVEN the autonomous mission flying on the visual-inertial odometry (deploy/params/vio.yaml:
+// GIVEN the autonomous mission flying on the visual-inertial odometry (the default estimator:
 // features tracked on the simulated grey camera at 15 Hz with registered depth, a sliding window on
 // Ceres) instead of the truth stand-in WHEN it flies a tunnel, or the camera goes dark THEN it
 // flies the tunnel without touching it on an estimate a few centimetres from the truth, rides a
@@ -16,8 +16,8 @@
 namespace tunnelfly::app {
 namespace {
 
-// The keys of deploy/params/vio.yaml (the preset's file is the user's way in; the test spells
-// them out so it does not depend on the working directory).
+// The VIO's settings, today the defaults, spelled out so these flights stay on the VIO whatever
+// the defaults become.
 const std::vector<std::string> kVio = {"estimator.truth_stand_in=0", "run.feature_rate_hz=15",
                                        "camera.grey.width=320", "camera.grey.height=240"};
 

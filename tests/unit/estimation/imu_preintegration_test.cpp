@@ -1,11 +1,14 @@
-// IMU preintegration against motions whose IMU readings and end states are known in closed form.
+// IMU preintegration against motions whose IMU readings and end states are known in closed form,
+// and two consecutive preintegrations appended against one over the whole stream.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "vehicle/estimation/imu_preintegration.h"
@@ -216,6 +219,64 @@ TEST(ImuPreintegration, TheCovarianceMatchesAMonteCarloOfTheNoiseItModels) {
   EXPECT_LT(correlation(P, 7, 3), -0.3);
   EXPECT_NEAR(correlation(spread, 7, 3), correlation(P, 7, 3), 0.15) << "v_y with theta_x";
   EXPECT_NEAR(correlation(spread, 0, 6), correlation(P, 0, 6), 0.15) << "p_x with v_x";
+}
+
+// A keyframe dropped from the window joins the two intervals around it: the first preintegration
+// continued with the second's samples (which start at the first's last sample, and were integrated
+// with other biases) must be the preintegration of the whole stream with the first's biases, to
+// rounding: deltas, covariance, bias Jacobians and duration. The widening is the larger.
+TEST(ImuPreintegration, AppendingTheNextIntervalEqualsIntegratingTheWholeStream) {
+  const Motion m = circle(1.5, 0.8);
+  const Vec3 ba(0.03, -0.02, 0.05), bg(2e-3, -1e-3, 4e-3);
+  const ImuNoise noise{1.7e-2, 2.44e-3, 2.0e-4, 2.0e-5};
+  const int n = 160, split = 67;  // 0.4 s at 400 Hz, split at an odd sample
+  ImuPreintegration whole(reading(m, 0.0), ba, bg, noise);
+  for (int k = 1; k <= n; ++k) whole.add(reading(m, k / kRateHz));
+  const auto part = [&](int from, int to, const Vec3& a, const Vec3& g) {
+    ImuPreintegration pre(reading(m, from / kRateHz), a, g, noise);
+    for (int k = from + 1; k <= to; ++k) pre.add(reading(m, k / kRateHz));
+    return pre;
+  };
+  ImuPreintegration joined = part(0, split, ba, bg);
+  const ImuPreintegration later = part(split, n, ba + Vec3(0.2, 0.1, -0.3), bg + Vec3(0.01, 0, 0));
+  ASSERT_GT((later.delta_p() - part(split, n, ba, bg).delta_p()).norm(), 1e-4)
+      << "the later part's own biases must matter for the test to mean anything";
+  joined.append(later);
+
+  const auto rel = [](const auto& got, const auto& want) {
+    return (got - want).norm() / std::max(1e-300, want.norm());
+  };
+  EXPECT_NEAR(joined.duration_s(), whole.duration_s(), 1e-12);
+  EXPECT_NEAR(joined.duration_s(), n / kRateHz, 1e-12);
+  EXPECT_LT(rel(joined.delta_p(), whole.delta_p()), 1e-12);
+  EXPECT_LT(rel(joined.delta_v(), whole.delta_v()), 1e-12);
+  EXPECT_LT(joined.delta_q().angularDistance(whole.delta_q()), 1e-12);
+  EXPECT_GT(whole.covariance().norm(), 0.0);
+  EXPECT_LT(rel(joined.covariance(), whole.covariance()), 1e-12);
+  EXPECT_LT(rel(joined.dp_dba(), whole.dp_dba()), 1e-12);
+  EXPECT_LT(rel(joined.dp_dbg(), whole.dp_dbg()), 1e-12);
+  EXPECT_LT(rel(joined.dv_dba(), whole.dv_dba()), 1e-12);
+  EXPECT_LT(rel(joined.dv_dbg(), whole.dv_dbg()), 1e-12);
+  EXPECT_LT(rel(joined.dq_dbg(), whole.dq_dbg()), 1e-12);
+  EXPECT_EQ(joined.accel_bias(), ba);
+  EXPECT_EQ(joined.gyro_bias(), bg);
+  EXPECT_EQ(joined.widening(), 1.0);
+  // Its samples are the whole stream's: integrating them again agrees too.
+  joined.repropagate(ba + Vec3(0.01, 0.0, 0.0), bg);
+  whole.repropagate(ba + Vec3(0.01, 0.0, 0.0), bg);
+  EXPECT_LT(rel(joined.delta_p(), whole.delta_p()), 1e-12);
+  EXPECT_LT(rel(joined.covariance(), whole.covariance()), 1e-12);
+
+  // The widening is the larger of the two, whichever it is.
+  for (const auto& [first_w, later_w] : {std::pair{3.0, 7.0}, std::pair{7.0, 2.0}}) {
+    ImuPreintegration a = part(0, split, ba, bg);
+    ImuPreintegration b = part(split, n, ba, bg);
+    a.widen(first_w);
+    b.widen(later_w);
+    a.append(b);
+    EXPECT_EQ(a.widening(), std::max(first_w, later_w)) << first_w << " then " << later_w;
+    EXPECT_NEAR(a.duration_s(), n / kRateHz, 1e-12);
+  }
 }
 
 TEST(ImuPreintegration, SamplesOutOfOrderOrNotFiniteAreRefused) {

@@ -5,12 +5,15 @@
 // the sim's forward camera) WHEN the VisualInertialOdometry is fed the IMU up to each frame, then
 // the frame THEN it initialises while still, tracks the known truth to a few cm over the run, turns
 // degraded and then lost without features, lost when the IMU stops, and refuses a sample out of
-// order.
+// order; and its window's keyframe rule drops the new frames while hovering (keeping a keyframe
+// every keyframe_max_interval_s, the estimate within a millimetre) and marginalises the oldest
+// keyframe when the features move while flying.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <random>
 #include <stdexcept>
@@ -52,6 +55,7 @@ struct Truth {
   static constexpr double kSpeed = 1.0, kRampS = 1.5, kPitch0 = 0.03;
   Vec3 p0 = Vec3::Zero();
   double yaw0 = 0.0;
+  double still_s = kStillS;  // holding still until then (a large value: hovering throughout)
   Quat anchor() const { return Quat(Eigen::AngleAxisd(yaw0, Vec3::UnitZ())); }
   Bump y{0.12, 2.0 * M_PI * 0.35}, z{-0.06, 2.0 * M_PI * 0.5};
   Bump roll{-0.06, 2.0 * M_PI * 0.55}, pitch{0.05, 2.0 * M_PI * 0.45}, yaw{0.15, 2.0 * M_PI * 0.3};
@@ -72,7 +76,7 @@ struct Truth {
   }
 
   NavState state(double t) const {
-    const double tau = t - kStillS;
+    const double tau = t - still_s;
     double x, vx, ax;
     surge(tau, x, vx, ax);
     NavState s;
@@ -88,14 +92,14 @@ struct Truth {
     return s;
   }
   Vec3 accel_world(double t) const {
-    const double tau = t - kStillS;
+    const double tau = t - still_s;
     double x, vx, ax;
     surge(tau, x, vx, ax);
     return anchor() * Vec3(ax, y.ddf(tau), z.ddf(tau));
   }
   // The ZYX Euler rates in the body frame.
   Vec3 w_body(double t) const {
-    const double tau = t - kStillS;
+    const double tau = t - still_s;
     const double phi = roll.f(tau), theta = kPitch0 + pitch.f(tau);
     const double dphi = roll.df(tau), dtheta = pitch.df(tau), dpsi = yaw.df(tau);
     return Vec3(dphi - dpsi * std::sin(theta),
@@ -384,6 +388,151 @@ TEST(VisualInertialOdometry, TheWorldFrameIsTheGivenStartPositionAndYaw) {
   // Measured: 1.2e-5 m and 3.2e-6 rad, as at the origin.
   EXPECT_LT(position_error(last, truth, t), 1e-3);
   EXPECT_LT(attitude_error(last, truth, t), 1e-3);
+}
+
+// A flight fed to the odometry frame by frame up to t_end, with what the keyframe rule did.
+struct KeyframeRun {
+  int window_frames = 0;     // frames that reached the window (from its first, after initialising)
+  double t_window_s = -1.0;  // the window's first frame
+  int not_ok = 0;            // frames after the first 0.2 s of the window not "ok"
+  double max_position_error = 0.0, final_position_error = 0.0;
+  WindowStats stats;
+  WindowStats stats_at_mark;  // after the last frame at or before t_mark
+};
+
+// `edit` changes each frame before the odometry sees it (with the frame's number).
+KeyframeRun fly(const VioConfig& config, Flight& flight, double t_end, double t_mark = 0.0,
+                const std::function<void(VisualFrame&, int)>& edit = {}) {
+  VisualInertialOdometry vio(config, flight.truth().state(0.0).p_world_body, 0.0);
+  KeyframeRun run;
+  for (int k = 1; frame_time(k) <= t_end + 1e-9; ++k) {
+    const double t = frame_time(k);
+    flight.feed_imu_until(vio, t);
+    VisualFrame frame = flight.frame(t);
+    if (edit) edit(frame, k);
+    vio.add_frame(frame);
+    if (vio.window_stats().frames == 0) continue;
+    if (run.window_frames++ == 0) run.t_window_s = t;
+    if (t <= t_mark + 1e-9) run.stats_at_mark = vio.window_stats();
+    const PoseEstimate e = vio.estimate(t);
+    run.final_position_error = position_error(e, flight.truth(), t);
+    if (t < run.t_window_s + 0.2) continue;
+    if (!e.healthy || e.health != "ok") ++run.not_ok;
+    run.max_position_error = std::max(run.max_position_error, run.final_position_error);
+  }
+  run.stats = vio.window_stats();
+  return run;
+}
+
+// The simulated IMU's noise and biases (as FeaturesHoldTheEstimateWhereTheNoisyImuAloneDrifts).
+ImuErrors noisy_imu() {
+  ImuErrors errors;
+  errors.accel_bias = Vec3(0.01, -0.01, 0.08);
+  errors.gyro_bias = Vec3(2e-3, -1.5e-3, 1e-3);
+  errors.accel_noise_density = ImuNoise{}.accel_noise_density;
+  errors.gyro_noise_density = ImuNoise{}.gyro_noise_density;
+  errors.seed = 11;
+  return errors;
+}
+
+Truth hovering() {
+  Truth truth;
+  truth.still_s = 1e9;
+  return truth;
+}
+
+// Hovering (exact features: no parallax at all) with the simulated IMU's noise and biases: once
+// the window is full, the second-newest frame is dropped each time, except that a keyframe is
+// kept every keyframe_max_interval_s; so the window holds on to its old keyframes (and the
+// landmarks they placed) and the estimate stays put.
+TEST(SlidingWindowKeyframes, HoveringDropsTheNewFramesAndKeepsTheOldKeyframes) {
+  const VioConfig config;
+  Flight flight(noisy_imu(), hovering());
+  const double t_end = 3.8;
+  const KeyframeRun run = fly(config, flight, t_end);
+  const WindowStats& w = run.stats;
+  std::printf(
+      "VIO hovering: %d frames; %lld keyframes marginalised, %lld frames dropped; max %.3g m\n",
+      run.window_frames, static_cast<long long>(w.keyframes_marginalized),
+      static_cast<long long>(w.frames_dropped), run.max_position_error);
+  ASSERT_GT(run.window_frames, 40);
+  EXPECT_EQ(w.keyframes_marginalized + w.frames_dropped, run.window_frames - config.window_size)
+      << "each frame past a full window takes one out";
+  // Measured: 29 dropped, 4 marginalised (one keyframe every 8 frames, 8/15 s, once the window is
+  // full at 1.6 s).
+  EXPECT_GT(w.frames_dropped, 3 * w.keyframes_marginalized);
+  EXPECT_LE(static_cast<double>(w.keyframes_marginalized),
+            (t_end - run.t_window_s) / config.keyframe_max_interval_s);
+  EXPECT_GE(w.keyframes_marginalized, 3) << "a keyframe at least every keyframe_max_interval_s";
+  EXPECT_EQ(run.not_ok, 0);
+  // Measured (seed 11): at most 0.42 mm over the 2.8 s; marginalising every frame instead, 4.1 mm
+  // (the next test). Seeds 1-4 over 3 s: 0.11-0.48 mm, and 4.9-7.6 mm every frame.
+  EXPECT_LT(run.max_position_error, 1.5e-3);
+}
+
+// The same hover with a keyframe at least every 0.05 s (less than a frame interval): every frame
+// is a keyframe, none is dropped, the oldest is marginalised each time (the window before the
+// keyframe rule) and the estimate drifts past the bound the keyframe rule keeps.
+TEST(SlidingWindowKeyframes, HoveringWithAShortMaxIntervalMarginalisesEveryFrame) {
+  VioConfig config;
+  config.keyframe_max_interval_s = 0.05;
+  Flight flight(noisy_imu(), hovering());
+  const KeyframeRun run = fly(config, flight, 3.8);
+  const WindowStats& w = run.stats;
+  std::printf("VIO hovering, every frame a keyframe: %lld marginalised, %lld dropped; max %.3g m\n",
+              static_cast<long long>(w.keyframes_marginalized),
+              static_cast<long long>(w.frames_dropped), run.max_position_error);
+  ASSERT_GT(run.window_frames, 40);
+  EXPECT_EQ(w.frames_dropped, 0);
+  EXPECT_EQ(w.keyframes_marginalized, run.window_frames - config.window_size);
+  EXPECT_EQ(run.not_ok, 0);
+  EXPECT_GT(run.max_position_error, 1.5e-3) << "the hover test's bound must mean something";
+}
+
+// Hovering again, but the tracker loses 70% of its tracks every frame and finds the same points
+// again under new ids: the parallax is still zero, yet most of each frame's features are not
+// shared with the keyframe before it (the view changed, as far as the window can tell), so every
+// frame is a keyframe and the oldest is marginalised.
+TEST(SlidingWindowKeyframes, HoveringWithMostTracksReplacedEachFrameKeepsEveryFrame) {
+  const VioConfig config;
+  Flight flight(noisy_imu(), hovering());
+  const auto retrack = [](VisualFrame& f, int k) {
+    for (FeatureObservation& o : f.features) {
+      if (o.id % 10 < 7) o.id += 1'000'000 * static_cast<int64_t>(k);
+    }
+  };
+  const KeyframeRun run = fly(config, flight, 2.6, 0.0, retrack);
+  const WindowStats& w = run.stats;
+  ASSERT_GT(run.window_frames, config.window_size + 10);
+  EXPECT_EQ(w.frames_dropped, 0);
+  EXPECT_EQ(w.keyframes_marginalized, run.window_frames - config.window_size);
+  EXPECT_EQ(run.not_ok, 0);
+}
+
+// Flying along the tube (the features move by several pixels a frame once the vehicle is under
+// way): frames are keyframes by their parallax, far more often than keyframe_max_interval_s alone
+// would make them, and the oldest is marginalised.
+TEST(SlidingWindowKeyframes, FlyingWithParallaxMarginalisesTheOldestKeyframes) {
+  const VioConfig config;
+  Flight flight(noisy_imu());
+  const double t_mark = kStillS + 0.5, t_end = kStillS + 2.3;  // under way from t_mark
+  const KeyframeRun run = fly(config, flight, t_end, t_mark);
+  const WindowStats& w = run.stats;
+  const int64_t marginalized = w.keyframes_marginalized - run.stats_at_mark.keyframes_marginalized;
+  const int64_t dropped = w.frames_dropped - run.stats_at_mark.frames_dropped;
+  std::printf(
+      "VIO flying: after t = %.2f s, %lld keyframes marginalised, %lld frames dropped; max "
+      "%.3g m\n",
+      t_mark, static_cast<long long>(marginalized), static_cast<long long>(dropped),
+      run.max_position_error);
+  ASSERT_GT(run.window_frames, 40);
+  EXPECT_EQ(w.keyframes_marginalized + w.frames_dropped, run.window_frames - config.window_size);
+  EXPECT_GT(static_cast<double>(marginalized),
+            (t_end - t_mark) / config.keyframe_max_interval_s + 1.0)
+      << "keyframes by parallax, not by the time rule alone";
+  EXPECT_GE(marginalized, 3 * dropped);
+  EXPECT_EQ(run.not_ok, 0);
+  EXPECT_LT(run.max_position_error, 0.03);
 }
 
 TEST(VisualInertialOdometry, WithoutFeaturesItIsDegradedThenLost) {

@@ -21,7 +21,7 @@ TEST(CameraConfig, EveryDefaultLiesInItsRange) {
   }
   EXPECT_NO_THROW(validate(config));
   EXPECT_EQ(config.depth.image.width, 320);
-  EXPECT_EQ(config.grey.image.width, 640);
+  EXPECT_EQ(config.grey.image.width, 320);
   EXPECT_DOUBLE_EQ(config.depth.min_range_m, 0.25);
 }
 

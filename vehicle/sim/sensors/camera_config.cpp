@@ -109,9 +109,10 @@ void declare_params(ParamSet& params, RgbdCameraConfig& config) {
   declare_depth(params, config.depth);
   const std::string k = "camera.grey.";
   declare_image(params, k, config.grey.image,
-                "640x480 suffices for ArUco at 2 m, also off axis (at 320x240 a marker "
-                "seen obliquely from 2.5 m is lost); the VIO preset (deploy/params/vio.yaml) "
-                "uses 320x240 for render cost");
+                "320x240 is what the VIO tracks on (a blurred frame renders in ~12 ms; "
+                "640x480 takes ~50 ms, which would hold the mission below real time) and "
+                "gives the entrance markers from the start pose; a 10 cm marker seen from "
+                "2.8 m and 0.2 m high is not decoded (8 px), which 640x480 decodes");
   declare_mount(params, k, config.grey.mount);
   declare_grey_lighting(params, k, config.grey);
   declare_grey_sensor(params, k, config.grey);

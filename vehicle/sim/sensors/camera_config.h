@@ -34,7 +34,7 @@ struct DepthCameraConfig {
 };
 
 struct GreyCameraConfig {
-  PinholeConfig image{640, 480, 1.2217, 0.9599};
+  PinholeConfig image{320, 240, 1.2217, 0.9599};  // the VIO's camera: camera_config.cpp says why
   CameraMountConfig mount;
   // Lighting.
   double led_intensity_cd = 100.0;     // onboard LED luminous intensity on its axis
@@ -65,7 +65,7 @@ struct RgbdCameraConfig {
   DepthCameraConfig depth;
   GreyCameraConfig grey;
   double rate_hz = 30.0;  // one device: the depth and the grey frame of a capture come together
-  int threads = 1;  // rows split over this many threads; results do not depend on it
+  int threads = 1;        // rows split over this many threads; results do not depend on it
 };
 
 // Declares every field under "camera." with default, range, unit and reasoning.
