@@ -87,8 +87,8 @@ void declare_params(ParamSet& params, StationConfig& c) {
                                 "A command not acked within this is reported as timed out"});
   params.add(&c.command_rate_per_s, {"ground.command_rate_per_s", 0.1, 100.0, "1/s",
                                      "Commands per second a browser may send on average"});
-  params.add(&c.command_burst, {"ground.command_burst", 1.0, 100.0, "1",
-                                "Commands a browser may send in a burst"});
+  params.add(&c.command_burst,
+             {"ground.command_burst", 1.0, 100.0, "1", "Commands a browser may send in a burst"});
   params.add_int(&c.history, {"ground.history", 1, 10000, "1",
                               "Events and acks replayed to a browser that connects", true});
 }
@@ -152,6 +152,8 @@ std::string StationCore::state_json() const {
               {"clearance_m", s.clearance_m},
               {"lateral_error_m", lateral_error_m_},
               {"tracked_features", s.tracked_features},
+              {"landmark_observations", s.landmark_observations},
+              {"reprojection_rms_px", s.reprojection_rms_px},
               {"estimator_health", s.estimator_health}}
       .dump();
 }

@@ -20,7 +20,9 @@ struct StateSample {
   double speed_setpoint_mps = 0.0;
   double clearance_m = 0.0;  // to the nearest occupied voxel [m]
   int tracked_features = 0;
-  std::string estimator_health;
+  int landmark_observations = -1;     // the VIO's evidence in its last frame; -1 = not measured
+  double reprojection_rms_px = -1.0;  // [px]; -1 = not measured
+  std::string estimator_health;       // ok, degraded: why, lost: why, initialising: why
 };
 
 // Compressed map update as common/map_codec produces it (sequence, full, resolution, box, zstd
@@ -67,8 +69,8 @@ struct EventSample {
 
 // A command as it travels on DDS (the browser token never does).
 struct CommandSample {
-  std::string vehicle_id;  // addressee
-  double t_s = 0.0;        // ground send time [s]
+  std::string vehicle_id;   // addressee
+  double t_s = 0.0;         // ground send time [s]
   uint64_t session_id = 0;  // the sending ground's session (its heartbeat's session_id)
   OperatorCommand command;
 };

@@ -1,5 +1,7 @@
 #include "common/messages/wire.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <type_traits>
@@ -174,6 +176,8 @@ dds_return_t write_state(dds_entity_t writer, const std::string& vehicle_id, con
   m.clearance_m = s.clearance_m;
   m.tracked_features = s.tracked_features;
   m.estimator_health = c_str(s.estimator_health);
+  m.landmark_observations = s.landmark_observations;
+  m.reprojection_rms_px = s.reprojection_rms_px;
   return dds_write(writer, &m);
 }
 
@@ -296,6 +300,11 @@ std::vector<Keyed<StateSample>> take_states(dds_entity_t reader, int* dropped) {
     s.clearance_m = m.clearance_m;
     s.tracked_features = m.tracked_features;
     s.estimator_health = str(m.estimator_health);
+    s.landmark_observations = std::max(m.landmark_observations, -1);
+    // A non-finite or negative error from the wire means "not measured", never a number shown.
+    s.reprojection_rms_px = std::isfinite(m.reprojection_rms_px) && m.reprojection_rms_px >= 0.0
+                                ? m.reprojection_rms_px
+                                : -1.0;
     out.push_back({str(m.vehicle_id), std::move(s), source_wall_s});
   });
   return out;

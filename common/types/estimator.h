@@ -14,7 +14,10 @@ struct PoseEstimate {
   RigidBodyState state;       // estimated p_world_body, v_world, q_world_body, w_body
   bool healthy = true;        // false: the estimate must not be trusted (mission aborts/holds)
   int tracked_features = -1;  // VIO front-end features in the last frame; -1 if not measured
-  std::string health = "ok";  // short reason when unhealthy
+  // The VIO's evidence for its pose in the last frame, -1 when the estimator measures none:
+  int landmark_observations = -1;     // observations of solved landmarks (health needs >= 12)
+  double reprojection_rms_px = -1.0;  // their reprojection error after the solve [px]
+  std::string health = "ok";  // "ok", else "degraded: why" (still healthy), "lost: why", ...
 };
 
 // One tracked feature of a camera frame as the estimator receives it: normalised image coordinates

@@ -114,6 +114,13 @@ async function main() {
   await wait(() => document.getElementById('mission-state').textContent === 'AWAIT_OPERATOR', null, 150000);
   await wait(() => document.getElementById('entrance-confidence').textContent !== '-', null, 20000);
   step(`entrance shown: ${await page.$eval('#entrance-status', (e) => e.textContent)}`);
+  // The vehicle flies its VIO: the operator sees its health and the evidence behind it.
+  await wait(() => /^\d+$/.test(document.getElementById('landmark-obs').textContent) &&
+    /^\d+\.\d\d$/.test(document.getElementById('reprojection').textContent), null, 20000);
+  const health = await page.$eval('#estimator', (e) => e.textContent);
+  if (!/^(ok|degraded: )/.test(health)) throw new Error(`estimator health shown as '${health}'`);
+  step(`VIO evidence shown: ${await page.$eval('#landmark-obs', (e) => e.textContent)} landmarks, ` +
+    `${await page.$eval('#reprojection', (e) => e.textContent)} px, health '${health}'`);
 
   // The slider is bounded to the vehicle's range: asking for 9 m/s lands on its maximum, 2.5.
   await wait(() => !document.getElementById('speed-slider').disabled, null, 20000);

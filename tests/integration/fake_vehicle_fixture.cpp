@@ -208,6 +208,8 @@ class FakeVehicle {
     s.speed_setpoint_mps = speed_setpoint_;
     s.clearance_m = kTunnelRadius - 0.2 + 0.01 * std::sin(now);
     s.tracked_features = 40 + static_cast<int>(10 * std::sin(now * 0.7));
+    s.landmark_observations = 30 + static_cast<int>(10 * std::sin(now * 0.7));
+    s.reprojection_rms_px = 0.5;
     s.estimator_health = "ok";
     link_.publish_state(s);
   }

@@ -68,7 +68,9 @@ void GroundBridge::publish_state(onboard::OnboardStack& flight, double t) {
   const mapping::DistanceField& field = flight.mapping().distance_field();
   s.clearance_m = field.is_known(s.p_world_body) ? field.distance(s.p_world_body) : -1.0;
   s.tracked_features = e.tracked_features;
-  s.estimator_health = e.healthy ? "ok" : e.health;
+  s.landmark_observations = e.landmark_observations;
+  s.reprojection_rms_px = e.reprojection_rms_px;
+  s.estimator_health = e.health;  // "degraded: ..." is healthy, and the operator must see it
   link_.publish_state(s);
 }
 

@@ -158,6 +158,7 @@ void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
   }
   const WindowStats& w = window_->stats();
   last_constraints_ = w.newest_constraints;
+  last_reprojection_rms_px_ = w.reprojection_rms_px;
   repropagate_from_window();
   int with_depth = 0;
   for (const FeatureObservation& f : frame.features) with_depth += f.depth_m > 0.0 ? 1 : 0;
@@ -255,6 +256,8 @@ PoseEstimate VisualInertialOdometry::estimate(double t_s) {
   // A silent IMU's last rate is stale: report none rather than a wrong one to the controller.
   const bool silent = t_s - imu_.back().t_s > config_.imu_timeout_s;
   out.state.w_body = silent ? Vec3::Zero() : Vec3(imu_.back().w_body - gyro_bias_);
+  out.landmark_observations = last_constraints_;
+  out.reprojection_rms_px = last_reprojection_rms_px_;
   update_health(t_s, out);
   return out;
 }

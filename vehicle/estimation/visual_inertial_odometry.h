@@ -67,6 +67,7 @@ class VisualInertialOdometry : public PoseEstimator {
   Vec3 accel_bias_ = Vec3::Zero(), gyro_bias_ = Vec3::Zero();
   double last_frame_t_s_ = -1.0;
   int last_constraints_ = 0;
+  double last_reprojection_rms_px_ = -1.0;
   double degraded_since_s_ = -1.0;  // < 0: not degraded
 };
 

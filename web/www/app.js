@@ -62,6 +62,9 @@ const handlers = {
     $('lateral-error').textContent = fmt(m.lateral_error_m, 3);
     $('features').textContent = m.tracked_features;
     $('estimator').textContent = m.estimator_health;
+    const measured = m.landmark_observations >= 0;
+    $('landmark-obs').textContent = measured ? m.landmark_observations : '-';
+    $('reprojection').textContent = measured ? fmt(m.reprojection_rms_px, 2) : '-';
     $('position').textContent = m.p.map((v) => fmt(v)).join(', ');
     scene.setVehicle(m.p, m.q);
     plots.add(m);

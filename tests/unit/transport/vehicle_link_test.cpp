@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <thread>
 
 #include "common/messages/wire.h"
@@ -31,7 +33,8 @@ bool eventually(const std::function<bool()>& pred, double timeout_s = 5.0) {
 
 class VehicleLinkTest : public ::testing::Test {
  protected:
-  VehicleLinkTest() : ground_(static_cast<uint32_t>(test_domain()), messages::DdsIdentity::kGround) {
+  VehicleLinkTest()
+      : ground_(static_cast<uint32_t>(test_domain()), messages::DdsIdentity::kGround) {
     config_.vehicle_id = "unit" + std::to_string(getpid());
     config_.domain_id = test_domain();
   }
@@ -59,6 +62,36 @@ TEST_F(VehicleLinkTest, StateArrivesKeyedByVehicleId) {
   EXPECT_EQ(got[0].sample.mission_state, MissionState::kInTunnel);
   EXPECT_EQ(got[0].sample.estimator_health, "ok");
   EXPECT_EQ(link.stats().write_failures, 0u);
+}
+
+// The VIO's evidence crosses the link as sent; a reprojection error that is not a finite,
+// non-negative number (a corrupt or hostile writer) arrives as "not measured" (-1), never as NaN.
+TEST_F(VehicleLinkTest, EstimatorEvidenceArrivesAndNonsenseBecomesNotMeasured) {
+  const dds_entity_t reader = ground_.create_reader(Topic::kState);
+  VehicleLink link(config_);
+  auto round_trip = [&](int observations, double rms_px) {
+    StateSample s;
+    s.estimator_health = "degraded: 9 landmark observations (fewer than 12)";
+    s.landmark_observations = observations;
+    s.reprojection_rms_px = rms_px;
+    std::vector<messages::Keyed<StateSample>> got;
+    EXPECT_TRUE(eventually([&] {
+      link.publish_state(s);
+      got = messages::take_states(reader);
+      return !got.empty();
+    }));
+    return got.empty() ? StateSample{} : got.back().sample;
+  };
+  const StateSample ok = round_trip(9, 0.75);
+  EXPECT_EQ(ok.landmark_observations, 9);
+  EXPECT_DOUBLE_EQ(ok.reprojection_rms_px, 0.75);
+  EXPECT_EQ(ok.estimator_health, "degraded: 9 landmark observations (fewer than 12)");
+  const StateSample bad = round_trip(-7, std::nan(""));
+  EXPECT_EQ(bad.landmark_observations, -1);
+  EXPECT_DOUBLE_EQ(bad.reprojection_rms_px, -1.0);
+  EXPECT_DOUBLE_EQ(round_trip(5, -3.0).reprojection_rms_px, -1.0);
+  EXPECT_DOUBLE_EQ(round_trip(5, std::numeric_limits<double>::infinity()).reprojection_rms_px,
+                   -1.0);
 }
 
 // The link passes a repeated command id through: the mission owns the duplicate policy (it re-acks
@@ -126,7 +159,8 @@ TEST_F(VehicleLinkTest, CommandsAreFilteredByVehicleSessionAndKind) {
   // The refusal is an event for the operator, once.
   const std::vector<LinkEvent> events = link.take_events();
   bool reported = false;
-  for (const LinkEvent& e : events) reported |= e.warning && e.text.find("9999") != std::string::npos;
+  for (const LinkEvent& e : events)
+    reported |= e.warning && e.text.find("9999") != std::string::npos;
   EXPECT_TRUE(reported);
 }
 
