@@ -4,6 +4,7 @@
 #include <limits>
 #include <sstream>
 
+#include "vehicle/app/sweep/estimation_report.h"
 #include "vehicle/app/sweep/flight_artefacts.h"
 #include "vehicle/app/sweep/robustness_report.h"
 
@@ -87,6 +88,38 @@ TEST(RobustnessReport, MarkdownCountsOutcomesAndGroupsReasons) {
   EXPECT_NE(md.find("stuck: (no reason given)"), std::string::npos) << md;
   EXPECT_NE(md.find("failures/gen_1_0_v1_s3"), std::string::npos) << md;
   EXPECT_NE(md.find("| aborted | 2 |"), std::string::npos) << md;
+}
+
+// One row per desired speed, the minimum tracked features' spread and the estimate's RMSE and
+// drift (end error / path); flights without a figure are left out of its column, not counted as 0.
+TEST(EstimationReport, OneRowPerSpeedWithFeatureSpreadRmseAndDrift) {
+  auto at = [](double speed, int features, double rmse_m, double end_m) {
+    SweepFlight f = flight("success", 0.1);
+    f.speed_mps = speed;
+    f.mission.min_tracked_features = features;
+    f.mission.estimate_rmse_m = rmse_m;
+    f.mission.estimate_end_error_m = end_m;
+    f.mission.estimate_path_m = 10.0;
+    return f;
+  };
+  std::vector<SweepFlight> flights = {at(0.5, 40, 0.05, 0.10), at(0.5, 20, 0.03, 0.05),
+                                      at(0.5, 30, 0.04, 0.20), at(1.5, 7, 0.06, 0.08),
+                                      at(1.5, 9, kNaN, kNaN)};
+  flights.back().result.outcome = "aborted";
+  flights.back().result.wall_contacts = 1;
+  std::ostringstream md;
+  write_estimation_by_speed(md, flights);
+  const std::string s = md.str();
+  EXPECT_NE(s.find("| 0.50 | 3 | 3 | 0 | 20 / 30 / 40 | 3.0 / 4.0 / 5.0 | 0.50 / 1.00 / 2.00 |"),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find("| 1.50 | 2 | 1 | 1 | 7 / 8 / 9 | 6.0 / 6.0 / 6.0 | 0.80 / 0.80 / 0.80 |"),
+            std::string::npos)
+      << s;
+  std::ostringstream none;
+  flights = {flight("success", 0.1)};  // no feature tracking: no section
+  write_estimation_by_speed(none, flights);
+  EXPECT_EQ(none.str(), "");
 }
 
 TEST(RobustnessReport, ReplayScriptReFliesTheFlight) {

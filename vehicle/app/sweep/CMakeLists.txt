@@ -12,6 +12,7 @@ tunnelfly_module(app_sweep
     sweep_runner.cpp
     sweep_report.cpp
     robustness_report.cpp
+    estimation_report.cpp
     flight_artefacts.cpp
   PUBLIC_LIBS tunnelfly::app tunnelfly::sim_worldgen)
 

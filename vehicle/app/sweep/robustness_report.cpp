@@ -7,6 +7,7 @@
 #include <map>
 
 #include "common/text/number_format.h"
+#include "vehicle/app/sweep/estimation_report.h"
 #include "vehicle/app/sweep/flight_artefacts.h"
 #include "vehicle/sim/worldgen/reason_tally.h"
 
@@ -184,6 +185,7 @@ void write_robustness_md(std::ostream& out, const std::vector<SweepFlight>& flig
   write_clearance(out, flights);
   out << "\n## Lowest in-tunnel speed [m/s] (flights that entered the tunnel)\n\n";
   write_distribution(out, collect(flights, min_tunnel_speed), "%.2f");
+  write_estimation_by_speed(out, flights);
   write_reasons(out, flights);
   write_failures(out, flights, artefacts);
 }
