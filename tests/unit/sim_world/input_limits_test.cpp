@@ -1,6 +1,7 @@
-// docs/security.md, "World and parameter files": each attack file of worlds/attacks/ is refused with an
-// error naming the file, the key and the limit, before any geometry is built (the giant sizes used
-// to crash check_self_intersection), and no error quotes the content of a file that is not a world.
+// docs/security.md, "World and parameter files": each attack file of worlds/attacks/ is refused
+// with an error naming the file, the key and the limit, before any geometry is built (the giant
+// sizes used to crash check_self_intersection), and no error quotes the content of a file that is
+// not a world.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -127,7 +128,9 @@ TEST(WorldInputLimits, NonWorldFilesAreNotEchoed) {
   EXPECT_NE(secrets.find("not a YAML world file"), std::string::npos) << secrets;
   EXPECT_EQ(secrets.find("PASSWORD"), std::string::npos) << secrets;
   // An ELF header with NULs inside: the length is the literal's (ASan caught a read past it).
-  constexpr char kElf[] = "\x7f" "ELF\x02\x01\x01\0\0\0[{\"";
+  constexpr char kElf[] =
+      "\x7f"
+      "ELF\x02\x01\x01\0\0\0[{\"";
   const std::string binary = error_parsing(std::string(kElf, sizeof kElf - 1));
   EXPECT_NE(binary.find("attack.yaml"), std::string::npos) << binary;
   EXPECT_EQ(binary.find("ELF"), std::string::npos) << binary;

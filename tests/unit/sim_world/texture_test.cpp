@@ -24,6 +24,24 @@ std::vector<Vec3> wall_points(int n) {
   return points;
 }
 
+// A plain_walls range is one uniform albedo (nothing a feature tracker could hold on to); the walls
+// outside it keep their texture.
+TEST(WallAlbedo, PlainWallSectionsAreUniformAndTheRestTextured) {
+  WorldSpec spec = with_seed(7);
+  spec.plain_walls = {{2.0, 4.0}};
+  const World plain(spec), textured(with_seed(7));
+  int inside = 0;
+  for (const Vec3& p : wall_points(2000)) {
+    if (p.x() >= 2.0 && p.x() <= 4.0) {
+      EXPECT_EQ(plain.wall_albedo(p), kPlainWallAlbedo) << p.transpose();
+      ++inside;
+    } else {
+      EXPECT_EQ(plain.wall_albedo(p), textured.wall_albedo(p)) << p.transpose();
+    }
+  }
+  EXPECT_GT(inside, 500);
+}
+
 TEST(WallAlbedo, SameSeedSameTexture) {
   const World a(with_seed(7)), b(with_seed(7));
   for (const Vec3& p : wall_points(2000)) EXPECT_EQ(a.wall_albedo(p), b.wall_albedo(p));

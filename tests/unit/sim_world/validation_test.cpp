@@ -73,6 +73,32 @@ TEST(WorldSpec, ParsesTheSchema) {
   EXPECT_NEAR(yawed.start_yaw_rad, M_PI / 2, 1e-12);
 }
 
+// plain_walls: [s_start, s_end] ranges on the axis; anything else is refused, naming the range.
+TEST(WorldSpec, PlainWallRangesParseAndBadOnesAreRefused) {
+  auto with = [](const std::string& ranges) {
+    return replaced("texture_seed: 7\n", "texture_seed: 7\nplain_walls: " + ranges + "\n");
+  };
+  const WorldSpec spec = parse_world_spec(with("[[1.0, 2.5], [4.0, 5.0]]"), "plain.yaml");
+  ASSERT_EQ(spec.plain_walls.size(), 2u);
+  EXPECT_DOUBLE_EQ(spec.plain_walls[1][0], 4.0);
+  EXPECT_DOUBLE_EQ(spec.plain_walls[1][1], 5.0);
+  EXPECT_TRUE(parse_world_spec(kValid, "good.yaml").plain_walls.empty());
+  const WorldSpec file =
+      load_world_spec_file(std::string(TUNNELFLY_SIM_WORLD_TEST_WORLDS) +
+                           "/plain_section.yaml");  // docs/estimation.md flies it
+  ASSERT_EQ(file.plain_walls.size(), 1u);
+  EXPECT_DOUBLE_EQ(file.plain_walls[0][0], 2.0);
+  expect_rejected(with("[[2.0, 1.0]]"), {"'plain_walls[0]'", "s_start < s_end"});
+  expect_rejected(with("[[-0.5, 1.0]]"), {"'plain_walls[0]'", "0 <= s_start"});
+  expect_rejected(with("[[1.0, 2.0], [5.0, 99.0]]"), {"'plain_walls[1]'", "axis length"});
+  expect_rejected(with("[[1.0, .nan]]"), {"'plain_walls[0]'"});
+  expect_rejected(with("[[1.0, 2.0, 3.0]]"), {"'plain_walls[0]'", "[s_start, s_end]"});
+  expect_rejected(with("1.5"), {"'plain_walls'", "list"});
+  std::string many = "[";
+  for (int i = 0; i < 17; ++i) many += std::string(i ? ", " : "") + "[0.1, 0.2]";
+  expect_rejected(with(many + "]"), {"'plain_walls'", "at most 16"});
+}
+
 TEST(WorldSpec, RejectsUnknownKeysAtEveryLevel) {
   expect_rejected(replaced("texture_seed: 7", "texture_seed: 7\ncolour: red"), {"'colour'"});
   expect_rejected(replaced("side: 0.10", "side: 0.10\n  colour: red"), {"'markers.colour'"});
@@ -114,7 +140,8 @@ TEST(WorldSpec, RejectsBadNumbersAndNames) {
 
 // Rules no other test pinned (tests/mutation/world.rules: with each removed every test stayed
 // green). Names, the start's yaw, a near-vertical axis; and for specs made in code (the world
-// generator, the sweep), where the file reader's finiteness check never ran: NaN numbers and points.
+// generator, the sweep), where the file reader's finiteness check never ran: NaN numbers and
+// points.
 TEST(WorldSpec, RejectsEmptyAndOverlongNames) {
   expect_rejected(replaced("name: test", "name: ''"), {"'name'", "must not be empty"});
   expect_rejected(replaced("name: test", "name: " + std::string(101, 'n')),

@@ -57,7 +57,14 @@ std::vector<std::array<Vec3, 4>> World::marker_corners() const {
 std::vector<Triangle> World::mesh() const { return detail::build_mesh(impl_->geometry); }
 
 double World::wall_albedo(const Vec3& p_world) const {
-  return detail::albedo_at(impl_->geometry.texture_seed, p_world);
+  const detail::WorldGeometry& g = impl_->geometry;
+  if (!g.plain_walls.empty()) {
+    const double s = detail::section_at(g, p_world).s;
+    for (const auto& [s0, s1] : g.plain_walls) {
+      if (s >= s0 && s <= s1) return kPlainWallAlbedo;
+    }
+  }
+  return detail::albedo_at(g.texture_seed, p_world);
 }
 
 }  // namespace tunnelfly::sim

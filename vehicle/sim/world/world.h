@@ -23,16 +23,22 @@ struct MarkerSpec {
   double side_m = 0.10;
 };
 
+// The albedo of a plain wall section: mid-grey paint.
+inline constexpr double kPlainWallAlbedo = 0.5;
+
 struct WorldSpec {
   std::string name;
   CrossSection cross_section = CrossSection::kSquare;
-  double size_m = 0.60;            // inner side (square) or inner diameter (circle)
+  double size_m = 0.60;  // inner side (square) or inner diameter (circle)
   double wall_thickness_m = 0.05;
-  std::vector<Vec3> centerline;    // >= 2 points [m], world frame
+  std::vector<Vec3> centerline;  // >= 2 points [m], world frame
   std::optional<MarkerSpec> markers;
   Vec3 start_position = Vec3::Zero();
   double start_yaw_rad = 0.0;
-  uint32_t texture_seed = 1;       // seeded wall texture (optional key texture_seed)
+  uint32_t texture_seed = 1;  // seeded wall texture (optional key texture_seed)
+  // Axis arc-length ranges [s_start, s_end] [m] whose walls are one uniform albedo (a painted or
+  // smooth plastic section, nothing for a feature tracker to hold on to); optional key plain_walls.
+  std::vector<std::array<double, 2>> plain_walls;
 };
 
 // Parses and validates; throws std::invalid_argument naming the file, the key and the problem.
@@ -47,10 +53,10 @@ struct SectionQuery {
   double s = 0.0;              // arc length of the closest axis point [m], clamped to [0, length]
   Vec3 p_axis = Vec3::Zero();  // closest axis point
   Vec3 tangent = Vec3::UnitX(), left = Vec3::UnitY(), up = Vec3::UnitZ();
-  double lateral = 0.0;        // offset along left [m]
-  double vertical = 0.0;       // offset along up [m]
-  double along = 0.0;          // offset along tangent beyond the ends (0 inside [0, length]) [m]
-  bool inside = false;         // within the tube's length and inner cross-section
+  double lateral = 0.0;   // offset along left [m]
+  double vertical = 0.0;  // offset along up [m]
+  double along = 0.0;     // offset along tangent beyond the ends (0 inside [0, length]) [m]
+  bool inside = false;    // within the tube's length and inner cross-section
 };
 
 // Distances from a point to the surfaces around it, for aerodynamics [m]; +inf where there is none.
@@ -58,9 +64,9 @@ struct Clearances {
   double ground = 0.0;   // down to the surface below (tunnel floor inside, z=0 plane outside)
   double ceiling = 0.0;  // up to the surface above (tunnel ceiling, else +inf)
   double wall_left = 0.0, wall_right = 0.0;  // along +left / -left to the side walls
-  Vec3 nearest_wall_dir = Vec3::Zero();      // unit, world frame, towards the nearest side/round wall
-  double nearest_wall = 0.0;                 // distance to it
-  double section_size = 0.0;                 // D [m] of the tunnel here, 0 outside
+  Vec3 nearest_wall_dir = Vec3::Zero();  // unit, world frame, towards the nearest side/round wall
+  double nearest_wall = 0.0;             // distance to it
+  double section_size = 0.0;             // D [m] of the tunnel here, 0 outside
   bool in_tunnel = false;
 };
 
@@ -81,8 +87,8 @@ class World {
 
   SectionQuery section(const Vec3& p_world) const;
   Clearances clearances(const Vec3& p_world) const;
-  // Signed distance from a point to the nearest solid (walls with thickness, entrance face, ground):
-  // positive in free space [m]. Exact for planar parts, within 1 mm for curved walls.
+  // Signed distance from a point to the nearest solid (walls with thickness, entrance face,
+  // ground): positive in free space [m]. Exact for planar parts, within 1 mm for curved walls.
   double signed_distance(const Vec3& p_world) const;
   // Outward surface normal of the nearest solid at p (unit).
   Vec3 surface_normal(const Vec3& p_world) const;
@@ -90,13 +96,15 @@ class World {
   // Entrance: axis point at s = 0 and the tangent there (pointing into the tunnel).
   Vec3 entrance_center() const { return axis_point(0.0); }
   Vec3 entrance_normal() const;
-  // True marker centres and corners on the entrance face (world), in the order of spec().markers->ids.
+  // True marker centres and corners on the entrance face (world), in the order of
+  // spec().markers->ids.
   std::vector<Vec3> marker_centers() const;
   std::vector<std::array<Vec3, 4>> marker_corners() const;
 
   // Triangle mesh of walls (with thickness), entrance face and ground for sensor rendering.
   std::vector<Triangle> mesh() const;
-  // Seeded procedural wall albedo in [0,1] at a world point on a wall (for the camera model).
+  // Seeded procedural wall albedo in [0,1] at a world point on a wall (for the camera model);
+  // kPlainWallAlbedo on a plain_walls section.
   double wall_albedo(const Vec3& p_world) const;
 
  private:

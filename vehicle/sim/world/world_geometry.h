@@ -55,6 +55,7 @@ struct WorldGeometry {
   TunnelAxis axis;
   EntranceFace face;
   uint32_t texture_seed = 1;
+  std::vector<std::array<double, 2>> plain_walls;  // WorldSpec::plain_walls
   bool has_tube() const { return cross_section != CrossSection::kNone; }
 };
 

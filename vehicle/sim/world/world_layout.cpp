@@ -7,7 +7,10 @@
 namespace tunnelfly::sim::detail {
 
 WorldGeometry::WorldGeometry(const WorldSpec& spec)
-    : cross_section(spec.cross_section), axis(spec.centerline), texture_seed(spec.texture_seed) {
+    : cross_section(spec.cross_section),
+      axis(spec.centerline),
+      texture_seed(spec.texture_seed),
+      plain_walls(spec.plain_walls) {
   if (!has_tube()) return;
   inner_half = 0.5 * spec.size_m;
   outer_half = inner_half + spec.wall_thickness_m;

@@ -26,5 +26,6 @@ inline constexpr double kMaxStartDistanceM = 20.0;
 inline constexpr double kMinMarkerSideM = 0.02, kMaxMarkerSideM = 0.5;
 inline constexpr double kMaxAbsYawDeg = 360.0;
 inline constexpr std::size_t kMaxNameChars = 100;  // a label in logs, summaries and file names
+inline constexpr std::size_t kMaxPlainWalls = 16;  // plain_walls ranges in one world
 
 }  // namespace tunnelfly::sim::limits

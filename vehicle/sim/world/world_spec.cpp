@@ -7,6 +7,7 @@
 //   markers: {dictionary, ids: [4 ids], side [m]}   optional, not with none
 //   start: {position: [x, y, z] [m], yaw_deg: [deg] optional (0)}
 //   texture_seed: integer >= 0, optional (1)
+//   plain_walls: list of [s_start, s_end] [m] along the axis, optional (none): untextured walls
 // Every number has a physical limit (world_limits.h, checked before any geometry is built); the
 // text is scanned first (common/yaml/yaml_guard.h: size cap, no aliases or duplicate keys).
 #include <yaml-cpp/yaml.h>
@@ -118,6 +119,24 @@ std::vector<Vec3> read_centerline(const YAML::Node& node, const std::string& sou
   return points;
 }
 
+std::vector<std::array<double, 2>> read_plain_walls(const YAML::Node& node,
+                                                    const std::string& source) {
+  if (!node.IsSequence() || node.size() > limits::kMaxPlainWalls) {
+    fail(source, "plain_walls",
+         "must be a list of at most " + std::to_string(limits::kMaxPlainWalls) +
+             " [s_start, s_end] ranges" + at_line(node));
+  }
+  std::vector<std::array<double, 2>> ranges;
+  for (size_t i = 0; i < node.size(); ++i) {
+    const std::string key = "plain_walls[" + std::to_string(i) + "]";
+    if (!node[i].IsSequence() || node[i].size() != 2) {
+      fail(source, key, "must be [s_start, s_end] in metres along the axis" + at_line(node[i]));
+    }
+    ranges.push_back({read_number(node[i][0], key, source), read_number(node[i][1], key, source)});
+  }
+  return ranges;
+}
+
 MarkerSpec read_markers(const YAML::Node& node, const std::string& source) {
   if (!node.IsMap()) fail(source, "markers", "must be a map" + at_line(node));
   check_keys(node, {"dictionary", "ids", "side"}, "markers.", source);
@@ -164,8 +183,9 @@ WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& sour
     fail(source_name, "(document)",
          "not a YAML world file (line " + std::to_string(e.mark.line + 1) + ")");
   }
-  const std::set<std::string> keys = {"name",       "cross_section", "size",  "wall_thickness",
-                                      "centerline", "markers",       "start", "texture_seed"};
+  const std::set<std::string> keys = {"name",           "cross_section", "size",
+                                      "wall_thickness", "centerline",    "markers",
+                                      "start",          "texture_seed",  "plain_walls"};
   check_is_world(root, keys, source_name);
   check_keys(root, keys, "", source_name);
   WorldSpec spec;
@@ -191,6 +211,7 @@ WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& sour
     }
     spec.texture_seed = static_cast<uint32_t>(seed);
   }
+  if (root["plain_walls"]) spec.plain_walls = read_plain_walls(root["plain_walls"], source_name);
   detail::validate_spec_values(spec, source_name);
   detail::validate_geometry(spec, detail::WorldGeometry(spec), source_name);
   return spec;

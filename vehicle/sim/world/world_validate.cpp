@@ -257,8 +257,24 @@ void validate_spec_values(const WorldSpec& spec, const std::string& source) {
   validate_start(spec, source);
 }
 
+// Each plain range lies on the tube's axis, start before end (a world without a tube has none).
+void check_plain_walls(const WorldSpec& spec, const WorldGeometry& g, const std::string& source) {
+  for (size_t i = 0; i < spec.plain_walls.size(); ++i) {
+    const auto& [s0, s1] = spec.plain_walls[i];
+    const std::string key = "plain_walls[" + std::to_string(i) + "]";
+    if (!g.has_tube()) fail(source, key, "a world without a tube has no walls to make plain");
+    if (!(s0 >= 0.0 && s0 < s1 && s1 <= g.axis.length())) {
+      fail(source, key,
+           text::format_number("[%g, ", s0) + num(s1) +
+               "] m must satisfy 0 <= s_start < s_end <= " + num(g.axis.length()) +
+               " m (the axis length)");
+    }
+  }
+}
+
 void validate_geometry(const WorldSpec& spec, const WorldGeometry& g, const std::string& source) {
   check_steepness(g, source);
+  check_plain_walls(spec, g, source);
   if (g.has_tube()) {
     check_curvature(spec, g, source);
     check_self_intersection(spec, g, source);
