@@ -49,6 +49,10 @@ void SlidingWindow::add(const VisualFrame& frame, const ImuPreintegration& imu) 
   solve();
   drop_outliers();
   measure_newest();
+  const size_t n = frames_.size();
+  stats_.newest_imu_chi2 =
+      imu_chi2(*frames_[n - 1].imu_from_previous, frames_[n - 2].x, frames_[n - 1].x);
+
   while (static_cast<int>(frames_.size()) > config_.window_size) {
     if (second_newest_is_keyframe()) {
       marginalize_oldest();

@@ -30,10 +30,11 @@ namespace tunnelfly::estimation {
 // What the last solve saw.
 struct WindowStats {
   int frames = 0;
-  int landmarks = 0;                 // in the solve (seen by two frames or more)
-  int newest_constraints = 0;        // observations of such landmarks in the newest frame
-  int outliers_dropped = 0;          // in the last solve
-  int triangulated = 0;              // landmarks triangulated from the newest frame (no depth)
+  int landmarks = 0;             // in the solve (seen by two frames or more)
+  int newest_constraints = 0;    // observations of such landmarks in the newest frame
+  int outliers_dropped = 0;      // in the last solve
+  int triangulated = 0;          // landmarks triangulated from the newest frame (no depth)
+  double newest_imu_chi2 = 0.0;  // the newest IMU factor's whitened squared residual (debug log)
   double reprojection_rms_px = 0.0;  // of the newest frame's observations, after the solve
   double depth_rms_m = 0.0;
   int iterations = 0;

@@ -205,6 +205,15 @@ Eigen::Vector3d feature_residual(const FeatureObservation& obs, const CameraExtr
   return r;
 }
 
+double imu_chi2(const ImuPreintegration& m, const FrameParams& i, const FrameParams& j) {
+  const std::unique_ptr<ceres::CostFunction> factor(make_imu_factor(m));
+  const double* blocks[6] = {i.p.data(), i.q.data(), i.vb.data(),
+                             j.p.data(), j.q.data(), j.vb.data()};
+  Vec15 r = Vec15::Zero();
+  factor->Evaluate(blocks, r.data(), nullptr);
+  return r.squaredNorm();
+}
+
 FramePrior marginalize_first(const FramePrior& prior_0, const ImuPreintegration& imu_01,
                              const FrameParams& x0, const FrameParams& x1) {
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(30, 30);

@@ -60,6 +60,11 @@ Eigen::Vector3d feature_residual(const FeatureObservation& observation,
                                  double sigma_depth_m, const FrameParams& frame,
                                  const Vec3& p_world_landmark);
 
+// The IMU factor's whitened squared residual at given states: ~15 when the frames agree with the
+// IMU as its noise model says, far more when the visual solution contradicts it.
+double imu_chi2(const ImuPreintegration& preintegration, const FrameParams& i,
+                const FrameParams& j);
+
 // Marginalises frame 0 out of { prior on frame 0, IMU factor 0 -> 1 } (Schur complement at the
 // current estimates): the prior on frame 1 that keeps what they said about it.
 FramePrior marginalize_first(const FramePrior& prior_0, const ImuPreintegration& imu_01,

@@ -167,8 +167,9 @@ void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
              " tracked=" + std::to_string(frame.tracked) + " depth=" + std::to_string(with_depth) +
              " constraints=" + std::to_string(w.newest_constraints) + " landmarks=" +
              std::to_string(w.landmarks) + " triangulated=" + std::to_string(w.triangulated) +
-             " outliers=" + std::to_string(w.outliers_dropped) + " reproj_px=" +
-             text::significant3(w.reprojection_rms_px) + " iters=" + std::to_string(w.iterations));
+             " outliers=" + std::to_string(w.outliers_dropped) +
+             " reproj_px=" + text::significant3(w.reprojection_rms_px) + " imu_chi2=" +
+             text::significant3(w.newest_imu_chi2) + " iters=" + std::to_string(w.iterations));
 }
 
 ImuPreintegration VisualInertialOdometry::preintegrate(double t_from, double t_to, const Vec3& ba,

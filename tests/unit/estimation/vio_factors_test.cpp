@@ -164,6 +164,9 @@ TEST(ImuFactor, ResidualVanishesAtThePreintegrationsOwnPredictionAndGrowsWhenMov
   const double expected = e.dot(pre.covariance().inverse() * e);
   EXPECT_GT(r.norm(), 3.0) << "1 cm in 0.2 s is many sigmas of the IMU";
   EXPECT_NEAR(r.squaredNorm(), expected, 1e-6 * expected);
+  // imu_chi2, the window's consistency figure, is that squared norm.
+  EXPECT_NEAR(imu_chi2(pre, xi, xj), expected, 1e-6 * expected);
+  EXPECT_LT(imu_chi2(pre, xi, FrameParams::from(j, kAccelBias, kGyroBias)), 1e-12);
 }
 
 // The factor corrects its deltas for a bias estimate other than the one integrated with: the
