@@ -46,12 +46,12 @@ void SlidingWindow::add(const VisualFrame& frame, const ImuPreintegration& imu) 
              std::make_unique<ImuPreintegration>(imu));
   associate(frame);
   repropagate_if_biases_moved();
+  std::vector<FrameParams> states_before;
+  for (const Frame& f : frames_) states_before.push_back(f.x);
   solve();
   drop_outliers();
   measure_newest();
-  const size_t n = frames_.size();
-  stats_.newest_imu_chi2 =
-      imu_chi2(*frames_[n - 1].imu_from_previous, frames_[n - 2].x, frames_[n - 1].x);
+  measure_consistency(states_before);
 
   while (static_cast<int>(frames_.size()) > config_.window_size) {
     if (second_newest_is_keyframe()) {
@@ -293,6 +293,26 @@ void SlidingWindow::measure_newest() {
   stats_.newest_constraints = n;
   stats_.reprojection_rms_px = n > 0 ? std::sqrt(sum_px2 / n) : 0.0;
   stats_.depth_rms_m = n_depth > 0 ? std::sqrt(sum_d2 / n_depth) : 0.0;
+}
+
+// How well the solve agrees with the IMU (its factors' whitened squared residuals) and how far it
+// moved the frames it had already placed (the newest was only predicted): debug figures of the
+// textureless-wall failure (docs/estimation.md), not yet gates.
+void SlidingWindow::measure_consistency(const std::vector<FrameParams>& states_before) {
+  const size_t n = frames_.size();
+  stats_.newest_imu_chi2 =
+      imu_chi2(*frames_[n - 1].imu_from_previous, frames_[n - 2].x, frames_[n - 1].x);
+  stats_.window_imu_chi2 = 0.0;
+  for (size_t k = 1; k < n; ++k) {
+    stats_.window_imu_chi2 +=
+        imu_chi2(*frames_[k].imu_from_previous, frames_[k - 1].x, frames_[k].x);
+  }
+  stats_.max_frame_shift_m = 0.0;
+  for (size_t k = 0; k + 1 < n; ++k) {
+    const Vec3 d = Eigen::Map<const Vec3>(frames_[k].x.p.data()) -
+                   Eigen::Map<const Vec3>(states_before[k].p.data());
+    stats_.max_frame_shift_m = std::max(stats_.max_frame_shift_m, d.norm());
+  }
 }
 
 void SlidingWindow::marginalize_oldest() {

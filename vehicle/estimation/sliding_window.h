@@ -30,11 +30,13 @@ namespace tunnelfly::estimation {
 // What the last solve saw.
 struct WindowStats {
   int frames = 0;
-  int landmarks = 0;             // in the solve (seen by two frames or more)
-  int newest_constraints = 0;    // observations of such landmarks in the newest frame
-  int outliers_dropped = 0;      // in the last solve
-  int triangulated = 0;          // landmarks triangulated from the newest frame (no depth)
-  double newest_imu_chi2 = 0.0;  // the newest IMU factor's whitened squared residual (debug log)
+  int landmarks = 0;               // in the solve (seen by two frames or more)
+  int newest_constraints = 0;      // observations of such landmarks in the newest frame
+  int outliers_dropped = 0;        // in the last solve
+  int triangulated = 0;            // landmarks triangulated from the newest frame (no depth)
+  double newest_imu_chi2 = 0.0;    // the newest IMU factor's whitened squared residual (debug log)
+  double window_imu_chi2 = 0.0;    // the sum over the window's IMU factors (debug log)
+  double max_frame_shift_m = 0.0;  // largest move of an already placed frame [m] (debug log)
   double reprojection_rms_px = 0.0;  // of the newest frame's observations, after the solve
   double depth_rms_m = 0.0;
   int iterations = 0;
@@ -86,6 +88,7 @@ class SlidingWindow {
   void run_solver(std::vector<FrameParams>& x, const std::vector<Landmark*>& used,
                   std::vector<std::array<double, 3>>& p);
   void drop_outliers();
+  void measure_consistency(const std::vector<FrameParams>& states_before);
   void marginalize_oldest();
   bool second_newest_is_keyframe() const;
   void drop_second_newest();

@@ -168,8 +168,10 @@ void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
              " constraints=" + std::to_string(w.newest_constraints) + " landmarks=" +
              std::to_string(w.landmarks) + " triangulated=" + std::to_string(w.triangulated) +
              " outliers=" + std::to_string(w.outliers_dropped) +
-             " reproj_px=" + text::significant3(w.reprojection_rms_px) + " imu_chi2=" +
-             text::significant3(w.newest_imu_chi2) + " iters=" + std::to_string(w.iterations));
+             " reproj_px=" + text::significant3(w.reprojection_rms_px) +
+             " imu_chi2=" + text::significant3(w.newest_imu_chi2) +
+             " window_chi2=" + text::significant3(w.window_imu_chi2) + " shift_m=" +
+             text::significant3(w.max_frame_shift_m) + " iters=" + std::to_string(w.iterations));
 }
 
 ImuPreintegration VisualInertialOdometry::preintegrate(double t_from, double t_to, const Vec3& ba,
