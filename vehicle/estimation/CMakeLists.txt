@@ -21,6 +21,7 @@ tunnelfly_module(estimation
     visual_inertial_odometry.cpp
     vio_config.cpp
     vio_factors.cpp
+    vio_residuals.cpp
   PUBLIC_LIBS tunnelfly::common
   PRIVATE_LIBS ${OpenCV_LIBS} Ceres::ceres)
 target_include_directories(tunnelfly_estimation SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

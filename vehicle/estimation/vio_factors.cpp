@@ -38,87 +38,6 @@ struct PriorFunctor {
   }
 };
 
-// Added to every variance of a preintegration before it is inverted; far below any real variance
-// of a 400 Hz IMU over a frame interval (>= 1e-9 in m^2, rad^2, (m/s)^2).
-constexpr double kCovarianceFloor = 1e-14;
-
-// Everything the IMU residual needs from a preintegration, as plain numbers.
-struct ImuFunctor {
-  double T_s;
-  Vec3 dp, dv;
-  Quat dq;
-  Vec3 ba0, bg0;
-  Mat3 dp_dba, dp_dbg, dv_dba, dv_dbg, dq_dbg;
-  Mat15 sqrt_info;
-
-  explicit ImuFunctor(const ImuPreintegration& m)
-      : T_s(m.duration_s()),
-        dp(m.delta_p()),
-        dv(m.delta_v()),
-        dq(m.delta_q()),
-        ba0(m.accel_bias()),
-        bg0(m.gyro_bias()),
-        dp_dba(m.dp_dba()),
-        dp_dbg(m.dp_dbg()),
-        dv_dba(m.dv_dba()),
-        dv_dbg(m.dv_dbg()),
-        dq_dbg(m.dq_dbg()) {
-    // The information's Cholesky factor, transposed: r^T Sigma^-1 r = |L^T r|^2.
-    // A floor on the variances: an interval of one IMU step has a rank-12 covariance (12 noise
-    // inputs, 15 states), which no inverse survives (the IMU falling silent makes such steps).
-    const Mat15 info = (m.covariance() + kCovarianceFloor * Mat15::Identity()).inverse();
-    sqrt_info = Eigen::LLT<Mat15>(0.5 * (info + info.transpose())).matrixL().transpose();
-    // Rows 0..8 (position, rotation, velocity) whiten the deltas: a widened preintegration's
-    // deltas weigh 1/sqrt(widening) as much.
-    sqrt_info.topRows<9>() /= std::sqrt(m.widening());
-  }
-
-  template <typename T>
-  bool operator()(const T* pi, const T* qi, const T* vbi, const T* pj, const T* qj, const T* vbj,
-                  T* residual) const {
-    const V3<T> p_i(pi), p_j(pj), v_i(vbi), v_j(vbj);
-    const Eigen::Map<const Q<T>> q_i(qi), q_j(qj);
-    const V3<T> ba_i(vbi + 3), bg_i(vbi + 6), ba_j(vbj + 3), bg_j(vbj + 6);
-    const V3<T> dba = ba_i - ba0.cast<T>(), dbg = bg_i - bg0.cast<T>();
-    const V3<T> dp_c = dp.cast<T>() + dp_dba.cast<T>() * dba + dp_dbg.cast<T>() * dbg;
-    const V3<T> dv_c = dv.cast<T>() + dv_dba.cast<T>() * dba + dv_dbg.cast<T>() * dbg;
-    const V3<T> half = T(0.5) * (dq_dbg.cast<T>() * dbg);
-    const Q<T> dq_c = dq.cast<T>() * Q<T>(T(1), half.x(), half.y(), half.z());
-    const V3<T> g = gravity_world().cast<T>();
-    const T t(T_s);
-    const Q<T> q_i_inv = q_i.conjugate();
-    Eigen::Matrix<T, 15, 1> r;
-    r.template segment<3>(0) = q_i_inv * (p_j - p_i - v_i * t - T(0.5) * g * t * t) - dp_c;
-    r.template segment<3>(3) = T(2) * (dq_c.conjugate() * (q_i_inv * q_j)).vec();
-    r.template segment<3>(6) = q_i_inv * (v_j - v_i - g * t) - dv_c;
-    r.template segment<3>(9) = ba_j - ba_i;
-    r.template segment<3>(12) = bg_j - bg_i;
-    Eigen::Map<Eigen::Matrix<T, 15, 1>> out(residual);
-    out = sqrt_info.cast<T>() * r;
-    return true;
-  }
-};
-
-// Always three residuals, the third zero without a depth: every row block that holds a landmark
-// then has the same shape (3 rows, 3-dof landmark, 3-dof position and rotation), so Ceres' Schur
-// eliminator runs its fixed-size <3, 3, 3> specialisation instead of the dynamic one.
-struct FeatureFunctor {
-  FeatureObservation obs;
-  CameraExtrinsics ext;
-  double sigma_norm, sigma_depth;
-
-  template <typename T>
-  bool operator()(const T* p, const T* q, const T* landmark, T* residual) const {
-    const Eigen::Map<const Q<T>> q_wb(q);
-    const V3<T> p_body = q_wb.conjugate() * (V3<T>(landmark) - V3<T>(p));
-    const V3<T> p_cam = ext.R_body_cam.transpose().cast<T>() * (p_body - ext.p_body_cam.cast<T>());
-    residual[0] = (p_cam.x() / p_cam.z() - T(obs.x_norm)) / T(sigma_norm);
-    residual[1] = (p_cam.y() / p_cam.z() - T(obs.y_norm)) / T(sigma_norm);
-    residual[2] = obs.depth_m > 0.0 ? (p_cam.z() - T(obs.depth_m)) / T(sigma_depth) : T(0);
-    return true;
-  }
-};
-
 // Tangent Jacobian of a block: ambient Jacobian (row-major, rows x ambient) times PlusJacobian.
 using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -184,34 +103,6 @@ FramePrior independent_prior(const FrameParams& x, const Vec15& sigmas) {
 
 ceres::CostFunction* make_prior_factor(const FramePrior& prior) {
   return new ceres::AutoDiffCostFunction<PriorFunctor, 15, 3, 4, 9>(new PriorFunctor{prior});
-}
-
-ceres::CostFunction* make_imu_factor(const ImuPreintegration& m) {
-  return new ceres::AutoDiffCostFunction<ImuFunctor, 15, 3, 4, 9, 3, 4, 9>(new ImuFunctor(m));
-}
-
-ceres::CostFunction* make_feature_factor(const FeatureObservation& obs, const CameraExtrinsics& ext,
-                                         double sigma_norm, double sigma_depth_m) {
-  return new ceres::AutoDiffCostFunction<FeatureFunctor, 3, 3, 4, 3>(
-      new FeatureFunctor{obs, ext, sigma_norm, sigma_depth_m});
-}
-
-Eigen::Vector3d feature_residual(const FeatureObservation& obs, const CameraExtrinsics& ext,
-                                 double sigma_norm, double sigma_depth_m, const FrameParams& x,
-                                 const Vec3& landmark) {
-  Eigen::Vector3d r = Eigen::Vector3d::Zero();
-  FeatureFunctor{obs, ext, sigma_norm, sigma_depth_m}(x.p.data(), x.q.data(), landmark.data(),
-                                                      r.data());
-  return r;
-}
-
-double imu_chi2(const ImuPreintegration& m, const FrameParams& i, const FrameParams& j) {
-  const std::unique_ptr<ceres::CostFunction> factor(make_imu_factor(m));
-  const double* blocks[6] = {i.p.data(), i.q.data(), i.vb.data(),
-                             j.p.data(), j.q.data(), j.vb.data()};
-  Vec15 r = Vec15::Zero();
-  factor->Evaluate(blocks, r.data(), nullptr);
-  return r.squaredNorm();
 }
 
 FramePrior marginalize_first(const FramePrior& prior_0, const ImuPreintegration& imu_01,

@@ -9,6 +9,7 @@
 
 #include <ceres/cost_function.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -360,6 +361,96 @@ TEST(ImuFactor, OneStepAndWidenedIntervalsGiveFiniteWeightedResiduals) {
   EXPECT_NEAR(rw.head<9>().norm(), r.head<9>().norm() / 1e3, 1e-9 * r.head<9>().norm());
   EXPECT_NEAR((rw.tail<6>() - r.tail<6>()).norm(), 0.0, 1e-9 * r.tail<6>().norm());
   EXPECT_THROW(widened.widen(0.5), std::invalid_argument);
+}
+
+// The analytic Jacobians (vio_residuals.cpp) against central differences of the residual along
+// this test's own tangent plus(): every block, away from the zero residual, with bias deviations
+// so the bias-correction columns are exercised.
+Eigen::MatrixXd numeric_frame_jacobian(const ceres::CostFunction& f,
+                                       const std::vector<FrameParams>& frames) {
+  const double h = 1e-6;
+  Eigen::MatrixXd J(f.num_residuals(), 15 * static_cast<int>(frames.size()));
+  for (size_t k = 0; k < frames.size(); ++k) {
+    for (int c = 0; c < 15; ++c) {
+      Vec15 d = Vec15::Zero();
+      d(c) = h;
+      std::vector<FrameParams> a = frames, b = frames;
+      a[k] = plus(frames[k], d);
+      b[k] = plus(frames[k], -d);
+      const Eigen::VectorXd ra = residual(f, {&a[0], &a[1]}), rb = residual(f, {&b[0], &b[1]});
+      J.col(15 * static_cast<int>(k) + c) = (ra - rb) / (2.0 * h);
+    }
+  }
+  return J;
+}
+
+void expect_jacobians_match(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& numeric) {
+  ASSERT_EQ(analytic.rows(), numeric.rows());
+  ASSERT_EQ(analytic.cols(), numeric.cols());
+  const double scale = std::max(1.0, numeric.cwiseAbs().maxCoeff());
+  for (int r = 0; r < analytic.rows(); ++r) {
+    for (int c = 0; c < analytic.cols(); ++c) {
+      EXPECT_NEAR(analytic(r, c), numeric(r, c), 1e-6 * scale) << "row " << r << " col " << c;
+    }
+  }
+}
+
+TEST(ImuFactor, AnalyticJacobiansMatchCentralDifferencesOnTheTangent) {
+  const ImuPreintegration pre = preintegrate(0.25);
+  const NavState i = start_state();
+  Vec15 di, dj;
+  di << 0.02, -0.01, 0.03, 0.01, -0.02, 0.015, 0.1, -0.05, 0.02, 0.03, -0.02, 0.01, 2e-3, -1e-3,
+      3e-3;
+  dj << -0.03, 0.02, 0.01, -0.01, 0.02, 0.03, -0.1, 0.04, 0.06, -0.02, 0.01, 0.03, -2e-3, 3e-3,
+      1e-3;
+  const std::vector<FrameParams> frames = {
+      plus(FrameParams::from(i, kAccelBias, kGyroBias), di),
+      plus(FrameParams::from(pre.predict(i), kAccelBias, kGyroBias), dj)};
+  const std::unique_ptr<ceres::CostFunction> f(make_imu_factor(pre));
+  const Linearised lin = linearise(*f, {&frames[0], &frames[1]});
+  EXPECT_GT(lin.r.norm(), 10.0) << "the test must be away from the zero residual";
+  expect_jacobians_match(lin.J, numeric_frame_jacobian(*f, frames));
+}
+
+TEST(FeatureFactor, AnalyticJacobiansMatchCentralDifferencesOnTheTangent) {
+  Vec15 d;
+  d << 0.01, 0.02, -0.01, 0.02, -0.01, 0.03, 0, 0, 0, 0, 0, 0, 0, 0, 0;
+  const FrameParams x = plus(FrameParams::from(start_state(), kAccelBias, kGyroBias), d);
+  const CameraExtrinsics e = forward_camera();
+  for (double depth : {1.4, 0.0}) {
+    FeatureObservation obs;
+    obs.x_norm = 0.2;
+    obs.y_norm = -0.1;
+    obs.depth_m = depth;
+    const std::unique_ptr<ceres::CostFunction> f(make_feature_factor(obs, e, 0.004, 0.014));
+    const Vec3 landmark = world_point(x, e, Vec3(0.35, -0.1, 1.5));  // off the observed ray
+    std::vector<RowMat> ambient = {RowMat(3, 3), RowMat(3, 4), RowMat(3, 3)};
+    double* jac[3] = {ambient[0].data(), ambient[1].data(), ambient[2].data()};
+    const double* blocks[3] = {x.p.data(), x.q.data(), landmark.data()};
+    Vec3 r;
+    ASSERT_TRUE(f->Evaluate(blocks, r.data(), jac));
+    EXPECT_GT(r.head<2>().norm(), 10.0);
+    Eigen::MatrixXd analytic(3, 9), numeric(3, 9);
+    analytic << ambient[0], ambient[1] * plus_jacobian(x), ambient[2];
+    const double h = 1e-6;
+    for (int c = 0; c < 9; ++c) {
+      Vec15 step = Vec15::Zero();
+      Vec3 lp = landmark, lm = landmark;
+      FrameParams xp = x, xm = x;
+      if (c < 6) {
+        step(c) = h;
+        xp = plus(x, step);
+        xm = plus(x, -step);
+      } else {
+        lp(c - 6) += h;
+        lm(c - 6) -= h;
+      }
+      numeric.col(c) = (feature_residual(obs, e, 0.004, 0.014, xp, lp) -
+                        feature_residual(obs, e, 0.004, 0.014, xm, lm)) /
+                       (2.0 * h);
+    }
+    expect_jacobians_match(analytic, numeric);
+  }
 }
 
 }  // namespace
