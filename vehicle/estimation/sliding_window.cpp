@@ -245,6 +245,7 @@ void SlidingWindow::run_solver(std::vector<FrameParams>& x, const std::vector<La
   options.linear_solver_type = ceres::DENSE_SCHUR;
   options.linear_solver_ordering.reset(ordering);
   options.max_num_iterations = config_.max_iterations;
+  options.function_tolerance = config_.function_tolerance;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;

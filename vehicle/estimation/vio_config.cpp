@@ -22,6 +22,12 @@ void declare_window(ParamSet& p, const std::string& k, VioConfig& c) {
   p.add_int(&c.max_iterations, {k + "max_iterations", 1, 50, "1",
                                 "Levenberg-Marquardt iterations per frame (VINS-Mono 8); the "
                                 "window starts from the last solution, so few are needed."});
+  p.add(&c.function_tolerance,
+        {k + "function_tolerance", 1e-10, 1e-2, "1",
+         "A solve stops once an iteration lowers the cost by less than this fraction of it. "
+         "Measured on curved_2: the first two iterations make 99.8 % of a solve's decrease, "
+         "later ones 3e-5 each (Ceres' default 1e-6 never stops them early). 1e-4 of a typical "
+         "cost of 150 is a chi-square change of 0.015, a step of about a tenth of a sigma."});
 }
 
 void declare_vision(ParamSet& p, const std::string& k, VioConfig& c) {

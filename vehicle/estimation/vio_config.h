@@ -13,6 +13,7 @@ struct VioConfig {
   double keyframe_parallax_px = 5.0;     // mean feature motion that makes a keyframe [px]
   double keyframe_max_interval_s = 0.5;  // a keyframe at least this often [s]
   int max_iterations = 6;                // Levenberg-Marquardt iterations per frame (VINS-Mono: 8)
+  double function_tolerance = 1e-4;      // stop when an iteration lowers the cost by less [1]
   // Measurement noise.
   double pixel_sigma_px = 1.5;     // feature position (KLT + blur) [px]
   double depth_sigma_1m_m = 0.01;  // feature depth at 1 m (range noise + registration) [m]
