@@ -92,6 +92,22 @@ void declare_health(ParamSet& p, const std::string& k, VioConfig& c) {
   p.add(&c.imu_timeout_s, {k + "imu_timeout", 0.005, 1.0, "s",
                            "No IMU sample for longer than this: lost (more than two sample "
                            "gaps at 400 Hz)."});
+  p.add(&c.consistency_chi2,
+        {k + "consistency_chi2", 1.0, 1e6, "1",
+         "After a solve, the sum over the window's IMU factors of their whitened squared "
+         "residuals above this: the camera contradicts the IMU (features on a textureless wall "
+         "that move with the camera). The solve is not used, the estimate dead-reckons on the "
+         "IMU and is lost. Normal flights: p50 1.1, p99.9 6.4, max 8.0 over 54 catalogue "
+         "flights at 0.5-1.5 m/s; a textureless wall section: 48 on its first solve."});
+  p.add(&c.distrust_rewind_s,
+        {k + "distrust_rewind", 0.0, 1.0, "s",
+         "When the camera stops being believed, the estimate dead-reckons from the believed state "
+         "this long before (the solves just before may already follow the false features)."});
+  p.add(&c.rejoin_after_s,
+        {k + "rejoin_after", 0.1, 30.0, "s",
+         "After the camera was not believed, a window restarted at the IMU's dead-reckoned "
+         "state must stay consistent, with enough landmark observations, this long before the "
+         "estimate follows it again."});
 }
 
 }  // namespace

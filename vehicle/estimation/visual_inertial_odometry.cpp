@@ -133,13 +133,12 @@ void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
   last_frame_t_s_ = frame.t_s;
   if (window_->empty()) {
     if (frame.t_s < propagated_.t_s - 0.1) return;  // older than the initialisation
-    NavState x = propagated_;
-    if (frame.t_s > x.t_s) {
-      x = preintegrate(x.t_s, frame.t_s, accel_bias_, gyro_bias_).predict(x);
-    } else {
-      x.t_s = frame.t_s;  // within a sample or two of it: the vehicle holds still
-    }
-    window_->start(frame, FrameParams::from(x, accel_bias_, gyro_bias_), start_sigmas());
+    window_->start(frame, FrameParams::from(dead_reckoned_at(frame.t_s), accel_bias_, gyro_bias_),
+                   start_sigmas());
+  } else if (restart_window_) {
+    // The camera was not believed: a fresh window on probation, at the IMU's dead-reckoned state.
+    window_->start(frame, FrameParams::from(dead_reckoned_at(frame.t_s), accel_bias_, gyro_bias_),
+                   restart_sigmas());
   } else {
     if (!(frame.t_s > window_->newest_t_s())) return;
     const FrameParams& newest = window_->newest();
@@ -159,7 +158,13 @@ void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
   const WindowStats& w = window_->stats();
   last_constraints_ = w.newest_constraints;
   last_reprojection_rms_px_ = w.reprojection_rms_px;
-  repropagate_from_window();
+  judge_consistency(frame.t_s, w);
+  if (camera_believed_) {
+    repropagate_from_window();
+  } else {
+    // The estimate dead-reckons on (add_imu).
+    prune_imu(window_->newest_t_s() - config_.distrust_rewind_s - 0.1);
+  }
   int with_depth = 0;
   for (const FeatureObservation& f : frame.features) with_depth += f.depth_m > 0.0 ? 1 : 0;
   log::debug("vio t=" + text::format_number("%.3f", frame.t_s) +
@@ -172,6 +177,48 @@ void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
              " imu_chi2=" + text::significant3(w.newest_imu_chi2) +
              " window_chi2=" + text::significant3(w.window_imu_chi2) + " shift_m=" +
              text::significant3(w.max_frame_shift_m) + " iters=" + std::to_string(w.iterations));
+}
+
+// A solve that leaves the window's IMU factors far outside their noise means the features
+// contradict the IMU: on a textureless wall the front end's "features" are sensor noise and
+// lighting that move with the camera, so they say the vehicle stands still while it flies on.
+// Such a solve is not used; the estimate dead-reckons on the IMU from the last believed state and
+// is lost (the mission stops on it), and each next frame starts a fresh window there, believed
+// again once it stayed consistent with enough observations for estimation.vio.rejoin_after.
+void VisualInertialOdometry::judge_consistency(double t_s, const WindowStats& w) {
+  if (w.window_imu_chi2 > config_.consistency_chi2) {
+    if (camera_believed_) {
+      // The solves just before may have begun to follow the false features already (at 1.5 m/s
+      // the one before carried 12.6): dead-reckon from the oldest state kept.
+      if (!believed_.empty()) propagate_from(believed_.front());
+      distrusted_since_s_ = t_s;
+      distrust_reason_ = "the camera contradicts the IMU (window chi2 " +
+                         text::significant3(w.window_imu_chi2) + " > " +
+                         text::significant3(config_.consistency_chi2) + ")";
+    }
+    camera_believed_ = false;
+    restart_window_ = true;
+    consistent_since_s_ = -1.0;
+    return;
+  }
+  restart_window_ = false;
+  if (camera_believed_) return;
+  if (w.newest_constraints < config_.min_features) {
+    consistent_since_s_ = -1.0;
+    return;
+  }
+  if (consistent_since_s_ < 0.0) consistent_since_s_ = t_s;
+  if (t_s - consistent_since_s_ >= config_.rejoin_after_s) camera_believed_ = true;
+}
+
+// The propagated state at t_s: integrated on to a later time, or moved back along its velocity
+// to a frame stamped a few milliseconds before the last IMU sample.
+NavState VisualInertialOdometry::dead_reckoned_at(double t_s) const {
+  NavState x = propagated_;
+  if (t_s > x.t_s) return preintegrate(x.t_s, t_s, accel_bias_, gyro_bias_).predict(x);
+  x.p_world_body -= x.v_world * (x.t_s - t_s);
+  x.t_s = t_s;
+  return x;
 }
 
 ImuPreintegration VisualInertialOdometry::preintegrate(double t_from, double t_to, const Vec3& ba,
@@ -199,12 +246,22 @@ ImuSample VisualInertialOdometry::sample_at(double t_s) const {
 void VisualInertialOdometry::repropagate_from_window() {
   const double t_n = window_->newest_t_s();
   const FrameParams& x = window_->newest();
-  accel_bias_ = x.accel_bias();
-  gyro_bias_ = x.gyro_bias();
-  propagated_ = x.nav(t_n);
-  ImuSample prev = sample_at(t_n);
+  believed_.push_back({x.nav(t_n), x.accel_bias(), x.gyro_bias()});
+  while (believed_.size() > 1 && believed_[1].x.t_s < t_n - config_.distrust_rewind_s) {
+    believed_.pop_front();
+  }
+  propagate_from(believed_.back());
+  prune_imu(t_n - config_.distrust_rewind_s - 0.1);
+}
+
+// The estimate from a believed state on: its biases, and the IMU samples since integrated on.
+void VisualInertialOdometry::propagate_from(const BelievedState& b) {
+  accel_bias_ = b.accel_bias;
+  gyro_bias_ = b.gyro_bias;
+  propagated_ = b.x;
+  ImuSample prev = sample_at(b.x.t_s);
   for (const ImuSample& s : imu_) {
-    if (s.t_s <= t_n) continue;
+    if (s.t_s <= b.x.t_s) continue;
     if (s.t_s - prev.t_s <= config_.imu_timeout_s) {
       step(propagated_, prev, s, accel_bias_, gyro_bias_);
     } else {
@@ -212,7 +269,6 @@ void VisualInertialOdometry::repropagate_from_window() {
     }
     prev = s;
   }
-  prune_imu(t_n - 0.1);
 }
 
 void VisualInertialOdometry::prune_imu(double keep_from_s) {
@@ -270,6 +326,12 @@ void VisualInertialOdometry::update_health(double t_s, PoseEstimate& out) {
   if (imu_gap > config_.imu_timeout_s) {
     out.healthy = false;
     out.health = "lost: IMU silent for " + text::significant3(imu_gap) + " s";
+    return;
+  }
+  if (!camera_believed_) {
+    out.healthy = false;
+    out.health = "lost: " + distrust_reason_ + "; on the IMU alone for " +
+                 text::significant3(t_s - distrusted_since_s_) + " s";
     return;
   }
   std::string why;

@@ -10,7 +10,10 @@
 //   degraded      - fewer, or no frame for estimation.vio.frame_timeout: the IMU carries the
 //                   estimate alone (still healthy, the reason in `health`);
 //   lost          - degraded for longer than estimation.vio.lost_after, or the IMU silent for
-//                   estimation.vio.imu_timeout (not healthy: the mission holds or stops).
+//                   estimation.vio.imu_timeout (not healthy: the mission holds or stops), or a
+//                   solve in which the camera contradicted the IMU (estimation.vio.
+//                   consistency_chi2): the estimate then dead-reckons on the IMU until a fresh
+//                   window stays consistent for estimation.vio.rejoin_after.
 // The world frame is the start: position and yaw given at construction, roll and pitch from
 // gravity.
 #include <deque>
@@ -46,7 +49,14 @@ class VisualInertialOdometry : public PoseEstimator {
  private:
   void try_initialise(const ImuSample& sample);
   void propagate_to(const ImuSample& sample);
+  struct BelievedState {
+    NavState x;  // at a frame, as its solve left it
+    Vec3 accel_bias, gyro_bias;
+  };
   void repropagate_from_window();
+  void propagate_from(const BelievedState& b);
+  void judge_consistency(double t_s, const WindowStats& w);
+  NavState dead_reckoned_at(double t_s) const;
   ImuPreintegration preintegrate(double t_from, double t_to, const Vec3& accel_bias,
                                  const Vec3& gyro_bias) const;
   ImuSample sample_at(double t_s) const;
@@ -61,7 +71,7 @@ class VisualInertialOdometry : public PoseEstimator {
   std::string init_why_not_ = "no IMU sample yet";
   bool initialised_ = false;
   std::unique_ptr<SlidingWindow> window_;
-  std::deque<ImuSample> imu_;  // since shortly before the newest window frame
+  std::deque<ImuSample> imu_;  // since shortly before the oldest believed state
   // The newest state propagated to the last IMU sample, with the window's biases.
   NavState propagated_;
   Vec3 accel_bias_ = Vec3::Zero(), gyro_bias_ = Vec3::Zero();
@@ -69,6 +79,13 @@ class VisualInertialOdometry : public PoseEstimator {
   int last_constraints_ = 0;
   double last_reprojection_rms_px_ = -1.0;
   double degraded_since_s_ = -1.0;  // < 0: not degraded
+  // The consistency of camera and IMU (judge_consistency).
+  bool camera_believed_ = true;
+  bool restart_window_ = false;       // the next frame starts a window on probation
+  double distrusted_since_s_ = -1.0;  // when the camera was last stopped being believed
+  double consistent_since_s_ = -1.0;  // a window on probation: consistent since (< 0: not)
+  std::string distrust_reason_;
+  std::deque<BelievedState> believed_;  // the last estimation.vio.distrust_rewind of them
 };
 
 }  // namespace tunnelfly::estimation

@@ -27,3 +27,5 @@ tunnelfly_gtest(mission_fault_test LABELS integration TIMEOUT 1800
 tunnelfly_gtest(mission_vio_test LABELS integration TIMEOUT 1800
   SOURCES mission_vio_test.cpp
   LIBS tunnelfly::app)
+target_compile_definitions(mission_vio_test PRIVATE
+  TUNNELFLY_PLAIN_SECTION_WORLD="${PROJECT_SOURCE_DIR}/tests/unit/sim_world/worlds/plain_section.yaml")

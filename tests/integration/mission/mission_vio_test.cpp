@@ -2,7 +2,8 @@
 // features tracked on the simulated grey camera at 15 Hz with registered depth, a sliding window on
 // Ceres) instead of the truth stand-in WHEN it flies a tunnel, or the camera goes dark THEN it
 // flies the tunnel without touching it on an estimate a few centimetres from the truth, rides a
-// short blackout out on the IMU (degraded), and stops safely when the blackout makes it lost.
+// short blackout out on the IMU (degraded), and stops safely when the blackout makes it lost or a
+// textureless wall makes the camera contradict the IMU.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -41,7 +42,10 @@ MissionOptions options(uint64_t seed) {
 const sim::World& world(const char* name) {
   static const sim::World straight(sim::resolve_world("straight"));
   static const sim::World curved_2(sim::resolve_world("curved_2"));
-  return std::string(name) == "straight" ? straight : curved_2;
+  // The straight tunnel with uniform grey walls from s = 2 to 4 m (a painted duct section).
+  static const sim::World plain_section(sim::resolve_world(TUNNELFLY_PLAIN_SECTION_WORLD));
+  const std::string n(name);
+  return n == "straight" ? straight : n == "curved_2" ? curved_2 : plain_section;
 }
 
 struct VioFlight {
@@ -124,6 +128,22 @@ TEST(VioMission, AnImuDropoutInTheTunnelIsASafeStopOnTheFeatures) {
       "curved_2", 2, {"sim.fault.imu_dropout_start_s=7.9", "sim.fault.imu_dropout_duration_s=0.5"});
   EXPECT_EQ(f.result.flight.outcome, "aborted") << f.result.failure_reason;
   EXPECT_NE(f.result.abort_reason.find("IMU silent"), std::string::npos) << f.result.abort_reason;
+  EXPECT_EQ(f.result.flight.wall_contacts, 0) << f.result.failure_reason;
+  EXPECT_LT(f.position_rmse_m, kMaxPositionRmseM) << "the stop is flown on a pose, not a guess";
+}
+
+// Uniform grey walls: the front end's "features" there are sensor noise and the LED's falloff,
+// which move with the camera and so say the vehicle stands still while the IMU feels it fly on.
+// The VIO stops believing the camera at the first solve that contradicts the IMU, dead-reckons
+// on the IMU, and is lost; the mission stops on that pose without touching the wall. (Before the
+// gate the estimate stalled, the controller pushed on to 2.5 m/s and the flight ended 1.1 m off
+// with two contacts.)
+TEST(VioMission, ATexturelessWallSectionIsASafeStopOnTheImu) {
+  const VioFlight f = fly("plain_section", 1);
+  EXPECT_EQ(f.result.flight.outcome, "aborted") << f.result.failure_reason;
+  EXPECT_TRUE(f.was_lost);
+  EXPECT_NE(f.result.abort_reason.find("contradicts the IMU"), std::string::npos)
+      << f.result.abort_reason;
   EXPECT_EQ(f.result.flight.wall_contacts, 0) << f.result.failure_reason;
   EXPECT_LT(f.position_rmse_m, kMaxPositionRmseM) << "the stop is flown on a pose, not a guess";
 }

@@ -212,6 +212,16 @@ class Flight {
 
 double frame_time(int k) { return k / kFrameRateHz; }
 
+// Every frame before t_s, each after the IMU up to it; returns the index of the next frame.
+int fly_until(Flight& flight, PoseEstimator& vio, double t_s) {
+  int k = 1;
+  for (; frame_time(k) < t_s; ++k) {
+    flight.feed_imu_until(vio, frame_time(k));
+    vio.add_frame(flight.frame(frame_time(k)));
+  }
+  return k;
+}
+
 double position_error(const PoseEstimate& e, const Truth& truth, double t) {
   return (e.state.p_world_body - truth.state(t).p_world_body).norm();
 }
@@ -541,11 +551,7 @@ TEST(VisualInertialOdometry, WithoutFeaturesItIsDegradedThenLost) {
   const VioConfig config;
   VisualInertialOdometry vio(config, truth.state(0.0).p_world_body, 0.0);
   const double t_blind = 3.0;  // flying at ~1 m/s by then
-  int k = 1;
-  for (; frame_time(k) < t_blind; ++k) {
-    flight.feed_imu_until(vio, frame_time(k));
-    vio.add_frame(flight.frame(frame_time(k)));
-  }
+  int k = fly_until(flight, vio, t_blind);
   const PoseEstimate seeing = vio.estimate(frame_time(k - 1));
   ASSERT_TRUE(seeing.healthy) << seeing.health;
   ASSERT_EQ(seeing.health, "ok");
@@ -572,6 +578,58 @@ TEST(VisualInertialOdometry, WithoutFeaturesItIsDegradedThenLost) {
   }
   EXPECT_GE(degraded, 5);
   EXPECT_GE(lost, 5);
+}
+
+// Features that move with the camera (a textureless wall's noise and lighting) say the vehicle
+// stopped while the IMU feels it fly on at 1 m/s: the VIO stops believing the camera, is lost
+// naming why, and dead-reckons on the IMU from its last believed state instead of following the
+// features; once the real features come back, a fresh window believed for rejoin_after makes it
+// ok again.
+TEST(VisualInertialOdometry, FeaturesThatMoveWithTheCameraAreNotBelieved) {
+  Flight flight;
+  const Truth& truth = flight.truth();
+  const VioConfig config;
+  VisualInertialOdometry vio(config, truth.state(0.0).p_world_body, 0.0);
+  const double t_plain = 3.0;  // flying at ~1 m/s by then
+  int k = fly_until(flight, vio, t_plain);
+  ASSERT_EQ(vio.estimate(frame_time(k - 1)).health, "ok");
+
+  VisualFrame stuck = flight.frame(frame_time(k));
+  double first_lost_t = -1.0, max_error_m = 0.0;
+  for (const double t0 = frame_time(k); frame_time(k) < t0 + 1.0; ++k) {
+    const double t = frame_time(k);
+    flight.feed_imu_until(vio, t);
+    stuck.t_s = t;
+    for (FeatureObservation& o : stuck.features) ++o.track_length;
+    stuck.tracked = static_cast<int>(stuck.features.size());
+    vio.add_frame(stuck);
+    flight.frame(t);  // keeps the real tracks' ages for when they come back
+    const PoseEstimate e = vio.estimate(t);
+    max_error_m = std::max(max_error_m, position_error(e, truth, t));
+    if (first_lost_t < 0.0 && !e.healthy) {
+      first_lost_t = t;
+      EXPECT_NE(e.health.find("contradicts the IMU"), std::string::npos) << e.health;
+    }
+  }
+  ASSERT_GT(first_lost_t, 0.0) << "the frozen features were believed for 1 s";
+  EXPECT_LT(first_lost_t - t_plain, 0.35) << "lost within a few frames";
+  // Following the frozen features for a second would leave the estimate ~1 m behind; the IMU
+  // alone (exact here) keeps it where the last believed solve left it.
+  EXPECT_LT(max_error_m, 0.05);
+
+  bool ok_again = false;
+  for (const double t1 = frame_time(k); frame_time(k) < t1 + config.rejoin_after_s + 0.5; ++k) {
+    const double t = frame_time(k);
+    flight.feed_imu_until(vio, t);
+    vio.add_frame(flight.frame(t));
+    const PoseEstimate e = vio.estimate(t);
+    if (t - t1 < config.rejoin_after_s - 0.01) {
+      EXPECT_FALSE(e.healthy) << "on probation";
+    }
+    ok_again = ok_again || e.health == "ok";
+  }
+  EXPECT_TRUE(ok_again) << "the real features are believed again";
+  EXPECT_LT(position_error(vio.estimate(frame_time(k - 1)), truth, frame_time(k - 1)), 0.05);
 }
 
 TEST(VisualInertialOdometry, AnImuThatStopsIsNotHealthy) {
