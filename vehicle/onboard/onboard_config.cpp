@@ -33,6 +33,12 @@ void declare_params(ParamSet& p, OnboardConfig& c) {
                              "VIO front-end (KLT) tracking on grey frames: the visual-inertial "
                              "odometry's frame rate and the paper's tracked-features metric; 0 = "
                              "off (only with an estimator that uses no frames)"});
+  p.add(&c.track_every_frame_above_mps,
+        {"run.track_every_frame_above", 0.0, 10.0, "m/s",
+         "While the estimated speed is above this, the front end tracks every camera frame "
+         "instead of run.feature_rate_hz (back below 0.8 x this). At 15 Hz and 2 m/s the wall "
+         "0.3 m away moves beyond the KLT's reach between frames and the estimate is lost; at "
+         "30 Hz it is kept. 10 = never."});
   control::declare_params(p, c.se3);
   control::declare_params(p, c.trajectory);
   mapping::declare_params(p, c.mapping);

@@ -24,6 +24,8 @@ namespace tunnelfly::onboard {
 struct OnboardConfig {
   double control_rate_hz = 200.0;  // pose estimate, SE(3) controller, trajectory server, mission
   double feature_rate_hz = 15.0;   // feature tracking on grey frames: the VIO's rate (0 = off)
+  // Faster than this, every camera frame is tracked (the wall at 0.3 m moves too far in 1/15 s).
+  double track_every_frame_above_mps = 1.25;
   control::Se3ControllerConfig se3;
   control::TrajectoryServerConfig trajectory;
   mapping::MapperConfig mapping;

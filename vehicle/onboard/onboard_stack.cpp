@@ -1,5 +1,6 @@
 #include "vehicle/onboard/onboard_stack.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -100,6 +101,16 @@ void OnboardStack::mission_tick() {
   account("mission_planning", t0);
 }
 
+// The feature rate, or every frame while fast (with hysteresis, so it does not flicker).
+int64_t OnboardStack::tracking_period_ns() {
+  const double speed = estimate_.state.v_world.norm();
+  const double fast = config_.track_every_frame_above_mps;
+  if (speed > fast) tracking_every_frame_ = true;
+  if (speed < 0.8 * fast) tracking_every_frame_ = false;
+  return tracking_every_frame_ ? std::min(frame_period_ns_, feature_period_ns_)
+                               : feature_period_ns_;
+}
+
 void OnboardStack::track_features(const GreyFrame& grey, const DepthFrame& depth) {
   auto t0 = std::chrono::steady_clock::now();
   const estimation::FeatureTrackResult r =
@@ -177,7 +188,7 @@ void OnboardStack::camera_tick() {
   const GreyFrame grey = camera_.grey();
   account("render_grey", t0);
   if (track) {
-    next_feature_ns_ = now_ns + feature_period_ns_ - frame_period_ns_ / 2;
+    next_feature_ns_ = now_ns + tracking_period_ns() - frame_period_ns_ / 2;
     track_features(grey, depth);
   }
   if (!localise) return;

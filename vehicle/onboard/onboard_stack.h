@@ -69,6 +69,7 @@ class OnboardStack {
   void mission_tick();
   void camera_tick();
   void map_frame(DepthFrame& depth, bool keep_copy);
+  int64_t tracking_period_ns();
   void track_features(const GreyFrame& grey, const DepthFrame& depth);
   void collect_mapping_costs();
   double edf_clearance() const;
@@ -93,7 +94,8 @@ class OnboardStack {
   int64_t next_frame_ns_ = 0;
   int64_t frame_period_ns_ = 0;
   int64_t next_feature_ns_ = 0;
-  int64_t feature_period_ns_ = 0;  // 0: no feature tracking
+  int64_t feature_period_ns_ = 0;      // 0: no feature tracking
+  bool tracking_every_frame_ = false;  // fast: every camera frame (run.track_every_frame_above)
   int tracked_features_ = -1;
   int map_frames_seen_ = 0;       // mapping frames handed over so far
   double map_updated_t_s_ = 0.0;  // when the planner's map last changed

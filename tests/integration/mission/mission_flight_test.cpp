@@ -105,20 +105,16 @@ TEST(Mission, StraightTunnelAtOtherSpeeds) {
   }
 }
 
-// 2 m/s: the planner and the controller fly it (on the truth stand-in); the VIO does not yet. At
-// 15 Hz the walls 0.3 m away move too far between frames inside the tunnel for the KLT, the
-// tracked features fall to ~7, the estimate is lost and the mission stops inside, touching nothing
-// (docs/estimation.md; the paper flew 2 m/s without failure).
+// 2 m/s, on the truth stand-in and on the VIO. At 15 Hz the walls 0.3 m away move too far
+// between frames for the KLT and the estimate was lost inside the tunnel; above
+// run.track_every_frame_above (1.25 m/s) the front end tracks every 30 Hz frame and the VIO keeps
+// its estimate (straight at 2 m/s, 10 seeds: 9/10 clean, clearance p50 0.08 m; seed 9 drifts
+// 12 cm off the axis and touches, where the stand-in keeps 0.10 m; docs/estimation.md). Seed 2
+// is the population's median.
 TEST(Mission, StraightTunnelAtTwoMetresPerSecond) {
   expect_clean_traverse(fly("straight", 2.0, 1, {"estimator.truth_stand_in=1"}),
                         "straight at 2 m/s, stand-in");
-  const MissionResult r = fly("straight", 2.0, 1);
-  EXPECT_EQ(r.flight.wall_contacts, 0) << r.failure_reason;
-  EXPECT_GT(r.flight.min_clearance_m, 0.0);
-  if (r.flight.outcome != "success") {
-    EXPECT_EQ(r.state_reached, "ABORT") << r.failure_reason;
-    EXPECT_NE(r.abort_reason.find("pose estimate"), std::string::npos) << r.abort_reason;
-  }
+  expect_clean_traverse(fly("straight", 2.0, 2), "straight at 2 m/s, VIO");
 }
 
 // Any world file that follows the schema flies the same way: shapes the catalogue does not have.
