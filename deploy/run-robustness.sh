@@ -44,11 +44,14 @@ floatlevel() {
     --gen-seed "$gen_seed" --speeds 1.0 --seeds 1 --out "$out/floatlevel_sse4.2"
 }
 
-# The first 30 worlds of the evaluation set again, each with one setting moved.
+# The first PERTURB_COUNT (30) worlds of the evaluation set again, each with one setting moved.
+# The VIO flies them, so the sensors it reads are perturbed (IMU noise, a dimmer LED); the truth
+# stand-in's pose noise (estimator.truth.*) moved nothing since the VIO became the default.
 perturbation() {
   local -A variants=(
     [camera_noise_x1.5]="camera.depth.noise_sigma_1m=0.00375"
-    [pose_noise_x2]="estimator.truth.position_noise_m=0.01 estimator.truth.velocity_noise_mps=0.02"
+    [imu_noise_x2]="imu.accel_noise_density=0.0034 imu.gyro_noise_density=0.000488"
+    [led_half]="camera.grey.led_intensity=50"
     [mapping_15hz]="mapping.rate_hz=15"
     [mapping_30hz]="mapping.rate_hz=30"
     [planner_seed_2]="planning.center_line.seed=2"
@@ -56,8 +59,8 @@ perturbation() {
   for name in "${!variants[@]}"; do
     local params=()
     for kv in ${variants[$name]}; do params+=(--param "$kv"); done
-    "$sweep" "${mission[@]}" --generate 30 --gen-seed "$gen_seed" --speeds 1.0 --seeds 1 \
-      "${params[@]}" --out "$out/perturbation/$name"
+    "$sweep" "${mission[@]}" --generate "${PERTURB_COUNT:-30}" --gen-seed "$gen_seed" \
+      --speeds 1.0 --seeds 1 "${params[@]}" --out "$out/perturbation/$name"
   done
 }
 
