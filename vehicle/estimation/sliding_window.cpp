@@ -297,8 +297,8 @@ void SlidingWindow::measure_newest() {
 }
 
 // How well the solve agrees with the IMU (its factors' whitened squared residuals) and how far it
-// moved the frames it had already placed (the newest was only predicted): debug figures of the
-// textureless-wall failure (docs/estimation.md), not yet gates.
+// moved the frames it had already placed (the newest was only predicted). The window's IMU chi2
+// is the VIO's consistency gate (estimation.vio.consistency_chi2); the rest are debug figures.
 void SlidingWindow::measure_consistency(const std::vector<FrameParams>& states_before) {
   const size_t n = frames_.size();
   stats_.newest_imu_chi2 =

@@ -35,7 +35,7 @@ struct WindowStats {
   int outliers_dropped = 0;        // in the last solve
   int triangulated = 0;            // landmarks triangulated from the newest frame (no depth)
   double newest_imu_chi2 = 0.0;    // the newest IMU factor's whitened squared residual (debug log)
-  double window_imu_chi2 = 0.0;    // the sum over the window's IMU factors (debug log)
+  double window_imu_chi2 = 0.0;    // the sum over the window's IMU factors (the VIO's gate)
   double max_frame_shift_m = 0.0;  // largest move of an already placed frame [m] (debug log)
   double reprojection_rms_px = 0.0;  // of the newest frame's observations, after the solve
   double depth_rms_m = 0.0;

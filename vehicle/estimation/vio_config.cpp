@@ -96,9 +96,16 @@ void declare_health(ParamSet& p, const std::string& k, VioConfig& c) {
         {k + "consistency_chi2", 1.0, 1e6, "1",
          "After a solve, the sum over the window's IMU factors of their whitened squared "
          "residuals above this: the camera contradicts the IMU (features on a textureless wall "
-         "that move with the camera). The solve is not used, the estimate dead-reckons on the "
+         "that move with the camera; see consistency_shift): the estimate dead-reckons on the "
          "IMU and is lost. Normal flights: p50 1.1, p99.9 6.4, max 8.0 over 54 catalogue "
-         "flights at 0.5-1.5 m/s; a textureless wall section: 48 on its first solve."});
+         "flights at 0.5-1.5 m/s; a textureless wall section: 24-177 on its first solve."});
+  p.add(&c.consistency_shift_m,
+        {k + "consistency_shift", 0.0, 1.0, "m",
+         "A solve above consistency_chi2 stops the camera being believed only if it also moved "
+         "a frame the window had already placed by more than this. The textureless wall's first "
+         "such solve moved them 12.8-74.8 mm (15 flights at 0.5-2 m/s); a correct estimate on "
+         "an unseen generated world (gen-seed 27182, world 58) had one solve at chi2 30 that "
+         "moved them 1.2 mm. Normal flights: 1.5 mm p50, 27 mm at most (at low chi2)."});
   p.add(&c.distrust_rewind_s,
         {k + "distrust_rewind", 0.0, 1.0, "s",
          "When the camera stops being believed, the estimate dead-reckons from the believed state "

@@ -1,5 +1,6 @@
 #include "vehicle/estimation/visual_inertial_odometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -54,8 +55,9 @@ Vec15 start_sigmas() {
   return s;
 }
 
-// A window restarted after a blackout: anchored at the IMU's prediction (position and yaw stay the
-// gauge), tilt as the IMU kept it, velocity and biases as they were, less certain.
+// A window restarted after a blackout or after the camera was not believed: anchored at the IMU's
+// prediction (position and yaw stay the gauge), tilt as the IMU kept it, velocity and biases as
+// they were, less certain.
 Vec15 restart_sigmas() {
   Vec15 s;
   s << Vec3::Constant(1e-3), Vec3::Constant(2e-3), Vec3::Constant(0.1), Vec3::Constant(0.05),
@@ -151,6 +153,7 @@ void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
       const NavState x = imu.predict(newest.nav(window_->newest_t_s()));
       window_->start(frame, FrameParams::from(x, newest.accel_bias(), newest.gyro_bias()),
                      restart_sigmas());
+      believed_.clear();  // a rewind must not reach back across the blackout
     } else {
       window_->add(frame, imu);
     }
@@ -158,8 +161,7 @@ void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
   const WindowStats& w = window_->stats();
   last_constraints_ = w.newest_constraints;
   last_reprojection_rms_px_ = w.reprojection_rms_px;
-  judge_consistency(frame.t_s, w);
-  if (camera_believed_) {
+  if (judge_consistency(frame.t_s, w)) {
     repropagate_from_window();
   } else {
     // The estimate dead-reckons on (add_imu).
@@ -182,33 +184,41 @@ void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
 // A solve that leaves the window's IMU factors far outside their noise means the features
 // contradict the IMU: on a textureless wall the front end's "features" are sensor noise and
 // lighting that move with the camera, so they say the vehicle stands still while it flies on.
-// Such a solve is not used; the estimate dead-reckons on the IMU from the last believed state and
-// is lost (the mission stops on it), and each next frame starts a fresh window there, believed
-// again once it stayed consistent with enough observations for estimation.vio.rejoin_after.
-void VisualInertialOdometry::judge_consistency(double t_s, const WindowStats& w) {
-  if (w.window_imu_chi2 > config_.consistency_chi2) {
-    if (camera_believed_) {
-      // The solves just before may have begun to follow the false features already (at 1.5 m/s
-      // the one before carried 12.6): dead-reckon from the oldest state kept.
-      if (!believed_.empty()) propagate_from(believed_.front());
-      distrusted_since_s_ = t_s;
-      distrust_reason_ = "the camera contradicts the IMU (window chi2 " +
-                         text::significant3(w.window_imu_chi2) + " > " +
-                         text::significant3(config_.consistency_chi2) + ")";
-    }
+// Such a solve (estimation.vio.consistency_chi2 and consistency_shift) stops the camera being
+// believed: the estimate dead-reckons on the IMU from the last believed state and is lost (the
+// mission stops on it), and each next frame starts a fresh window there, believed again once it
+// stayed consistent with enough observations for estimation.vio.rejoin_after. Returns whether the
+// estimate follows this solve.
+bool VisualInertialOdometry::judge_consistency(double t_s, const WindowStats& w) {
+  const bool contradicts = w.window_imu_chi2 > config_.consistency_chi2;
+  // A believed window trips only if the solve also moved frames it had already placed: on a
+  // correct estimate one solve can spike in chi2 alone (the fresh set's world 58: 30, moving
+  // them 1.2 mm), while the textureless wall drags them 13-75 mm on its first.
+  const bool trips = contradicts && w.max_frame_shift_m > config_.consistency_shift_m;
+  if (camera_believed_ && trips) {
+    // The solves just before may have begun to follow the false features already (at 1.5 m/s
+    // the one before carried 12.6): dead-reckon from the oldest state kept.
+    if (!believed_.empty()) propagate_from(believed_.front());
+    believed_.clear();  // from before the trip: a later trip must not rewind to them
     camera_believed_ = false;
-    restart_window_ = true;
-    consistent_since_s_ = -1.0;
-    return;
+    distrusted_since_s_ = t_s;
+    distrust_reason_ = "the camera contradicts the IMU (window chi2 " +
+                       text::significant3(w.window_imu_chi2) + " > " +
+                       text::significant3(config_.consistency_chi2) + ", placed frames moved " +
+                       text::significant3(w.max_frame_shift_m) + " m)";
   }
-  restart_window_ = false;
-  if (camera_believed_) return;
-  if (w.newest_constraints < config_.min_features) {
+  if (camera_believed_) return true;
+  // On probation any contradiction starts a fresh window; the probation needs the IMU's
+  // agreement, and over a silent IMU the window's factors are widened and agree with anything.
+  restart_window_ = contradicts;
+  if (restart_window_ || w.newest_constraints < config_.min_features ||
+      imu_silent_within(t_s - config_.frame_timeout_s, t_s)) {
     consistent_since_s_ = -1.0;
-    return;
+    return false;
   }
   if (consistent_since_s_ < 0.0) consistent_since_s_ = t_s;
-  if (t_s - consistent_since_s_ >= config_.rejoin_after_s) camera_believed_ = true;
+  camera_believed_ = t_s - consistent_since_s_ >= config_.rejoin_after_s;
+  return camera_believed_;
 }
 
 // The propagated state at t_s: integrated on to a later time, or moved back along its velocity
@@ -251,7 +261,7 @@ void VisualInertialOdometry::repropagate_from_window() {
     believed_.pop_front();
   }
   propagate_from(believed_.back());
-  prune_imu(t_n - config_.distrust_rewind_s - 0.1);
+  prune_imu(std::min(believed_.front().x.t_s, t_n - config_.distrust_rewind_s) - 0.1);
 }
 
 // The estimate from a believed state on: its biases, and the IMU samples since integrated on.

@@ -55,7 +55,7 @@ class VisualInertialOdometry : public PoseEstimator {
   };
   void repropagate_from_window();
   void propagate_from(const BelievedState& b);
-  void judge_consistency(double t_s, const WindowStats& w);
+  bool judge_consistency(double t_s, const WindowStats& w);
   NavState dead_reckoned_at(double t_s) const;
   ImuPreintegration preintegrate(double t_from, double t_to, const Vec3& accel_bias,
                                  const Vec3& gyro_bias) const;
@@ -71,7 +71,7 @@ class VisualInertialOdometry : public PoseEstimator {
   std::string init_why_not_ = "no IMU sample yet";
   bool initialised_ = false;
   std::unique_ptr<SlidingWindow> window_;
-  std::deque<ImuSample> imu_;  // since shortly before the oldest believed state
+  std::deque<ImuSample> imu_;  // from shortly before the oldest believed state (or the rewind)
   // The newest state propagated to the last IMU sample, with the window's biases.
   NavState propagated_;
   Vec3 accel_bias_ = Vec3::Zero(), gyro_bias_ = Vec3::Zero();
@@ -85,7 +85,8 @@ class VisualInertialOdometry : public PoseEstimator {
   double distrusted_since_s_ = -1.0;  // when the camera was last stopped being believed
   double consistent_since_s_ = -1.0;  // a window on probation: consistent since (< 0: not)
   std::string distrust_reason_;
-  std::deque<BelievedState> believed_;  // the last estimation.vio.distrust_rewind of them
+  // Since the last trip or blackout: those of the last distrust_rewind, and the one before.
+  std::deque<BelievedState> believed_;
 };
 
 }  // namespace tunnelfly::estimation

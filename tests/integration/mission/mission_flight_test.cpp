@@ -110,7 +110,7 @@ TEST(Mission, StraightTunnelAtOtherSpeeds) {
 // run.track_every_frame_above (1.25 m/s) the front end tracks every 30 Hz frame and the VIO keeps
 // its estimate (straight at 2 m/s, 10 seeds: 9/10 clean, clearance p50 0.08 m; seed 9 drifts
 // 12 cm off the axis and touches, where the stand-in keeps 0.10 m; docs/estimation.md). Seed 2
-// is the population's median.
+// is the population's median (seed 1, the stand-in's seed, passes at 0.029 m).
 TEST(Mission, StraightTunnelAtTwoMetresPerSecond) {
   expect_clean_traverse(fly("straight", 2.0, 1, {"estimator.truth_stand_in=1"}),
                         "straight at 2 m/s, stand-in");

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,10 @@ const sim::World& world(const char* name) {
   // The straight tunnel with uniform grey walls from s = 2 to 4 m (a painted duct section).
   static const sim::World plain_section(sim::resolve_world(TUNNELFLY_PLAIN_SECTION_WORLD));
   const std::string n(name);
-  return n == "straight" ? straight : n == "curved_2" ? curved_2 : plain_section;
+  if (n == "straight") return straight;
+  if (n == "curved_2") return curved_2;
+  if (n == "plain_section") return plain_section;
+  throw std::invalid_argument("mission_vio_test: no world '" + n + "'");
 }
 
 struct VioFlight {

@@ -580,11 +580,40 @@ TEST(VisualInertialOdometry, WithoutFeaturesItIsDegradedThenLost) {
   EXPECT_GE(lost, 5);
 }
 
-// Features that move with the camera (a textureless wall's noise and lighting) say the vehicle
-// stopped while the IMU feels it fly on at 1 m/s: the VIO stops believing the camera, is lost
-// naming why, and dead-reckons on the IMU from its last believed state instead of following the
-// features; once the real features come back, a fresh window believed for rejoin_after makes it
-// ok again.
+// Frames whose features stand still in the image (a textureless wall's noise and lighting, new
+// tracks each time it starts) from frame k on for duration_s, each after the IMU up to it.
+struct FrozenRun {
+  double first_lost_t = -1.0;  // < 0: never lost
+  std::string first_lost_health;
+  double max_error_m = 0.0;
+};
+FrozenRun fly_frozen(Flight& flight, VisualInertialOdometry& vio, int& k, double duration_s) {
+  FrozenRun run;
+  VisualFrame stuck = flight.frame(frame_time(k));
+  for (FeatureObservation& o : stuck.features) o.id += 1000000;  // not the wall's landmarks
+  for (const double t0 = frame_time(k); frame_time(k) < t0 + duration_s; ++k) {
+    const double t = frame_time(k);
+    flight.feed_imu_until(vio, t);
+    stuck.t_s = t;
+    stuck.tracked = static_cast<int>(stuck.features.size());
+    vio.add_frame(stuck);
+    for (FeatureObservation& o : stuck.features) ++o.track_length;
+    flight.frame(t);  // keeps the real tracks' ages for when they come back
+    const PoseEstimate e = vio.estimate(t);
+    run.max_error_m = std::max(run.max_error_m, position_error(e, flight.truth(), t));
+    if (run.first_lost_t < 0.0 && !e.healthy) {
+      run.first_lost_t = t;
+      run.first_lost_health = e.health;
+    }
+  }
+  return run;
+}
+
+// Features that stand still in the image say the vehicle stopped while the IMU feels it fly on at
+// 1 m/s: the VIO stops believing the camera, is lost naming why, and dead-reckons on the IMU from
+// its last believed state instead of following the features; once the real features come back, a
+// fresh window believed for rejoin_after makes it ok again; and a second such section soon after
+// is a second trip from the new believed state, not a rewind to the one before the first.
 TEST(VisualInertialOdometry, FeaturesThatMoveWithTheCameraAreNotBelieved) {
   Flight flight;
   const Truth& truth = flight.truth();
@@ -594,42 +623,36 @@ TEST(VisualInertialOdometry, FeaturesThatMoveWithTheCameraAreNotBelieved) {
   int k = fly_until(flight, vio, t_plain);
   ASSERT_EQ(vio.estimate(frame_time(k - 1)).health, "ok");
 
-  VisualFrame stuck = flight.frame(frame_time(k));
-  double first_lost_t = -1.0, max_error_m = 0.0;
-  for (const double t0 = frame_time(k); frame_time(k) < t0 + 1.0; ++k) {
-    const double t = frame_time(k);
-    flight.feed_imu_until(vio, t);
-    stuck.t_s = t;
-    for (FeatureObservation& o : stuck.features) ++o.track_length;
-    stuck.tracked = static_cast<int>(stuck.features.size());
-    vio.add_frame(stuck);
-    flight.frame(t);  // keeps the real tracks' ages for when they come back
-    const PoseEstimate e = vio.estimate(t);
-    max_error_m = std::max(max_error_m, position_error(e, truth, t));
-    if (first_lost_t < 0.0 && !e.healthy) {
-      first_lost_t = t;
-      EXPECT_NE(e.health.find("contradicts the IMU"), std::string::npos) << e.health;
-    }
-  }
-  ASSERT_GT(first_lost_t, 0.0) << "the frozen features were believed for 1 s";
-  EXPECT_LT(first_lost_t - t_plain, 0.35) << "lost within a few frames";
+  const FrozenRun first = fly_frozen(flight, vio, k, 1.0);
+  ASSERT_GT(first.first_lost_t, 0.0) << "the frozen features were believed for 1 s";
+  EXPECT_NE(first.first_lost_health.find("contradicts the IMU"), std::string::npos)
+      << first.first_lost_health;
+  EXPECT_LT(first.first_lost_t - t_plain, 0.35) << "lost within a few frames";
   // Following the frozen features for a second would leave the estimate ~1 m behind; the IMU
   // alone (exact here) keeps it where the last believed solve left it.
-  EXPECT_LT(max_error_m, 0.05);
+  EXPECT_LT(first.max_error_m, 0.05);
 
-  bool ok_again = false;
-  for (const double t1 = frame_time(k); frame_time(k) < t1 + config.rejoin_after_s + 0.5; ++k) {
-    const double t = frame_time(k);
+  double t_ok = -1.0, error_when_ok_m = 1e9;
+  for (const double t1 = frame_time(k); frame_time(k) < t1 + config.rejoin_after_s + 0.5;) {
+    const double t = frame_time(k++);
     flight.feed_imu_until(vio, t);
     vio.add_frame(flight.frame(t));
     const PoseEstimate e = vio.estimate(t);
+    error_when_ok_m = position_error(e, truth, t);
     if (t - t1 < config.rejoin_after_s - 0.01) {
       EXPECT_FALSE(e.healthy) << "on probation";
     }
-    ok_again = ok_again || e.health == "ok";
+    if (t_ok < 0.0 && e.health == "ok") t_ok = t;
+    if (t_ok > 0.0 && t - t_ok > 0.1) break;  // the next section comes soon after
   }
-  EXPECT_TRUE(ok_again) << "the real features are believed again";
-  EXPECT_LT(position_error(vio.estimate(frame_time(k - 1)), truth, frame_time(k - 1)), 0.05);
+  ASSERT_GT(t_ok, 0.0) << "the real features are believed again";
+  EXPECT_LT(error_when_ok_m, 0.05);
+
+  const double t_second = frame_time(k);
+  const FrozenRun second = fly_frozen(flight, vio, k, 0.5);
+  ASSERT_GT(second.first_lost_t, 0.0) << "the second section was believed";
+  EXPECT_LT(second.first_lost_t - t_second, 0.35);
+  EXPECT_LT(second.max_error_m, 0.05) << "rewound to a state from before the first trip";
 }
 
 TEST(VisualInertialOdometry, AnImuThatStopsIsNotHealthy) {
