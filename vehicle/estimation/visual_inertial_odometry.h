@@ -48,7 +48,6 @@ class VisualInertialOdometry : public PoseEstimator {
 
  private:
   void try_initialise(const ImuSample& sample);
-  void propagate_to(const ImuSample& sample);
   struct BelievedState {
     NavState x;  // at a frame, as its solve left it
     Vec3 accel_bias, gyro_bias;
