@@ -67,19 +67,11 @@ void declare_params(ParamSet& p, FeatureTrackerConfig& c) {
         {k + "min_distance", 1.0, 200.0, "px",
          "Minimum spacing of features at a 752 px wide image (VINS-Mono min_dist 30 for its "
          "752x480 camera); scaled by processed width / 752 (25.5 px at 640, 12.8 px at 320)."});
-  p.add_int(
-      &c.klt_window_ref_px,
-      {k + "klt_window", 5, 61, "px",
-       "Side of the pyramidal KLT window at a 752 px wide image (VINS-Mono 21x21), scaled by "
-       "processed width / 752 to the nearest odd side (9 px at 320), so that it covers the "
-       "angle VINS-Mono's does. Unscaled, 21 px at 320 covers 2.3x that angle, and on a wall "
-       "seen at a grazing angle the flow varies across it: the window's mean flow is not its "
-       "centre's, a bias that drifts the estimate with every tracked frame (straight tunnel "
-       "at 1 m/s, 6 seeds: drift p50 0.76 % at 21 px, 0.47 % at 9 px; at 30 Hz 1.08 / 0.55 %)."});
+  p.add_int(&c.klt_window_px, {k + "klt_window", 5, 61, "px",
+                               "Side of the pyramidal KLT window, odd; VINS-Mono uses 21x21."});
   p.add_int(&c.pyramid_levels,
             {k + "pyramid_levels", 0, 6, "1",
-             "KLT max pyramid level (VINS-Mono 3): reaches ~2^3 x half-window of motion beyond the "
-             "window's prediction, 32 px at 320 px wide (80 px at 752)."});
+             "KLT max pyramid level (VINS-Mono 3): reaches ~2^3 x half-window = 80 px of motion."});
   p.add(&c.corner_quality,
         {k + "corner_quality", 1e-4, 0.5, "1",
          "goodFeaturesToTrack quality level, fraction of the best corner's min eigenvalue "
@@ -119,11 +111,10 @@ void validate(const FeatureTrackerConfig& config) {
            spec.unit);
     }
   }
-}
-
-int klt_window_px(int reference_px, int processed_width) {
-  const double scaled = reference_px * processed_width / kReferenceWidthPx;
-  return std::max(5, 2 * static_cast<int>(std::lround((scaled - 1.0) / 2.0)) + 1);
+  if (config.klt_window_px % 2 == 0) {
+    fail("FeatureTrackerConfig: estimation.features.klt_window = " +
+         std::to_string(config.klt_window_px) + " must be odd");
+  }
 }
 
 struct FeatureTracker::Impl {
@@ -141,7 +132,7 @@ struct FeatureTracker::Impl {
   cv::Mat prepare(const GreyFrame& frame) const;
   std::vector<cv::Mat> pyramid(const cv::Mat& image) const;
   std::vector<cv::Point2f> seed_points(const std::vector<FeaturePrediction>& predictions,
-                                       const cv::Size& size, std::vector<uchar>* in_view) const;
+                                       const cv::Size& size) const;
   std::vector<cv::Point2f> track_klt(const std::vector<cv::Mat>& current, const cv::Size& size,
                                      const std::vector<FeaturePrediction>& predictions);
   void reject_with_fundamental(std::vector<cv::Point2f>* previous_points,
@@ -169,13 +160,11 @@ void FeatureTracker::Impl::check_frame(const GreyFrame& frame) const {
          ", fy = " + text::significant3(k.fy) + " must be > 0 (used by the RANSAC)");
   }
   const int processed_w = k.width / config.downscale, processed_h = k.height / config.downscale;
-  const int window = klt_window_px(config.klt_window_ref_px, processed_w);
-  if (processed_w < window || processed_h < window) {
+  if (processed_w < config.klt_window_px || processed_h < config.klt_window_px) {
     fail("FeatureTracker::track: frame " + size_text(k.width, k.height) + " at downscale " +
          std::to_string(config.downscale) + " is " + size_text(processed_w, processed_h) +
-         ", smaller than the KLT window of " + std::to_string(window) +
-         " px (estimation.features.klt_window = " + std::to_string(config.klt_window_ref_px) +
-         " at 752 px)");
+         ", smaller than estimation.features.klt_window = " + std::to_string(config.klt_window_px) +
+         " px");
   }
   if (!std::isfinite(frame.t_s)) fail("FeatureTracker::track: frame.t_s is not finite");
   if (!has_previous) return;
@@ -210,34 +199,26 @@ cv::Mat FeatureTracker::Impl::prepare(const GreyFrame& frame) const {
 std::vector<cv::Mat> FeatureTracker::Impl::pyramid(const cv::Mat& image) const {
   // Built once per frame and reused as the next frame's previous pyramid.
   std::vector<cv::Mat> levels;
-  const int side = klt_window_px(config.klt_window_ref_px, image.cols);
-  cv::buildOpticalFlowPyramid(image, levels, cv::Size(side, side), config.pyramid_levels, true);
+  cv::buildOpticalFlowPyramid(image, levels, cv::Size(config.klt_window_px, config.klt_window_px),
+                              config.pyramid_levels, true);
   return levels;
 }
 
-// KLT's starting points in the current image: each feature's prediction where there is one, else
-// where it was. *in_view is 0 for a feature predicted outside the image: it left the view, and a
-// search where it was would only find some other texture (a false track the window must reject).
+// KLT's starting points in the current image: each feature's prediction where there is one inside
+// the image, else where it was.
 std::vector<cv::Point2f> FeatureTracker::Impl::seed_points(
-    const std::vector<FeaturePrediction>& predictions, const cv::Size& size,
-    std::vector<uchar>* in_view) const {
+    const std::vector<FeaturePrediction>& predictions, const cv::Size& size) const {
   std::vector<cv::Point2f> seeds = tracks.points;
-  in_view->assign(tracks.size(), 1);
   if (predictions.empty()) return seeds;
   std::unordered_map<int64_t, cv::Point2f> by_id;
   for (const FeaturePrediction& p : predictions) {
-    by_id[p.id] = cv::Point2f(static_cast<float>(p.u_px / downscale()),
-                              static_cast<float>(p.v_px / downscale()));
+    const cv::Point2f q(static_cast<float>(p.u_px / downscale()),
+                        static_cast<float>(p.v_px / downscale()));
+    if (q.x >= 0.0f && q.y >= 0.0f && q.x < size.width && q.y < size.height) by_id[p.id] = q;
   }
   for (size_t i = 0; i < tracks.size(); ++i) {
     const auto it = by_id.find(tracks.ids[i]);
-    if (it == by_id.end()) continue;
-    const cv::Point2f& q = it->second;
-    if (q.x >= 0.0f && q.y >= 0.0f && q.x < size.width && q.y < size.height) {
-      seeds[i] = q;
-    } else {
-      (*in_view)[i] = 0;
-    }
+    if (it != by_id.end()) seeds[i] = it->second;
   }
   return seeds;
 }
@@ -249,12 +230,10 @@ std::vector<cv::Point2f> FeatureTracker::Impl::track_klt(
     const std::vector<FeaturePrediction>& predictions) {
   std::vector<cv::Point2f> previous_points = tracks.points;
   if (tracks.size() == 0) return previous_points;
-  std::vector<uchar> in_view;
-  std::vector<cv::Point2f> current_points = seed_points(predictions, size, &in_view);
+  std::vector<cv::Point2f> current_points = seed_points(predictions, size);
   std::vector<uchar> status;
   std::vector<float> error;
-  const int side = klt_window_px(config.klt_window_ref_px, size.width);
-  const cv::Size window(side, side);
+  const cv::Size window(config.klt_window_px, config.klt_window_px);
   cv::calcOpticalFlowPyrLK(
       previous_pyramid, current, previous_points, current_points, status, error, window,
       config.pyramid_levels,
@@ -281,7 +260,7 @@ std::vector<cv::Point2f> FeatureTracker::Impl::track_klt(
     const cv::Point2f& p = current_points[i];
     const bool inside = p.x >= kBorderPx && p.y >= kBorderPx && p.x < size.width - kBorderPx &&
                         p.y < size.height - kBorderPx;
-    status[i] = status[i] && inside && in_view[i];
+    status[i] = status[i] && inside;
   }
   tracks.points = current_points;
   tracks.keep(status, &previous_points);
