@@ -67,11 +67,19 @@ void declare_params(ParamSet& p, FeatureTrackerConfig& c) {
         {k + "min_distance", 1.0, 200.0, "px",
          "Minimum spacing of features at a 752 px wide image (VINS-Mono min_dist 30 for its "
          "752x480 camera); scaled by processed width / 752 (25.5 px at 640, 12.8 px at 320)."});
-  p.add_int(&c.klt_window_px, {k + "klt_window", 5, 61, "px",
-                               "Side of the pyramidal KLT window, odd; VINS-Mono uses 21x21."});
+  p.add_int(
+      &c.klt_window_ref_px,
+      {k + "klt_window", 5, 61, "px",
+       "Side of the pyramidal KLT window at a 752 px wide image (VINS-Mono 21x21), scaled by "
+       "processed width / 752 to the nearest odd side (9 px at 320), so that it covers the "
+       "angle VINS-Mono's does. Unscaled, 21 px at 320 covers 2.3x that angle, and on a wall "
+       "seen at a grazing angle the flow varies across it: the window's mean flow is not its "
+       "centre's, a bias that drifts the estimate with every tracked frame (straight tunnel "
+       "at 1 m/s, 6 seeds: drift p50 0.76 % at 21 px, 0.47 % at 9 px; at 30 Hz 1.08 / 0.55 %)."});
   p.add_int(&c.pyramid_levels,
             {k + "pyramid_levels", 0, 6, "1",
-             "KLT max pyramid level (VINS-Mono 3): reaches ~2^3 x half-window = 80 px of motion."});
+             "KLT max pyramid level (VINS-Mono 3): reaches ~2^3 x half-window of motion beyond the "
+             "window's prediction, 32 px at 320 px wide (80 px at 752)."});
   p.add(&c.corner_quality,
         {k + "corner_quality", 1e-4, 0.5, "1",
          "goodFeaturesToTrack quality level, fraction of the best corner's min eigenvalue "
@@ -111,10 +119,11 @@ void validate(const FeatureTrackerConfig& config) {
            spec.unit);
     }
   }
-  if (config.klt_window_px % 2 == 0) {
-    fail("FeatureTrackerConfig: estimation.features.klt_window = " +
-         std::to_string(config.klt_window_px) + " must be odd");
-  }
+}
+
+int klt_window_px(int reference_px, int processed_width) {
+  const double scaled = reference_px * processed_width / kReferenceWidthPx;
+  return std::max(5, 2 * static_cast<int>(std::lround((scaled - 1.0) / 2.0)) + 1);
 }
 
 struct FeatureTracker::Impl {
@@ -160,11 +169,13 @@ void FeatureTracker::Impl::check_frame(const GreyFrame& frame) const {
          ", fy = " + text::significant3(k.fy) + " must be > 0 (used by the RANSAC)");
   }
   const int processed_w = k.width / config.downscale, processed_h = k.height / config.downscale;
-  if (processed_w < config.klt_window_px || processed_h < config.klt_window_px) {
+  const int window = klt_window_px(config.klt_window_ref_px, processed_w);
+  if (processed_w < window || processed_h < window) {
     fail("FeatureTracker::track: frame " + size_text(k.width, k.height) + " at downscale " +
          std::to_string(config.downscale) + " is " + size_text(processed_w, processed_h) +
-         ", smaller than estimation.features.klt_window = " + std::to_string(config.klt_window_px) +
-         " px");
+         ", smaller than the KLT window of " + std::to_string(window) +
+         " px (estimation.features.klt_window = " + std::to_string(config.klt_window_ref_px) +
+         " at 752 px)");
   }
   if (!std::isfinite(frame.t_s)) fail("FeatureTracker::track: frame.t_s is not finite");
   if (!has_previous) return;
@@ -199,8 +210,8 @@ cv::Mat FeatureTracker::Impl::prepare(const GreyFrame& frame) const {
 std::vector<cv::Mat> FeatureTracker::Impl::pyramid(const cv::Mat& image) const {
   // Built once per frame and reused as the next frame's previous pyramid.
   std::vector<cv::Mat> levels;
-  cv::buildOpticalFlowPyramid(image, levels, cv::Size(config.klt_window_px, config.klt_window_px),
-                              config.pyramid_levels, true);
+  const int side = klt_window_px(config.klt_window_ref_px, image.cols);
+  cv::buildOpticalFlowPyramid(image, levels, cv::Size(side, side), config.pyramid_levels, true);
   return levels;
 }
 
@@ -233,7 +244,8 @@ std::vector<cv::Point2f> FeatureTracker::Impl::track_klt(
   std::vector<cv::Point2f> current_points = seed_points(predictions, size);
   std::vector<uchar> status;
   std::vector<float> error;
-  const cv::Size window(config.klt_window_px, config.klt_window_px);
+  const int side = klt_window_px(config.klt_window_ref_px, size.width);
+  const cv::Size window(side, side);
   cv::calcOpticalFlowPyrLK(
       previous_pyramid, current, previous_points, current_points, status, error, window,
       config.pyramid_levels,

@@ -23,10 +23,11 @@ namespace tunnelfly::estimation {
 struct FeatureTrackerConfig {
   int max_features = 150;             // VINS-Mono max_cnt
   double min_distance_ref_px = 30.0;  // VINS-Mono min_dist at 752 px width; scaled by width/752
-  int klt_window_px = 21;             // KLT search window side (odd)
-  int pyramid_levels = 3;             // KLT max pyramid level (0 = no pyramid)
-  double corner_quality = 0.01;       // goodFeaturesToTrack quality level, fraction of best corner
-  double ransac_threshold_px = 1.0;   // VINS-Mono F_THRESHOLD, in the 460 px virtual camera
+  int klt_window_ref_px =
+      21;                  // VINS-Mono's KLT window side at 752 px width; scaled like min_distance
+  int pyramid_levels = 3;  // KLT max pyramid level (0 = no pyramid)
+  double corner_quality = 0.01;      // goodFeaturesToTrack quality level, fraction of best corner
+  double ransac_threshold_px = 1.0;  // VINS-Mono F_THRESHOLD, in the 460 px virtual camera
   double ransac_confidence = 0.99;
   int flow_back = 1;              // 1: forward-backward KLT consistency check (VINS-Fusion)
   double flow_back_max_px = 0.5;  // largest round-trip error kept [px, full resolution]
@@ -36,8 +37,12 @@ struct FeatureTrackerConfig {
 
 // Declares every field under "estimation.features.*" with default, range, unit and reasoning.
 void declare_params(ParamSet& params, FeatureTrackerConfig& config);
-// Checks what a single range cannot (odd window); throws std::invalid_argument naming the key.
+// Checks every value against its range; throws std::invalid_argument naming the key.
 void validate(const FeatureTrackerConfig& config);
+
+// The KLT window side on an image processed at this width: the reference side scaled by
+// width / 752 to the nearest odd size, at least 5 (9 px at 320 for VINS-Mono's 21).
+int klt_window_px(int reference_px, int processed_width);
 
 struct FeatureTrackResult {
   double t_s = 0.0;

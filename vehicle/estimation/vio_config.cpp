@@ -106,6 +106,14 @@ void declare_health(ParamSet& p, const std::string& k, VioConfig& c) {
          "such solve moved them 12.8-74.8 mm (15 flights at 0.5-2 m/s); a correct estimate on "
          "an unseen generated world (gen-seed 27182, world 58) had one solve at chi2 30 that "
          "moved them 1.2 mm. Normal flights: 1.5 mm p50, 27 mm at most (at low chi2)."});
+  p.add(&c.consistency_reproj_px,
+        {k + "consistency_reproj_px", 0.5, 100.0, "px",
+         "After a solve, the RMS reprojection error of the newest frame's landmark observations "
+         "above this, with a placed frame moved more than consistency_shift, is a contradiction "
+         "too: the few false features a 9 px KLT window keeps on a textureless wall pull the "
+         "window 2-11 cm with 4-9 px of error while the IMU chi2 stays under consistency_chi2. "
+         "Normal flights: at most 1.1 px with such a shift over the catalogue at 1 m/s and "
+         "straight at 0.5-2 m/s (24 flights); 3.3 px at 2.5 m/s in the blur."});
   p.add(&c.distrust_rewind_s,
         {k + "distrust_rewind", 0.0, 1.0, "s",
          "When the camera stops being believed, the estimate dead-reckons from the believed state "

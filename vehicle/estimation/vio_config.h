@@ -26,14 +26,15 @@ struct VioConfig {
   // Static initialisation while holding still before the mission.
   StaticInitConfig init;
   // Health.
-  int min_features = 12;              // fewer visual constraints in a frame: degraded (IMU only)
-  double lost_after_s = 0.5;          // degraded for longer: lost (the mission stops or holds)
-  double frame_timeout_s = 0.3;       // no camera frame for longer: degraded
-  double imu_timeout_s = 0.05;        // no IMU sample for longer: lost
-  double consistency_chi2 = 20.0;     // window IMU chi2 above, and a placed frame moved more than
+  int min_features = 12;               // fewer visual constraints in a frame: degraded (IMU only)
+  double lost_after_s = 0.5;           // degraded for longer: lost (the mission stops or holds)
+  double frame_timeout_s = 0.3;        // no camera frame for longer: degraded
+  double imu_timeout_s = 0.05;         // no IMU sample for longer: lost
+  double consistency_chi2 = 20.0;      // window IMU chi2 above, and a placed frame moved more than
   double consistency_shift_m = 0.005;  // this: the camera is not believed (lost)
-  double distrust_rewind_s = 0.2;     // then dead-reckon from the believed state this long before
-  double rejoin_after_s = 1.0;        // a restarted window consistent this long is believed again
+  double consistency_reproj_px = 3.0;  // or the newest frame's reprojection RMS above, likewise
+  double distrust_rewind_s = 0.2;      // then dead-reckon from the believed state this long before
+  double rejoin_after_s = 1.0;         // a restarted window consistent this long is believed again
 };
 
 void declare_params(ParamSet& params, VioConfig& config);

@@ -181,6 +181,40 @@ void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
              text::significant3(w.max_frame_shift_m) + " iters=" + std::to_string(w.iterations));
 }
 
+// Whether the believed window has been starved of observations too long. Leaky: the time after
+// a starved frame adds, the time after a good one pays it back, so the occasional good frame in a
+// blur (2.5 m/s: 5-14 observations per frame) or among a textureless wall's few false tracks
+// does not restart the count as it restarts the health's degraded clock. Counted only while the
+// camera is believed; a probation has its own test (judge_consistency).
+bool VisualInertialOdometry::count_starvation(double t_s, const WindowStats& w) {
+  const double dt = last_judged_t_s_ < 0.0 ? 0.0 : t_s - last_judged_t_s_;
+  last_judged_t_s_ = t_s;
+  const bool was_starved = last_starved_;
+  last_starved_ = w.newest_constraints < config_.min_features;
+  if (!camera_believed_) {
+    starved_debt_s_ = 0.0;
+    starved_since_s_ = -1.0;
+    return false;
+  }
+  starved_debt_s_ = was_starved ? starved_debt_s_ + dt : std::max(0.0, starved_debt_s_ - dt);
+  if (starved_debt_s_ == 0.0) starved_since_s_ = -1.0;
+  if (starved_since_s_ < 0.0 && starved_debt_s_ > 0.0) starved_since_s_ = t_s;
+  return starved_debt_s_ > config_.lost_after_s;
+}
+
+// The camera is no longer believed: dead-reckon on the IMU from the oldest believed state kept
+// (the solves just before may have begun to follow false features already; at 1.5 m/s the one
+// before a trip carried 12.6), and the next frame starts a fresh window on probation.
+void VisualInertialOdometry::stop_believing_camera(double t_s, const std::string& reason) {
+  if (!believed_.empty()) propagate_from(believed_.front());
+  believed_.clear();  // from before the trip: a later trip must not rewind to them
+  camera_believed_ = false;
+  distrusted_since_s_ = t_s;
+  distrust_reason_ = reason;
+  restart_window_ = true;
+  consistent_since_s_ = -1.0;
+}
+
 // A solve that leaves the window's IMU factors far outside their noise means the features
 // contradict the IMU: on a textureless wall the front end's "features" are sensor noise and
 // lighting that move with the camera, so they say the vehicle stands still while it flies on.
@@ -190,22 +224,28 @@ void VisualInertialOdometry::add_frame(const VisualFrame& frame) {
 // stayed consistent with enough observations for estimation.vio.rejoin_after. Returns whether the
 // estimate follows this solve.
 bool VisualInertialOdometry::judge_consistency(double t_s, const WindowStats& w) {
-  const bool contradicts = w.window_imu_chi2 > config_.consistency_chi2;
+  const bool imu_disagrees = w.window_imu_chi2 > config_.consistency_chi2;
+  const bool reprojection_disagrees = w.reprojection_rms_px > config_.consistency_reproj_px;
+  const bool contradicts = imu_disagrees || reprojection_disagrees;
   // A believed window trips only if the solve also moved frames it had already placed: on a
   // correct estimate one solve can spike in chi2 alone (the fresh set's world 58: 30, moving
   // them 1.2 mm), while the textureless wall drags them 13-75 mm on its first.
   const bool trips = contradicts && w.max_frame_shift_m > config_.consistency_shift_m;
+  const bool starved = count_starvation(t_s, w);
   if (camera_believed_ && trips) {
-    // The solves just before may have begun to follow the false features already (at 1.5 m/s
-    // the one before carried 12.6): dead-reckon from the oldest state kept.
-    if (!believed_.empty()) propagate_from(believed_.front());
-    believed_.clear();  // from before the trip: a later trip must not rewind to them
-    camera_believed_ = false;
-    distrusted_since_s_ = t_s;
-    distrust_reason_ = "the camera contradicts the IMU (window chi2 " +
-                       text::significant3(w.window_imu_chi2) + " > " +
-                       text::significant3(config_.consistency_chi2) + ", placed frames moved " +
-                       text::significant3(w.max_frame_shift_m) + " m)";
+    const std::string why = imu_disagrees
+                                ? "window chi2 " + text::significant3(w.window_imu_chi2) + " > " +
+                                      text::significant3(config_.consistency_chi2)
+                                : "newest frame's reprojection RMS " +
+                                      text::significant3(w.reprojection_rms_px) + " px > " +
+                                      text::significant3(config_.consistency_reproj_px) + " px";
+    stop_believing_camera(t_s, "the camera contradicts the IMU (" + why + ", placed frames moved " +
+                                   text::significant3(w.max_frame_shift_m) + " m)");
+  } else if (camera_believed_ && starved) {
+    stop_believing_camera(t_s, "fewer than " + std::to_string(config_.min_features) +
+                                   " landmark observations per frame for " +
+                                   text::significant3(t_s - starved_since_s_) + " s");
+    return false;  // the next frame starts a fresh window
   }
   if (camera_believed_) return true;
   // On probation any contradiction starts a fresh window; the probation needs the IMU's

@@ -55,6 +55,8 @@ class VisualInertialOdometry : public PoseEstimator {
   void repropagate_from_window();
   void propagate_from(const BelievedState& b);
   bool judge_consistency(double t_s, const WindowStats& w);
+  bool count_starvation(double t_s, const WindowStats& w);
+  void stop_believing_camera(double t_s, const std::string& reason);
   NavState dead_reckoned_at(double t_s) const;
   ImuPreintegration preintegrate(double t_from, double t_to, const Vec3& accel_bias,
                                  const Vec3& gyro_bias) const;
@@ -78,6 +80,11 @@ class VisualInertialOdometry : public PoseEstimator {
   int last_constraints_ = 0;
   double last_reprojection_rms_px_ = -1.0;
   double degraded_since_s_ = -1.0;  // < 0: not degraded
+  // The leaky starvation count (count_starvation).
+  double starved_since_s_ = -1.0;  // the count is above zero since (< 0: it is zero)
+  double starved_debt_s_ = 0.0;    // starved frames' time less good frames' time [s]
+  double last_judged_t_s_ = -1.0;
+  bool last_starved_ = false;
   // The consistency of camera and IMU (judge_consistency).
   bool camera_believed_ = true;
   bool restart_window_ = false;       // the next frame starts a window on probation

@@ -32,9 +32,9 @@ VehicleConfig vio_config(std::vector<std::string> extra = {}) {
   return config;
 }
 
-MissionOptions options(uint64_t seed) {
+MissionOptions options(uint64_t seed, double speed_mps) {
   MissionOptions o;
-  o.flight.speed_mps = 1.0;
+  o.flight.speed_mps = speed_mps;
   o.flight.seed = seed;
   o.auto_confirm = true;
   return o;
@@ -58,8 +58,9 @@ struct VioFlight {
   bool was_degraded = false, was_lost = false;
 };
 
-VioFlight fly(const char* world_name, uint64_t seed, std::vector<std::string> extra = {}) {
-  MissionFlight flight(world(world_name), vio_config(std::move(extra)), options(seed));
+VioFlight fly(const char* world_name, uint64_t seed, std::vector<std::string> extra = {},
+              double speed_mps = 1.0) {
+  MissionFlight flight(world(world_name), vio_config(std::move(extra)), options(seed, speed_mps));
   EXPECT_NE(flight.vio(), nullptr) << "estimator.truth_stand_in=0 flies the VIO";
   VioFlight out;
   double sum2 = 0.0;
@@ -147,6 +148,20 @@ TEST(VioMission, ATexturelessWallSectionIsASafeStopOnTheImu) {
   EXPECT_EQ(f.result.flight.outcome, "aborted") << f.result.failure_reason;
   EXPECT_TRUE(f.was_lost);
   EXPECT_NE(f.result.abort_reason.find("contradicts the IMU"), std::string::npos)
+      << f.result.abort_reason;
+  EXPECT_EQ(f.result.flight.wall_contacts, 0) << f.result.failure_reason;
+  EXPECT_LT(f.position_rmse_m, kMaxPositionRmseM) << "the stop is flown on a pose, not a guess";
+}
+
+// The same wall at 2 m/s, seed 4: the 9 px KLT window keeps only a few of the wall's false
+// features, too few to lift the window's IMU chi2 over its gate while they drag it 2-11 cm. Their
+// reprojection error (5.1 px against at most 1.1 px in normal flight) stops the camera being
+// believed 0.5 s before the chi2 gate would. Without that gate this flight struck the wall at
+// 1.5 m/s (docs/estimation.md; over 10 seeds at 2 m/s: 2 crashes without it, 10 safe stops with).
+TEST(VioMission, AFewFalseFeaturesOnATexturelessWallAreASafeStop) {
+  const VioFlight f = fly("plain_section", 4, {}, 2.0);
+  EXPECT_EQ(f.result.flight.outcome, "aborted") << f.result.failure_reason;
+  EXPECT_NE(f.result.abort_reason.find("reprojection RMS"), std::string::npos)
       << f.result.abort_reason;
   EXPECT_EQ(f.result.flight.wall_contacts, 0) << f.result.failure_reason;
   EXPECT_LT(f.position_rmse_m, kMaxPositionRmseM) << "the stop is flown on a pose, not a guess";

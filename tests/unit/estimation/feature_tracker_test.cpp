@@ -12,6 +12,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace tunnelfly::estimation {
@@ -145,12 +146,14 @@ TEST(FeatureTracker, SubPixelTranslationKeepsNearlyAllFeaturesAndMeasuresTheShif
     previous_total = r.total;
   }
   // Per-feature motion error: CLAHE's fixed tiles and 8-bit rounding make each frame's intensities
-  // differ slightly from a pure shift, so single features err by up to ~0.2 px.
+  // differ slightly from a pure shift. The 9 px window (VINS-Mono's 21 px scaled to 320 px) sums
+  // 81 pixels, so single features err by up to ~0.35 px (~0.2 px over the unscaled 21 px window's
+  // 441: the scaled window trades this noise for less bias on slanted walls, docs/estimation.md).
   const double mean_error = error_sum / comparisons;
   std::printf("per-feature shift error: mean %.3f px, max %.3f px over %d tracks\n", mean_error,
               max_error, comparisons);
   EXPECT_LT(mean_error, 0.05);
-  EXPECT_LT(max_error, 0.3);
+  EXPECT_LT(max_error, 0.4);
   // Ten frames of survivors: the average feature has been seen for most of the run.
   EXPECT_GT(tracker.features().front().track_length, 10);
 }
@@ -165,7 +168,7 @@ TEST(FeatureTracker, DownscaledTrackingReportsFullResolutionFlow) {
   EXPECT_NEAR(r.mean_flow_px, std::hypot(1.2, 0.8), 0.1);
 }
 
-// A jump beyond KLT's reach (pyramid level 3 with a 21 px window reaches ~80 px; 150 px is lost)
+// A jump beyond KLT's reach (pyramid level 3 with the 9 px window reaches ~32 px; 150 px is lost)
 // is tracked when the estimator predicts where each feature went, and only then.
 TEST(FeatureTracker, APredictedJumpBeyondTheSearchRangeIsTracked) {
   const double jump_px = 150.0;
@@ -184,7 +187,23 @@ TEST(FeatureTracker, APredictedJumpBeyondTheSearchRangeIsTracked) {
   EXPECT_LT(without.tracked, first / 10);
   // Features that moved out of the image cannot be tracked: about 150 / 320 of them left.
   EXPECT_GT(with.tracked, first / 3);
-  EXPECT_NEAR(with.mean_flow_px, jump_px, 0.5);
+  // Each feature predicted inside the image is found where it went. (One predicted outside is
+  // searched where it was and can lock onto other texture, a false track left to the RANSAC and
+  // the window; dropping those measured worse in flight, docs/estimation.md.)
+  std::unordered_map<int64_t, double> predicted_u;
+  for (const FeaturePrediction& p : predictions) predicted_u[p.id] = p.u_px;
+  // Within a pixel each (a false lock is tens of pixels off), a quarter of one typically (the
+  // 9 px window over CLAHE tiles and 8-bit rounding measures 0.1 px).
+  std::vector<double> errors;
+  for (const TrackedFeature& f : seeded.features()) {
+    const auto it = predicted_u.find(f.id);
+    if (it == predicted_u.end() || it->second >= moved.intrinsics.width) continue;
+    errors.push_back(std::abs(f.u_px - it->second));
+    EXPECT_LT(errors.back(), 1.0) << "feature " << f.id << " at u = " << f.u_px;
+  }
+  ASSERT_GT(static_cast<int>(errors.size()), first / 3);
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 0.25);
 }
 
 TEST(FeatureTracker, MotionBlurTracksFewerThanASharpFrame) {
@@ -285,7 +304,8 @@ TEST(FeatureTracker, RejectsBadFramesNamingTheProblem) {
   no_focal.intrinsics.fx = 0.0;
   EXPECT_NE(track_error(tracker, no_focal).find("fx = 0"), std::string::npos);
 
-  EXPECT_NE(track_error(tracker, make_frame(0.0, 16, 16)).find("klt_window = 21"),
+  EXPECT_NE(track_error(tracker, make_frame(0.0, 4, 4))
+                .find("smaller than the KLT window of 5 px (estimation.features.klt_window = 21"),
             std::string::npos);
 
   ASSERT_EQ(track_error(tracker, textured(1.0, 0.0, 0.0)), "");
@@ -296,6 +316,19 @@ TEST(FeatureTracker, RejectsBadFramesNamingTheProblem) {
             std::string::npos);
   // The failed calls changed nothing: tracking carries on.
   EXPECT_GT(tracker.track(textured(1.1, 0.3, 0.0)).tracked, 100);
+}
+
+// VINS-Mono's 21 px window is for a 752 px image: the tracker scales it with the processed width
+// to the nearest odd side, so it covers the same angle at any resolution.
+TEST(FeatureTrackerConfig, KltWindowScalesWithTheImageWidthToAnOddSide) {
+  EXPECT_EQ(klt_window_px(21, 752), 21);
+  EXPECT_EQ(klt_window_px(21, 320), 9);    // 8.94
+  EXPECT_EQ(klt_window_px(21, 640), 17);   // 17.9
+  EXPECT_EQ(klt_window_px(21, 1128), 31);  // 31.5
+  EXPECT_EQ(klt_window_px(21, 160), 5);    // 4.5, and never below 5
+  for (int width = 16; width <= 2048; width += 7) {
+    EXPECT_EQ(klt_window_px(21, width) % 2, 1) << width;
+  }
 }
 
 std::string config_error(const FeatureTrackerConfig& config) {
@@ -326,8 +359,8 @@ TEST(FeatureTrackerConfig, DeclaresEveryKeyAndRejectsOutOfRange) {
             std::string::npos)
       << config_error(bad);
   bad = FeatureTrackerConfig{};
-  bad.klt_window_px = 20;
-  EXPECT_NE(config_error(bad).find("klt_window = 20 must be odd"), std::string::npos);
+  bad.klt_window_ref_px = 62;
+  EXPECT_NE(config_error(bad).find("klt_window = 62 is outside [5, 61]"), std::string::npos);
   bad = FeatureTrackerConfig{};
   bad.downscale = 8;
   EXPECT_NE(config_error(bad).find("downscale = 8"), std::string::npos);

@@ -580,6 +580,61 @@ TEST(VisualInertialOdometry, WithoutFeaturesItIsDegradedThenLost) {
   EXPECT_GE(lost, 5);
 }
 
+// Too few observations, now and then one frame with enough (2.5 m/s blur, or a textureless wall
+// whose few false tracks the window still follows): the window is not believed once the starved
+// frames' time, less the good frames' time, exceeds lost_after. Each good frame used to restart
+// the count, so the estimate was never lost and followed the window into the wall.
+TEST(VisualInertialOdometry, MostlyStarvedFramesStopTheCameraBeingBelieved) {
+  Flight flight;
+  const VioConfig config;
+  VisualInertialOdometry vio(config, flight.truth().state(0.0).p_world_body, 0.0);
+  int k = fly_until(flight, vio, 3.0);
+  ASSERT_EQ(vio.estimate(frame_time(k - 1)).health, "ok");
+
+  // Three starved frames in four from here, for 5 s: lost after about 1 s, then 4 s on
+  // probation, which must not count against the window believed afterwards.
+  const double t0 = frame_time(k);
+  double first_lost_t = -1.0;
+  std::string lost_health;
+  for (int i = 0; frame_time(k) < t0 + 5.0; ++k, ++i) {
+    const double t = frame_time(k);
+    flight.feed_imu_until(vio, t);
+    VisualFrame frame = flight.frame(t);
+    if (i % 4 != 3) {
+      frame.features.clear();
+      frame.tracked = 0;
+    }
+    vio.add_frame(frame);
+    const PoseEstimate e = vio.estimate(t);
+    if (first_lost_t < 0.0 && !e.healthy) {
+      first_lost_t = t;
+      lost_health = e.health;
+    }
+  }
+  ASSERT_GT(first_lost_t, 0.0) << "never lost";
+  // The count grows by 3 - 1 frame intervals every 4: lost_after is reached after 2 lost_after.
+  EXPECT_NEAR(first_lost_t - t0, 2.0 * config.lost_after_s, 2.5 / kFrameRateHz) << lost_health;
+  EXPECT_TRUE(starts_with(lost_health, "lost: fewer than 12 landmark observations per frame"))
+      << lost_health;
+
+  // Seeing again: believed once a fresh window has been consistent for rejoin_after.
+  const double t_seeing = frame_time(k);
+  double first_ok_t = -1.0;
+  for (; frame_time(k) < t_seeing + 3.0 && first_ok_t < 0.0; ++k) {
+    flight.feed_imu_until(vio, frame_time(k));
+    vio.add_frame(flight.frame(frame_time(k)));
+    if (vio.estimate(frame_time(k)).health == "ok") first_ok_t = frame_time(k);
+  }
+  ASSERT_GT(first_ok_t, 0.0) << "never believed again";
+  EXPECT_GE(first_ok_t - t_seeing, config.rejoin_after_s - 1e-9);
+  EXPECT_LT(position_error(vio.estimate(first_ok_t), flight.truth(), first_ok_t), 0.05);
+  for (; frame_time(k) < first_ok_t + 1.0; ++k) {  // and stays believed while it sees
+    flight.feed_imu_until(vio, frame_time(k));
+    vio.add_frame(flight.frame(frame_time(k)));
+    EXPECT_EQ(vio.estimate(frame_time(k)).health, "ok") << "at t = " << frame_time(k);
+  }
+}
+
 // Frames whose features stand still in the image (a textureless wall's noise and lighting, new
 // tracks each time it starts) from frame k on for duration_s, each after the IMU up to it.
 struct FrozenRun {
