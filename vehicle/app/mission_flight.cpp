@@ -174,6 +174,10 @@ void MissionFlight::judge_step() {
 bool MissionFlight::finished() {
   const double t = now_s();
   const MissionState s = mission().state();
+  // The state the first contact came in (found at the end of its step), for the failure reason:
+  // the state the flight ends in is often HOVER or ABORT, long after.
+  if (first_contact_state_.empty() && !vehicle_.physics().contacts().empty())
+    first_contact_state_ = to_string(s);
   if (vehicle_.crashed()) {
     result_.flight.outcome = "crash";
     return true;
@@ -219,15 +223,15 @@ std::string MissionFlight::failure_reason(const MissionResult& r) const {
   if (r.flight.outcome == "aborted") return r.abort_reason;
   if (r.flight.outcome == "contact" || r.flight.outcome == "crash") {
     const auto& contacts = vehicle_.physics().contacts();
-    std::string why = std::to_string(contacts.size()) + " wall contact(s) in " + r.state_reached;
+    std::string why = std::to_string(contacts.size()) + " wall contact(s)";
     if (!contacts.empty()) {
       const sim::ContactEvent& c = contacts.front();
-      why += ", first at t = " + text::significant3(c.t_s) +
+      why += ", the first in " + first_contact_state_ + " at t = " + text::significant3(c.t_s) +
              " s, s = " + text::significant3(world_.section(c.p_world).s) + " m along the axis, " +
              text::significant3(c.normal_speed_mps) + " m/s into the wall (part " +
              std::to_string(c.part) + ")";
     }
-    return why;
+    return why + "; the flight ended in " + r.state_reached;
   }
   if (r.flight.outcome == "timeout") {
     return "mission time limit " + text::significant3(config_.run.mission_time_limit_s) + " s in " +

@@ -135,6 +135,7 @@ class MissionFlight {
   double t_done_candidate_ = -1.0;
   Vec3 progress_anchor_ = Vec3::Zero();
   double progress_anchor_t_ = 0.0;
+  std::string first_contact_state_;  // the mission state when the first contact was found
   bool over_ = false;
   std::chrono::steady_clock::time_point wall_start_;
 };
