@@ -23,11 +23,10 @@ namespace tunnelfly::estimation {
 struct FeatureTrackerConfig {
   int max_features = 150;             // VINS-Mono max_cnt
   double min_distance_ref_px = 30.0;  // VINS-Mono min_dist at 752 px width; scaled by width/752
-  int klt_window_ref_px =
-      21;                  // VINS-Mono's KLT window side at 752 px width; scaled like min_distance
-  int pyramid_levels = 3;  // KLT max pyramid level (0 = no pyramid)
-  double corner_quality = 0.01;      // goodFeaturesToTrack quality level, fraction of best corner
-  double ransac_threshold_px = 1.0;  // VINS-Mono F_THRESHOLD, in the 460 px virtual camera
+  int klt_window_ref_px = 21;         // VINS-Mono's KLT side at 752 px; scaled like min_distance
+  int pyramid_levels = 3;             // KLT max pyramid level (0 = no pyramid)
+  double corner_quality = 0.01;       // goodFeaturesToTrack quality level, fraction of best corner
+  double ransac_threshold_px = 1.0;   // VINS-Mono F_THRESHOLD, in the 460 px virtual camera
   double ransac_confidence = 0.99;
   int flow_back = 1;              // 1: forward-backward KLT consistency check (VINS-Fusion)
   double flow_back_max_px = 0.5;  // largest round-trip error kept [px, full resolution]
