@@ -42,6 +42,13 @@ LocalEdf::LocalEdf(const LocalEdfConfig& config, double resolution_m)
   }
   lower_buckets_.resize(static_cast<std::size_t>(max_dsq_) + 1);
   lower_min_bucket_ = max_dsq_ + 1;
+  // Every query reads 8 cells; a table of the few hundred possible distances replaces 8 square
+  // roots per query with loads (the same values: each entry is the expression it replaces).
+  distance_of_dsq_.resize(static_cast<std::size_t>(max_dsq_) + 1);
+  for (std::int32_t dsq = 0; dsq <= max_dsq_; ++dsq) {
+    distance_of_dsq_[static_cast<std::size_t>(dsq)] =
+        std::sqrt(static_cast<double>(dsq)) * resolution_m_;
+  }
 }
 
 void LocalEdf::copy_field_from(const LocalEdf& other) {
@@ -276,7 +283,7 @@ void LocalEdf::run_lower(EdfUpdateStats* stats) {
 double LocalEdf::cell_distance(const Vec3i& local) const {
   const std::int32_t dsq = cell(local).dsq;
   if (dsq > max_dsq_) return max_distance();
-  return std::sqrt(static_cast<double>(dsq)) * resolution_m_;
+  return distance_of_dsq_[static_cast<std::size_t>(dsq)];
 }
 
 Vec3 LocalEdf::local_coords(const Vec3& p_world) const {
@@ -285,39 +292,32 @@ Vec3 LocalEdf::local_coords(const Vec3& p_world) const {
   return u;
 }
 
-double LocalEdf::distance(const Vec3& p_world) const {
-  if (!initialised_) return max_distance();
+// The 8 cell distances around p and p's offset from the lowest of them [voxels, 0..1 per axis].
+void LocalEdf::corners(const Vec3& p_world, double d[2][2][2], Vec3* t) const {
   const Vec3 u = local_coords(p_world);
   Vec3i i0;
-  Vec3 t;
   for (int a = 0; a < 3; ++a) {
     i0[a] = std::min(static_cast<int>(std::floor(u[a])), dims_[a] - 2);
-    t[a] = u[a] - i0[a];
+    (*t)[a] = u[a] - i0[a];
   }
-  double d = 0.0;
+  for (int dx = 0; dx < 2; ++dx)
+    for (int dy = 0; dy < 2; ++dy)
+      for (int dz = 0; dz < 2; ++dz) d[dx][dy][dz] = cell_distance(i0 + Vec3i(dx, dy, dz));
+}
+
+double LocalEdf::interpolate(const double d[2][2][2], const Vec3& t) {
+  double out = 0.0;
   for (int dx = 0; dx < 2; ++dx)
     for (int dy = 0; dy < 2; ++dy)
       for (int dz = 0; dz < 2; ++dz) {
         const double w =
             (dx ? t.x() : 1.0 - t.x()) * (dy ? t.y() : 1.0 - t.y()) * (dz ? t.z() : 1.0 - t.z());
-        d += w * cell_distance(i0 + Vec3i(dx, dy, dz));
+        out += w * d[dx][dy][dz];
       }
-  return d;
+  return out;
 }
 
-Vec3 LocalEdf::gradient(const Vec3& p_world) const {
-  if (!initialised_) return Vec3::Zero();
-  const Vec3 u = local_coords(p_world);
-  Vec3i i0;
-  Vec3 t;
-  for (int a = 0; a < 3; ++a) {
-    i0[a] = std::min(static_cast<int>(std::floor(u[a])), dims_[a] - 2);
-    t[a] = u[a] - i0[a];
-  }
-  double d[2][2][2];
-  for (int dx = 0; dx < 2; ++dx)
-    for (int dy = 0; dy < 2; ++dy)
-      for (int dz = 0; dz < 2; ++dz) d[dx][dy][dz] = cell_distance(i0 + Vec3i(dx, dy, dz));
+Vec3 LocalEdf::interpolate_gradient(const double d[2][2][2], const Vec3& t) const {
   // Weights of the lower (0) and upper (1) corner along each axis.
   const double wx[2] = {1.0 - t.x(), t.x()}, wy[2] = {1.0 - t.y(), t.y()},
                wz[2] = {1.0 - t.z(), t.z()};
@@ -329,6 +329,30 @@ Vec3 LocalEdf::gradient(const Vec3& p_world) const {
       g.z() += wx[j] * wy[k] * (d[j][k][1] - d[j][k][0]);
     }
   return g / resolution_m_;
+}
+
+double LocalEdf::distance(const Vec3& p_world) const {
+  if (!initialised_) return max_distance();
+  double d[2][2][2];
+  Vec3 t;
+  corners(p_world, d, &t);
+  return interpolate(d, t);
+}
+
+Vec3 LocalEdf::gradient(const Vec3& p_world) const {
+  if (!initialised_) return Vec3::Zero();
+  double d[2][2][2];
+  Vec3 t;
+  corners(p_world, d, &t);
+  return interpolate_gradient(d, t);
+}
+
+FieldSample LocalEdf::sample(const Vec3& p_world) const {
+  if (!initialised_) return {false, max_distance(), Vec3::Zero()};
+  double d[2][2][2];
+  Vec3 t;
+  corners(p_world, d, &t);
+  return {is_known(p_world), interpolate(d, t), interpolate_gradient(d, t)};
 }
 
 bool LocalEdf::is_known(const Vec3& p_world) const {

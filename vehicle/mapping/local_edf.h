@@ -51,6 +51,7 @@ class LocalEdf final : public DistanceField {
   double distance(const Vec3& p_world) const override;
   Vec3 gradient(const Vec3& p_world) const override;
   bool is_known(const Vec3& p_world) const override;
+  FieldSample sample(const Vec3& p_world) const override;  // one 8-cell fetch for all three
   double max_distance() const override { return max_voxels_ * resolution_m_; }
 
   // Copies what the queries read (window placement and cells), not the update's scratch grid and
@@ -105,6 +106,9 @@ class LocalEdf final : public DistanceField {
   void set_obstacle(const Eigen::Vector3i& local, Cell& c);
   void push_lower(const Eigen::Vector3i& local, std::int32_t dsq);
   double cell_distance(const Eigen::Vector3i& local) const;
+  void corners(const Vec3& p_world, double d[2][2][2], Vec3* t) const;
+  static double interpolate(const double d[2][2][2], const Vec3& t);
+  Vec3 interpolate_gradient(const double d[2][2][2], const Vec3& t) const;
   // Continuous local coordinates of p (voxel centres at integers), clamped to the window.
   Vec3 local_coords(const Vec3& p_world) const;
 
@@ -121,6 +125,7 @@ class LocalEdf final : public DistanceField {
   std::vector<Queued> raise_queue_;
   std::vector<std::vector<Queued>> lower_buckets_;  // indexed by squared distance
   int lower_min_bucket_ = 0;
+  std::vector<double> distance_of_dsq_;  // [m] by squared voxel distance, 0..max_dsq_
 };
 
 }  // namespace tunnelfly::mapping

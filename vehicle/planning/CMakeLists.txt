@@ -1,7 +1,6 @@
-# Intra-tunnel planning: centre line (Algorithm 1), B-spline optimisation (Ceres), mini-jerk.
+# Intra-tunnel planning: centre line (Algorithm 1), B-spline optimisation (banded LM), mini-jerk.
 # Depends on common and on the header-only mapping::DistanceField interface, never on the mapping
-# library, the simulator, DDS or Civetweb. Ceres stays private (its headers only in .cpp files).
-find_package(Ceres 2.1 REQUIRED CONFIG)
+# library, the simulator, DDS or Civetweb.
 
 tunnelfly_module(planning
   SOURCES
@@ -10,9 +9,9 @@ tunnelfly_module(planning
     center_line_walk.cpp
     bspline_cost_terms.cpp
     bspline_optimizer.cpp
+    banded_normal_equations.cpp
     final_trajectory.cpp
     speed_governor.cpp
     time_allocation.cpp
     tunnel_planner.cpp
-  PUBLIC_LIBS tunnelfly::common
-  PRIVATE_LIBS Ceres::ceres)
+  PUBLIC_LIBS tunnelfly::common)

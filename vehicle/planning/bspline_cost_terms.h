@@ -1,6 +1,6 @@
 #pragma once
 // The terms of the paper's trajectory cost (Sec. III-B-2, eqs. (1)-(6)) on the control points of a
-// uniform B-spline, in plain Eigen: the Ceres optimiser wraps these residuals and Jacobians, and
+// uniform B-spline, in plain Eigen: the optimiser accumulates these residuals and Jacobians, and
 // tests and reports evaluate the same code.
 //   f = ls*fs + lw*fw + lv*fv + li*fi + le*fe
 //   fs = sum ||-Q_i + 3Q_{i+1} - 3Q_{i+2} + Q_{i+3}||^2          (jerk elastic band)

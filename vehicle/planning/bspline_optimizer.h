@@ -1,7 +1,10 @@
 #pragma once
 // Smooths the centre-line B-spline into a trajectory at the desired speed (paper Sec. III-B-2):
-// nonlinear least squares over the control points with Ceres (kept inside the .cpp), each term a
-// residual block scaled by sqrt(weight) so the solver minimises exactly eq. (1).
+// nonlinear least squares over the control points, each term's residuals scaled by sqrt(weight)
+// so the solver minimises exactly eq. (1). Levenberg-Marquardt on banded normal equations
+// (banded_normal_equations.h): every residual reaches only degree + 1 consecutive control points,
+// so a step costs O(N) and a whole solve ~0.1-0.5 ms for the planner's ~40 points, 5-10x less
+// than the general sparse solver (Ceres) it replaced (replan_bench prints both).
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,10 +30,10 @@ struct OptimizerReport {
   TermCosts before, after;                       // unweighted f_s, f_w, f_v, f_i, f_e
   double total_before = 0.0, total_after = 0.0;  // weighted sums, eq. (1)
   int iterations = 0;
-  double solve_time_s = 0.0;  // Ceres' own wall-clock measurement (report only)
-  bool usable = false;        // Ceres returned a usable solution that did not raise f
+  double solve_time_s = 0.0;  // wall-clock time of the solve (report only)
+  bool usable = false;        // the solve reached a finite point that did not raise f
   bool hit_time_cap = false;  // the time cap, not convergence, ended the solve
-  std::string message;        // Ceres termination message
+  std::string message;        // why the solve ended
 };
 
 struct OptimizerResult {
@@ -48,7 +51,7 @@ class BSplineOptimizer {
   OptimizerResult optimize(const BSplineProblem& problem, const std::vector<Vec3>& initial) const;
 
   // Eq. (1) at `ctrl` and its gradient (3 per control point, Q_0 first) computed through the very
-  // residual blocks the solver uses: checks their Jacobians against the plain cost terms.
+  // residuals and Jacobians the solver uses: checks them against the plain cost terms.
   double evaluate(const BSplineProblem& problem, const std::vector<Vec3>& ctrl,
                   std::vector<double>* gradient) const;
 

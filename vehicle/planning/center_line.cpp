@@ -140,23 +140,26 @@ CenterLineExtractor::CenterLineExtractor(const CenterLineConfig& config)
 
 CenterLineExtractor::Ascent CenterLineExtractor::gradient_ascend(
     const Vec3& p_world, const Vec3& dir, const mapping::DistanceField& field) const {
-  Ascent out{p_world, 0.0, field.is_known(p_world)};
+  const mapping::FieldSample start = field.sample(p_world);
+  Ascent out{p_world, 0.0, start.known};
   if (!out.known) return out;
-  out.distance_m = field.distance(p_world);
+  out.distance_m = start.distance_m;
+  Vec3 g = start.gradient;  // at out.p_world
   double step = config_.voxel_size_m;
   for (int it = 0; it < config_.ascent_max_iterations && step >= config_.ascent_min_step_m; ++it) {
-    const Vec3 g = field.gradient(out.p_world);
     const Vec3 g_plane = g - g.dot(dir) * dir;  // stay in the plane normal to the travel direction
     const double norm = g_plane.norm();
     if (norm < 1e-9) break;  // a ridge or flat field: no direction left to climb
     const Vec3 candidate = out.p_world + (step / norm) * g_plane;
-    if (field.is_known(candidate)) {
-      const double d = field.distance(candidate);
+    const mapping::FieldSample at = field.sample(candidate);
+    if (at.known) {
+      const double d = at.distance_m;
       // Climbing toward unobserved space only chases a distance the unseen wall would cut short.
       if (!field.is_known(candidate + (d / norm) * g_plane)) break;
       if (d > out.distance_m) {
         out.p_world = candidate;
         out.distance_m = d;
+        g = at.gradient;
         continue;
       }
     }
@@ -192,30 +195,30 @@ CenterLineExtractor::Descent CenterLineExtractor::sphere_gradient_descend(
     Vec3* p_world, const Vec3& center_world, double radius,
     const mapping::DistanceField& field) const {
   Vec3& q = *p_world;
-  if (!field.is_known(q)) return Descent::kUnknownSpace;
-  double d = field.distance(q);
+  const mapping::FieldSample start = field.sample(q);
+  if (!start.known) return Descent::kUnknownSpace;
+  double d = start.distance_m;
+  Vec3 g = start.gradient;                                // at q
   double step = std::max(d, config_.descent_min_step_m);  // the wall is at least d away
   for (int it = 0; it < config_.descent_max_steps && step >= config_.descent_min_step_m; ++it) {
     if (d <= config_.descent_min_step_m) break;  // touching the wall: as close as it gets
     const Vec3 normal = (q - center_world) / radius;
-    const Vec3 g = field.gradient(q);
     const Vec3 g_tangent = g - g.dot(normal) * normal;  // descent direction along the sphere
     const double norm = g_tangent.norm();
     if (norm < 1e-9) break;  // a minimum of the EDF on the sphere
     const Vec3 moved = q - (step / norm) * g_tangent;
     const Vec3 candidate = center_world + radius * (moved - center_world).normalized();
-    if (field.is_known(candidate)) {
-      const double dc = field.distance(candidate);
-      if (dc < d) {
-        q = candidate;
-        d = dc;
-        continue;
-      }
+    const mapping::FieldSample at = field.sample(candidate);
+    if (at.known && at.distance_m < d) {
+      q = candidate;
+      d = at.distance_m;
+      g = at.gradient;
+      continue;
     }
     step *= 0.5;
   }
   if (d <= config_.descent_tolerance_m) return Descent::kOnSurface;
-  return field.gradient(q).norm() < 1e-6 ? Descent::kFlatField : Descent::kStepCap;
+  return g.norm() < 1e-6 ? Descent::kFlatField : Descent::kStepCap;
 }
 
 CenterLineExtractor::StepResult CenterLineExtractor::next_direction(

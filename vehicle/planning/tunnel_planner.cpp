@@ -1,7 +1,7 @@
 #include "vehicle/planning/tunnel_planner.h"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -110,6 +110,11 @@ TunnelPlanner::TunnelPlanner(const PlannerConfig& config)
   validate(config_);
 }
 
+TunnelPlanner::TunnelPlanner(const PlannerConfig& config, SplineSolver solver)
+    : TunnelPlanner(config) {
+  solver_ = std::move(solver);
+}
+
 double TunnelPlanner::plan_range(double v_des) const {
   // The line must reach at least as far as the vehicle needs to stop from v_des, so a clear
   // straight tunnel never slows it.
@@ -164,7 +169,8 @@ PlanResult TunnelPlanner::plan(const FlatState& start, double v_des, double tunn
   const BSplineProblem problem = optimizer_problem(line, start, result.v_plan_mps, config_);
   const UniformBSpline guess =
       UniformBSpline::fit(problem.degree, problem.knot_span_s, problem.waypoints);
-  OptimizerResult optimized = optimizer_.optimize(problem, guess.control_points());
+  OptimizerResult optimized = solver_ ? solver_(problem, guess.control_points())
+                                      : optimizer_.optimize(problem, guess.control_points());
   result.optimizer = optimized.report;
   result.timings.optimization_s = seconds_since(t1);
   if (!optimized.spline) {

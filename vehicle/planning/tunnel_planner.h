@@ -2,8 +2,10 @@
 // The intra-tunnel planner (paper Sec. III-B): centre line (Algorithm 1) -> B-spline optimisation
 // (eqs. (1)-(6)) -> minimum-jerk trajectory with the initial state as a hard constraint. One call
 // per replanning cycle (10 Hz peri-replanning, driven by the mission).
+#include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common/math/min_jerk.h"
 #include "common/math/trajectory.h"
@@ -32,7 +34,7 @@ enum class PlanStatus {
   kOk,
   kHorizonTooShort,   // the known centre line is too short to fly on: the governed speed is below
                       // its minimum, or the plan's start speed cannot be braked within it
-  kOptimizerFailed,   // Ceres returned no usable solution
+  kOptimizerFailed,   // the optimiser returned no usable solution
   kTrajectoryFailed,  // the minimum-jerk problem could not be solved
   kExitAhead,         // the centre line reached the exit within a spline's few waypoints: the
                       // executing plan already runs there (not a failure)
@@ -63,9 +65,15 @@ struct PlanResult {
   bool ok() const { return status == PlanStatus::kOk; }
 };
 
+// Solves the B-spline problem from an initial guess; the planner's own is BSplineOptimizer.
+using SplineSolver =
+    std::function<OptimizerResult(const BSplineProblem&, const std::vector<Vec3>& initial)>;
+
 class TunnelPlanner {
  public:
   explicit TunnelPlanner(const PlannerConfig& config);  // validates (std::invalid_argument)
+  // With another solver in place of BSplineOptimizer: replan_bench times the one it replaced.
+  TunnelPlanner(const PlannerConfig& config, SplineSolver solver);
 
   // start: the executing trajectory's state at now + commit_time (see start_for_replan()).
   // v_des [m/s] > 0, tunnel_dimension D [m] > 0; bad values throw std::invalid_argument.
@@ -96,6 +104,7 @@ class TunnelPlanner {
   PlannerConfig config_;
   CenterLineExtractor extractor_;
   BSplineOptimizer optimizer_;
+  SplineSolver solver_;  // empty: optimizer_
 };
 
 }  // namespace tunnelfly::planning

@@ -8,5 +8,6 @@ target_link_libraries(flight_bench PRIVATE tunnelfly::app)
 # places in each tunnel.
 if(TARGET tunnelfly_perception_flight)
   add_executable(replan_bench replan_bench.cpp)
-  target_link_libraries(replan_bench PRIVATE tunnelfly_perception_flight)
+  target_link_libraries(replan_bench PRIVATE tunnelfly_perception_flight
+                                             tunnelfly::ceres_bspline_baseline)
 endif()

@@ -5,6 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/ceres_bspline_baseline.h"
+#include "vehicle/planning/banded_normal_equations.h"
+
+#include <Eigen/Dense>
 #include <cstdio>
 #include <random>
 
@@ -87,7 +91,7 @@ TEST(BSplineCostTerms, SpeedResidualJacobianMatchesCentralDifferences) {
   EXPECT_EQ(d0, Vec3::Zero());
 }
 
-TEST(BSplineOptimizer, CeresResidualBlocksGiveEquationOneAndItsGradient) {
+TEST(BSplineOptimizer, ItsResidualsGiveEquationOneAndItsGradient) {
   const BSplineProblem problem = noisy_straight_problem(0.02, 5, 12);
   const BSplineOptimizer optimizer({});
   std::vector<Vec3> ctrl = initial_control_points(problem);
@@ -168,6 +172,57 @@ TEST(BSplineOptimizer, SameInputSameOutput) {
   const auto b = optimizer.optimize(problem, initial_control_points(problem));
   ASSERT_TRUE(a.spline && b.spline);
   EXPECT_EQ(a.spline->control_points(), b.spline->control_points());
+}
+
+// The banded solve against a dense one on a random symmetric positive definite band.
+TEST(BandedNormalEquations, SolvesLikeADenseCholesky) {
+  const int n = 30, kd = 5;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  BandedNormalEquations H(n, kd);
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(n, n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = j; i <= std::min(n - 1, j + kd); ++i) {
+      const double v = i == j ? 2.0 * kd + 1.0 + u(rng) : u(rng);  // diagonally dominant
+      H.add(i, j, v);
+      dense(i, j) = dense(j, i) = v;
+    }
+  }
+  std::vector<double> b(n), x;
+  for (double& v : b) v = u(rng);
+  ASSERT_TRUE(H.solve(b, &x));
+  const Eigen::VectorXd expected = dense.llt().solve(Eigen::Map<Eigen::VectorXd>(b.data(), n));
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(x[i], expected[i], 1e-12) << i;
+  EXPECT_NEAR(H.quadratic_form(x), Eigen::Map<Eigen::VectorXd>(x.data(), n).dot(dense * expected),
+              1e-12);
+  BandedNormalEquations indefinite(2, 1);
+  indefinite.add(0, 0, 1.0);
+  indefinite.add(1, 0, 2.0);
+  indefinite.add(1, 1, 1.0);
+  EXPECT_FALSE(indefinite.solve({1.0, 1.0}, &x));
+}
+
+// The planner's solver must find the minimum Ceres' Levenberg-Marquardt (the solver it replaced)
+// finds, on noisy lines of several lengths and speeds, in a like number of iterations.
+TEST(BSplineOptimizer, ReachesTheMinimumCeresReaches) {
+  const OptimizerConfig config{};
+  const BSplineOptimizer optimizer(config);
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    BSplineProblem problem = noisy_straight_problem(0.004 * seed, seed, 8 + 6 * seed);
+    problem.v_des_mps = 0.3 * seed;
+    const std::vector<Vec3> initial = initial_control_points(problem);
+    const OptimizerResult ours = optimizer.optimize(problem, initial);
+    const OptimizerResult ceres = testing::ceres_optimize(config, problem, initial);
+    ASSERT_TRUE(ours.report.usable && ceres.report.usable) << ours.report.message;
+    EXPECT_NEAR(ours.report.total_after, ceres.report.total_after,
+                1e-6 * ceres.report.total_after + 1e-12)
+        << seed;
+    EXPECT_LE(ours.report.iterations, ceres.report.iterations + 2) << seed;
+    const auto& a = ours.spline->control_points();
+    const auto& b = ceres.spline->control_points();
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) EXPECT_LT((a[i] - b[i]).norm(), 1e-5) << seed << " " << i;
+  }
 }
 
 }  // namespace
