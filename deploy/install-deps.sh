@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake pkg-config ccache git python3
-  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libzstd-dev libspdlog-dev libfmt-dev libcli11-dev
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libzstd-dev zlib1g-dev libspdlog-dev libfmt-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liboctomap-dev libdynamicedt3d-dev libpcl-dev libceres-dev
   libopencv-dev libopencv-contrib-dev libembree-dev

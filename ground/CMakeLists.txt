@@ -4,11 +4,13 @@
 find_package(civetweb CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(ZLIB REQUIRED)  # the browser map frames' deflate (Debian zlib1g-dev)
 
 tunnelfly_module(ground
   SOURCES
     command_parser.cpp
     map_frame.cpp
+    zlib_codec.cpp
     voxel_map.cpp
     station_core.cpp
     ground_link.cpp
@@ -20,7 +22,7 @@ tunnelfly_module(ground
     ground_station.cpp
   PUBLIC_LIBS tunnelfly::common
   PRIVATE_LIBS tunnelfly::messages tunnelfly::map_codec civetweb::civetweb
-    nlohmann_json::nlohmann_json)
+    nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 add_executable(tunnelfly-ground main.cpp)
 target_link_libraries(tunnelfly-ground PRIVATE tunnelfly::ground CLI11::CLI11)

@@ -96,10 +96,15 @@ struct GroundStation::Impl {
       wait_s = std::min(wait_s, core.next_due_s(monotonic_s()));
     }
     GroundInbox in = link.wait_and_take(wait_s);
+    // States go out before the map work of the same wake-up (decode, voxel diff, deflate: a few
+    // ms per update, tens for a replay), which would otherwise hold them in the outbox.
     with_core([&] {
       const double now = monotonic_s();
       for (const auto& h : in.heartbeats) core.on_vehicle_heartbeat(h, now);
       for (const auto& s : in.states) core.on_state(s.vehicle_id, s.sample, now, s.source_wall_s);
+    });
+    with_core([&] {
+      const double now = monotonic_s();
       for (const auto& m : in.maps) {
         core.on_map(m.vehicle_id, m.sample, now);
         // Decoding a burst of map updates (a replay after a restart: megabytes) can take seconds

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "common/map_codec/map_decoder.h"
 #include "common/params/param_set.h"
@@ -193,17 +194,26 @@ void StationCore::push_map(double now_s) {
   const MapFrame frame = voxels_.update(decoder_->last_sequence(), cloud.size_m, cloud.centers);
   map_dirty_ = false;
   last_map_push_s_ = now_s;
-  if (frame.kind == MapFrameKind::kDelta && frame.added_xyz.empty() && frame.removed_xyz.empty()) {
-    return;
+  if (frame.kind == MapFrameKind::kDelta && frame.added.empty() && frame.removed.empty()) return;
+  push_frame(-1, frame);
+}
+
+void StationCore::push_frame(int client_id, const MapFrame& frame) {
+  try {
+    outbox_.push_back({client_id, true, encode_map_frame(frame)});
+  } catch (const std::invalid_argument& e) {
+    // Only a map beyond the frame's limits (map_frame.h) gets here: browsers keep what they have
+    // and the operator reads why in the link status.
+    ++map_frames_refused_;
+    last_map_message_ = std::string("browser map frame not sent: ") + e.what();
   }
-  outbox_.push_back({-1, true, encode_map_frame(frame)});
 }
 
 void StationCore::reset_map() {
   decoder_ = std::make_unique<map_codec::MapDecoder>();
   voxels_.clear();
   map_dirty_ = false;
-  outbox_.push_back({-1, true, encode_map_frame(voxels_.full_frame())});
+  push_frame(-1, voxels_.full_frame());
 }
 
 void StationCore::on_trajectory(const std::string& vehicle_id,
@@ -326,6 +336,7 @@ std::string StationCore::link_json(double now_s) const {
               {"map_voxels", voxels_.voxel_count()},
               {"map_need_full", decoder_->needs_full_snapshot()},
               {"map_rejected", map_rejected_},
+              {"map_frames_refused", map_frames_refused_},
               {"map_rx_bytes", map_rx_bytes_},
               {"map_status", last_map_message_},
               {"vehicles", vehicles}}
@@ -353,7 +364,7 @@ void StationCore::on_client_open(int client_id) {
   for (const std::string& j : event_log_) push_one(client_id, j);
   for (const std::string& j : ack_log_) push_one(client_id, j);
   if (state_) push_one(client_id, state_json());
-  outbox_.push_back({client_id, true, encode_map_frame(voxels_.full_frame())});
+  push_frame(client_id, voxels_.full_frame());
 }
 
 void StationCore::on_client_close(int client_id) { clients_.erase(client_id); }

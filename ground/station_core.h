@@ -113,6 +113,7 @@ class StationCore {
   void push_one(int client_id, std::string json_text);
   void push_state(double now_s);
   void push_map(double now_s);
+  void push_frame(int client_id, const MapFrame& frame);
   void push_link(double now_s);
   void expire_pending(double now_s);
   void reset_map();
@@ -149,6 +150,7 @@ class StationCore {
   bool map_dirty_ = false;
   double last_map_push_s_ = -1e9;
   uint64_t map_rejected_ = 0;
+  uint64_t map_frames_refused_ = 0;  // browser frames over map_frame.h's limits, not sent
   uint64_t map_rx_bytes_ = 0;  // compressed map bytes received from the vehicle (this session)
   std::string last_map_message_;
 

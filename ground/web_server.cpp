@@ -275,6 +275,10 @@ mg_context* start_civetweb(const WebServerConfig& config, const std::string& lis
       // (a peer that stops reading).
       "request_timeout_ms", request_timeout.c_str(),
       "enable_keep_alive", "no",  // an idle keep-alive connection would hold a worker
+      // Civetweb writes a WebSocket frame as two send()s, header then payload. With Nagle on,
+      // the payload of a small frame (a state) waits for the ACK of its header, which the
+      // browser delays by up to 40 ms: that was the state latency's tail (p99 15-32 ms).
+      "tcp_nodelay", "1",
       "websocket_timeout_ms", "60000",
       // Pings then reach on_data, which checks them (RFC 6455) and answers them.
       "enable_websocket_ping_pong", "no",

@@ -109,6 +109,7 @@ async function main() {
 
   await page.goto(url);
   const wait = (fn, arg, timeout) => page.waitForFunction(fn, arg, { timeout });
+  const page_dataset = (sel) => page.$eval(sel, (e) => ({ ...e.dataset }));
   const logHas = (cls, text) => wait(([c, t]) => [...document.querySelectorAll(`#command-log li.${c}`)]
     .some((li) => li.textContent.includes(t)), [cls, text], 20000);
   await wait(() => document.getElementById('mission-state').textContent === 'AWAIT_OPERATOR', null, 150000);
@@ -153,8 +154,19 @@ async function main() {
   for (const t of ['-> APPROACH', '-> IN_TUNNEL', '-> EXIT', '-> HOVER']) {
     if (!events.includes(t)) throw new Error(`event log lacks "${t}": ${events}`);
   }
-  await wait(() => parseInt(document.getElementById('map-voxels').textContent.replace(/\D+/g, ''), 10) > 100,
-             null, 20000);
+  // The map the page decoded (TFM3 frames, DecompressionStream) is the one the ground holds and
+  // sent: equal voxel counts once the hovering vehicle's map settles, and no frame refused.
+  await wait(() => {
+    const page = document.getElementById('map-voxels').dataset;
+    const ground = document.getElementById('map-status').dataset;
+    return Number(page.voxels) > 100 && page.voxels === ground.voxels;
+  }, null, 30000).catch(async (e) => {
+    const [page, ground] = await Promise.all([page_dataset('#map-voxels'), page_dataset('#map-status')]);
+    throw new Error(`browser map ${JSON.stringify(page)} never matched the ground's ${JSON.stringify(ground)}: ${e.message}`);
+  });
+  const mapView = await page.$eval('#map-voxels', (e) => ({ ...e.dataset }));
+  if (Number(mapView.badFrames) !== 0) throw new Error(`the page refused ${mapView.badFrames} map frames`);
+  step(`map shown: ${mapView.voxels} voxels = the ground's, ${mapView.frames} frames decoded, seq ${mapView.sequence}`);
   const rejected = await page.$$eval('#command-log li.rejected, #command-log li.timeout', (l) => l.map((li) => li.textContent));
   if (rejected.length) throw new Error(`commands not accepted: ${rejected.join(' | ')}`);
   await page.waitForTimeout(1000);  // let the plots and the view catch up for the picture

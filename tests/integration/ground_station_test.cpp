@@ -14,6 +14,7 @@
 
 #include "tests/integration/ground_test_support.h"
 #include "tests/integration/raw_socket.h"
+#include "tests/integration/ws_frame.h"
 
 namespace tunnelfly::testing {
 namespace {
@@ -64,6 +65,8 @@ TEST_F(GroundStationTest, TelemetryAndTheWholeMapReachTheBrowser) {
   ASSERT_TRUE(c->wait_map([](std::size_t, uint64_t seq) { return seq == 12; }, 15.0))
       << "map sequence " << c->map_sequence();
   const auto voxels = c->map_voxels();
+  std::string frame_error;
+  EXPECT_EQ(c->bad_map_frames(&frame_error), 0u) << frame_error;
   ASSERT_GT(voxels.size(), 5000u);
   for (const auto& v : voxels) {
     const double r = std::hypot(v[1] * 1e-3, v[2] * 1e-3 - 1.0);
@@ -119,9 +122,10 @@ TEST_F(GroundStationTest, CommandFloodIsRateLimited) {
 }
 
 TEST_F(GroundStationTest, BrowserThatStopsReadingDoesNotStopTheGround) {
-  // 400 m of tunnel in 100 updates: the full map a browser gets on connecting (~4.5 MB) is more
-  // than a non-reading peer's socket buffers take (~3 MB on loopback), so the ground's writes to
-  // it stick at once, and the map is complete before the measurement (no decoding load then).
+  // 400 m of tunnel in 100 updates, complete before the measurement (no decoding load then). Its
+  // full map is ~20 kB as TFM3 frames (it was 4.5 MB as TFM2), far less than a non-reading
+  // peer's socket buffers take (~3 MB on loopback), so the stuck peer makes its own backlog: 4 MB
+  // of pings, whose pongs the ground owes it and cannot deliver, so its writes to it stick.
   start_vehicle({"--tunnel-length", "400", "--reveal-step", "4", "--map-period", "0.02",
                  "--full-every", "1000"});
   start_ground();
@@ -132,6 +136,9 @@ TEST_F(GroundStationTest, BrowserThatStopsReadingDoesNotStopTheGround) {
       << "map sequence " << op.ws().map_sequence();
   RawSocket slow(port_, 4096);
   ASSERT_TRUE(slow.websocket_handshake(port_, kTestToken));
+  std::string pings;
+  for (int i = 0; i < 32000; ++i) pings += ws_frame(0x89, std::string(125, 'p'));
+  ASSERT_TRUE(slow.send_all(pings));
   const double t0 = wall_s();
 
   // 7 s: longer than the vehicle's 5 s link-loss timeout, so a stalled ground would show.

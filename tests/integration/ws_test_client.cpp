@@ -10,7 +10,9 @@
 namespace tunnelfly::testing {
 namespace {
 
-std::array<int, 3> quantise(const float* p) {
+// The voxel's centre as the dashboard computes it, quantised at 1 mm.
+std::array<int, 3> quantise(const ground::Cell& cell, float voxel_size_m) {
+  const std::array<float, 3> p = ground::cell_centre(cell, voxel_size_m);
   return {static_cast<int>(std::lround(p[0] * 1000)), static_cast<int>(std::lround(p[1] * 1000)),
           static_cast<int>(std::lround(p[2] * 1000))};
 }
@@ -81,18 +83,26 @@ void WsTestClient::on_close(const mg_connection*, void* user) {
 }
 
 void WsTestClient::apply_frame(const std::string& bytes) {
-  const auto frame = ground::decode_map_frame(bytes);
-  if (!frame) return;
+  std::string error;
+  const auto frame = ground::decode_map_frame(bytes, &error);
+  if (!frame) {
+    ++bad_frames_;
+    last_frame_error_ = error;
+    return;
+  }
   if (frame->kind == ground::MapFrameKind::kFull) voxels_.clear();
-  for (std::size_t i = 0; i + 2 < frame->added_xyz.size(); i += 3) {
-    voxels_.insert(quantise(&frame->added_xyz[i]));
-  }
-  for (std::size_t i = 0; i + 2 < frame->removed_xyz.size(); i += 3) {
-    voxels_.erase(quantise(&frame->removed_xyz[i]));
-  }
+  for (const ground::Cell& c : frame->added) voxels_.insert(quantise(c, frame->voxel_size_m));
+  for (const ground::Cell& c : frame->removed) voxels_.erase(quantise(c, frame->voxel_size_m));
   map_seq_ = frame->sequence;
   ++map_frames_;
   map_bytes_ += bytes.size();
+  map_tfm2_bytes_ += 52 + 12 * (frame->added.size() + frame->removed.size());
+}
+
+std::size_t WsTestClient::bad_map_frames(std::string* last_error) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (last_error) *last_error = last_frame_error_;
+  return bad_frames_;
 }
 
 bool WsTestClient::wait_until(const std::function<bool(const std::vector<nlohmann::json>&)>& pred,
@@ -127,6 +137,11 @@ uint64_t WsTestClient::map_sequence() const {
 std::size_t WsTestClient::map_bytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return map_bytes_;
+}
+
+std::size_t WsTestClient::map_tfm2_bytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return map_tfm2_bytes_;
 }
 
 std::size_t WsTestClient::map_frames() const {

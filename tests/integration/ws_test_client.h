@@ -38,6 +38,11 @@ class WsTestClient {
   uint64_t map_sequence() const;
   std::size_t map_frames() const;
   std::size_t map_bytes() const;  // binary frame bytes received
+  // What the same frames would have taken in the old TFM2 format (52-byte header + 12 bytes a
+  // voxel): the benchmarks' baseline.
+  std::size_t map_tfm2_bytes() const;
+  // Binary frames decode_map_frame refused, and the reason for the last one.
+  std::size_t bad_map_frames(std::string* last_error = nullptr) const;
   bool closed() const;
 
  private:
@@ -54,6 +59,9 @@ class WsTestClient {
   uint64_t map_seq_ = 0;
   std::size_t map_frames_ = 0;
   std::size_t map_bytes_ = 0;
+  std::size_t map_tfm2_bytes_ = 0;
+  std::size_t bad_frames_ = 0;
+  std::string last_frame_error_;
   bool closed_ = false;
   std::string partial_;  // fragments, touched only by Civetweb's client thread
   bool partial_binary_ = false;

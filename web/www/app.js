@@ -31,7 +31,7 @@ function connect() {
   socket.onopen = () => { reconnectDelayMs = 500; };
   socket.onmessage = (ev) => {
     if (typeof ev.data === 'string') handle(JSON.parse(ev.data));
-    else handleMap(ev.data);
+    else handleMap(ev.data, socket);
   };
   socket.onclose = () => {
     setLink(false, 'ground disconnected');
@@ -40,13 +40,33 @@ function connect() {
   };
 }
 
-function handleMap(buffer) {
-  try {
-    scene.applyMap(decodeMapFrame(buffer));
-    $('map-voxels').textContent = `map: ${scene.voxels.count} voxels`;
-  } catch (e) {
-    logLine('event-log', `bad map frame: ${e.message}`, 'error');
-  }
+// Frames inflate asynchronously (DecompressionStream) but must apply in arrival order: a delta
+// only makes sense on the map before it, so each waits for the previous one.
+let mapChain = Promise.resolve();
+const mapStats = { frames: 0, bad: 0 };
+
+function handleMap(buffer, fromSocket) {
+  mapChain = mapChain.then(() => decodeMapFrame(buffer)).then((frame) => {
+    scene.applyMap(frame);
+    mapStats.frames += 1;
+    showMapStats(frame.sequence);
+  }, (e) => {
+    mapStats.bad += 1;
+    showMapStats();
+    logLine('event-log', `bad map frame: ${e.message}; reconnecting for a full map`, 'error');
+    console.error(`bad map frame: ${e.message}`);
+    // The map is now out of step with the ground's; a new connection starts with a full frame.
+    if (fromSocket === socket) fromSocket.close();
+  });
+}
+
+function showMapStats(sequence) {
+  const el = $('map-voxels');
+  el.textContent = `map: ${scene.voxels.count} voxels`;
+  el.dataset.voxels = String(scene.voxels.count);
+  if (sequence !== undefined) el.dataset.sequence = String(sequence);
+  el.dataset.frames = String(mapStats.frames);
+  el.dataset.badFrames = String(mapStats.bad);
 }
 
 const handlers = {
@@ -85,6 +105,7 @@ const handlers = {
     $('link-age').textContent = fmt(m.heartbeat_age_s, 0);
     $('rtt').textContent = fmt(m.rtt_ms, 1);
     $('map-status').textContent = `seq ${m.map_seq}, ${m.map_voxels} voxels${m.map_need_full ? ', waiting for full' : ''}`;
+    $('map-status').dataset.voxels = String(m.map_voxels);  // what the ground holds and sent
     if (m.speed_max_mps > 0) setSpeedRange(m.speed_min_mps, m.speed_max_mps);
   },
   sent(m) { logLine('command-log', `#${m.client_command_id} ${m.kind} sent`, ''); },

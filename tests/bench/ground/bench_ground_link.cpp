@@ -3,7 +3,9 @@
 // playing the browser, which confirms the entrance and follows the flight to HOVER. Reports
 //   state latency vehicle dds_write -> browser receipt (p50/p99/max; DDS source timestamp, which
 //     the ground forwards as "sent_wall_s"; same host, same clock),
-//   map bytes/s (compressed DDS payload the ground received, and browser map frames),
+//   map bytes/s (compressed DDS payload the ground received, and browser map frames: the TFM3
+//     frames received beside what the same frames took in the old TFM2 format, each as a ratio
+//     to the DDS bytes),
 //   ground CPU (utime+stime from /proc) as % of one core over the flight.
 // Usage (from the build tree):
 //   CYCLONEDDS_URI=file://$SRC/deploy/cyclonedds/loopback.xml TUNNELFLY_BINARY_DIR=$PWD
@@ -68,6 +70,7 @@ int main(int argc, char** argv) {
   const std::size_t first = op.ws().messages().size();
   const double cpu0 = cpu_seconds(ground.process().pid());
   const std::size_t frame_bytes0 = op.ws().map_bytes();
+  const std::size_t tfm2_bytes0 = op.ws().map_tfm2_bytes();
   json link0 = find_last(op.ws().messages(), "link");
   const double t0 = wall_now();
   if (op.command("confirm_entrance", 0).value("result", "") != "accepted") {
@@ -77,6 +80,7 @@ int main(int argc, char** argv) {
   const double wall = wall_now() - t0;
   const double cpu = cpu_seconds(ground.process().pid()) - cpu0;
   const std::size_t frame_bytes = op.ws().map_bytes() - frame_bytes0;
+  const std::size_t tfm2_bytes = op.ws().map_tfm2_bytes() - tfm2_bytes0;
   const std::vector<json> ms = op.ws().messages();
   const json link1 = find_last(ms, "link");
   const double dds_map_bytes =
@@ -102,12 +106,21 @@ int main(int argc, char** argv) {
       "  state vehicle->browser latency: n=%zu (%.1f Hz) p50=%.2f ms p99=%.2f ms max=%.2f ms\n",
       latency_ms.size(), static_cast<double>(latency_ms.size()) / wall, percentile(latency_ms, 0.5),
       percentile(latency_ms, 0.99), percentile(latency_ms, 1.0));
+  std::printf("  map: DDS zstd payload %.2f kB/s (%.0f B), %zu voxels at seq %llu\n",
+              dds_map_bytes / wall / 1e3, dds_map_bytes, op.ws().map_voxels().size(),
+              static_cast<unsigned long long>(op.ws().map_sequence()));
   std::printf(
-      "  map: DDS zstd payload %.2f kB/s (%.0f B), browser frames %.2f kB/s (%zu B), %zu voxels at "
-      "seq %llu\n",
-      dds_map_bytes / wall / 1e3, dds_map_bytes, static_cast<double>(frame_bytes) / wall / 1e3,
-      frame_bytes, op.ws().map_voxels().size(),
-      static_cast<unsigned long long>(op.ws().map_sequence()));
+      "  browser map frames: old TFM2 %zu B (%.2fx DDS) -> TFM3 %zu B (%.2fx DDS, %.2f kB/s), "
+      "TFM3/TFM2 = %.3f\n",
+      tfm2_bytes, static_cast<double>(tfm2_bytes) / dds_map_bytes, frame_bytes,
+      static_cast<double>(frame_bytes) / dds_map_bytes,
+      static_cast<double>(frame_bytes) / wall / 1e3,
+      static_cast<double>(frame_bytes) / static_cast<double>(tfm2_bytes));
+  std::string frame_error;
+  if (const std::size_t bad = op.ws().bad_map_frames(&frame_error)) {
+    std::printf("  %zu map frames refused by the decoder, last: %s\n", bad, frame_error.c_str());
+    return 1;
+  }
   std::printf("  ground CPU: %.1f %% of one core (%.2f s over %.1f s)\n", 100 * cpu / wall, cpu,
               wall);
   return 0;

@@ -7,3 +7,11 @@ tunnelfly_gtest(ground_unit LABELS unit
 target_include_directories(ground_unit PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(ground_unit PRIVATE nlohmann_json::nlohmann_json)
+
+# The dashboard's map frame decoder (web/www/map_frame.js) on hostile frames, in Node.
+find_program(TUNNELFLY_NODE node)
+if(TUNNELFLY_NODE)
+  add_test(NAME map_frame_js COMMAND ${TUNNELFLY_NODE} --no-warnings
+    ${CMAKE_CURRENT_SOURCE_DIR}/map_frame_js.test.mjs ${PROJECT_SOURCE_DIR})
+  set_tests_properties(map_frame_js PROPERTIES LABELS unit TIMEOUT 60)
+endif()

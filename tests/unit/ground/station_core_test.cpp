@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "common/map_codec/map_encoder.h"
+#include "ground/map_frame.h"
 
 namespace tunnelfly::ground {
 namespace {
@@ -25,7 +27,14 @@ std::vector<json> texts(const std::vector<Outgoing>& out, int client = -2) {
 std::vector<MapFrame> frames(const std::vector<Outgoing>& out) {
   std::vector<MapFrame> v;
   for (const Outgoing& o : out) {
-    if (o.binary) v.push_back(*decode_map_frame(o.data));
+    if (!o.binary) continue;
+    std::string error;
+    std::optional<MapFrame> f = decode_map_frame(o.data, &error);
+    if (f) {
+      v.push_back(std::move(*f));
+    } else {
+      ADD_FAILURE() << "the ground sent a frame its own decoder refuses: " << error;
+    }
   }
   return v;
 }
@@ -198,7 +207,7 @@ TEST_F(StationCoreTest, MapUpdatesBecomeDeltaFramesAndNewcomersGetTheWholeMap) {
   core_.tick(0.0);
   auto f = frames(core_.take_outgoing());
   ASSERT_EQ(f.size(), 1u);
-  EXPECT_EQ(f[0].added_xyz.size(), 3u);
+  EXPECT_EQ(f[0].added.size(), 1u);
 
   tree.updateNode(octomap::point3d(0.35f, 0.05f, 0.05f), true);
   const octomap::OcTreeKey k = tree.coordToKey(0.35, 0.05, 0.05);
@@ -210,8 +219,8 @@ TEST_F(StationCoreTest, MapUpdatesBecomeDeltaFramesAndNewcomersGetTheWholeMap) {
   f = frames(core_.take_outgoing());
   ASSERT_EQ(f.size(), 1u);
   EXPECT_EQ(f[0].kind, MapFrameKind::kDelta);
-  ASSERT_EQ(f[0].added_xyz.size(), 3u);
-  EXPECT_NEAR(f[0].added_xyz[0], 0.35, 1e-6);
+  ASSERT_EQ(f[0].added.size(), 1u);
+  EXPECT_NEAR(cell_centre(f[0].added[0], f[0].voxel_size_m)[0], 0.35, 1e-6);
   EXPECT_EQ(core_.map_voxel_count(), 2u);
   EXPECT_EQ(core_.map_sequence(), 2u);
 
@@ -219,7 +228,7 @@ TEST_F(StationCoreTest, MapUpdatesBecomeDeltaFramesAndNewcomersGetTheWholeMap) {
   f = frames(core_.take_outgoing());
   ASSERT_EQ(f.size(), 1u);
   EXPECT_EQ(f[0].kind, MapFrameKind::kFull);
-  EXPECT_EQ(f[0].added_xyz.size(), 6u);
+  EXPECT_EQ(f[0].added.size(), 2u);
 }
 
 TEST_F(StationCoreTest, BrokenChainAsksForAFullMapAndTakesTheReplay) {
@@ -262,7 +271,7 @@ TEST_F(StationCoreTest, VehicleRestartClearsTheMapAndLinkTracksHeartbeats) {
   const auto f = frames(core_.take_outgoing());
   ASSERT_EQ(f.size(), 1u);
   EXPECT_EQ(f[0].kind, MapFrameKind::kFull);
-  EXPECT_TRUE(f[0].added_xyz.empty());
+  EXPECT_TRUE(f[0].added.empty());
 }
 
 TEST_F(StationCoreTest, RoundTripTimeFromTheEchoedHeartbeat) {
