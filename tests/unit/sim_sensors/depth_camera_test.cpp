@@ -161,7 +161,8 @@ TEST(DepthCamera, InconsistentConfigIsRejectedAtConstruction) {
 TEST(DepthCamera, SameSeedSameFramesAnyThreadCount) {
   const World& world = straight_world();
   RgbdCameraConfig one, two;
-  two.threads = 2;
+  one.threads = 1;
+  two.threads = 3;  // the default is 2: compare 1 with 3 blocks
   RgbdCamera a(world, one, 99), b(world, two, 99), c(world, one, 100);
   const RigidBodyState s = body_at(world.axis_point(0.5));
   for (int i = 0; i < 2; ++i) {

@@ -204,7 +204,8 @@ TEST(GreyCamera, AutoExposureLengthensInTheDarkAndShortensInTheLight) {
 TEST(GreyCamera, SameSeedSameImagesAnyThreadCount) {
   const World& world = straight_world();
   RgbdCameraConfig one, two;
-  two.threads = 2;
+  one.threads = 1;
+  two.threads = 3;  // the default is 2: compare 1 with 3 blocks
   RgbdCamera a(world, one, 21), b(world, two, 21), c(world, one, 22);
   RigidBodyState s = body_at(Vec3(-0.8, 0.05, 0.5));
   s.v_world = Vec3(1.5, 0, 0);

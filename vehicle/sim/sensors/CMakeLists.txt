@@ -21,6 +21,7 @@ tunnelfly_module(sim_sensors
     pose_sampling.cpp
     procedural_texture.cpp
     ray_scene.cpp
+    row_parallel.cpp
     rgbd_camera.cpp
     scene_appearance.cpp
     triangle_atlas.cpp

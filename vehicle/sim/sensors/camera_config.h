@@ -65,7 +65,7 @@ struct RgbdCameraConfig {
   DepthCameraConfig depth;
   GreyCameraConfig grey;
   double rate_hz = 30.0;  // one device: the depth and the grey frame of a capture come together
-  int threads = 1;        // rows split over this many threads; results do not depend on it
+  int threads = 2;        // rows split over this many threads; results do not depend on it
 };
 
 // Declares every field under "camera." with default, range, unit and reasoning.

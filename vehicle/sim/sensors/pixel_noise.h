@@ -40,10 +40,13 @@ class PixelNoise {
     return (sum - 2.0 * 65535.0) * kScale;
   }
 
+  // The first of normals(): the same value without the sine the second needs.
   double normal(uint64_t pixel) const {
-    double n0, n1;
-    normals(pixel, &n0, &n1);
-    return n0;
+    const uint64_t a = mix64(key_ ^ (2 * pixel));
+    const uint64_t b = mix64(key_ ^ (2 * pixel + 1));
+    const double u0 = (double(a >> 11) + 0.5) * 0x1.0p-53;
+    const double u1 = double(b >> 11) * 0x1.0p-53;
+    return std::sqrt(-2.0 * std::log(u0)) * std::cos(2.0 * M_PI * u1);
   }
 
  private:

@@ -1,6 +1,7 @@
 #include "vehicle/sim/sensors/rgbd_camera.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -29,6 +30,33 @@ double beam_power(double c, double n) {
   return std::pow(c, n);
 }
 
+// sigma(r) = sigma_1m * (r / 1 m)^exponent tabulated over [min_range, max_range] and read by linear
+// interpolation: std::pow was ~5 % of a whole mission's CPU (once per depth pixel). With 4096
+// samples over 0.25-9 m the table is within 1.5e-6 of sigma (relative) at the default exponent
+// 0.8 and within 2e-5 at the largest allowed, 2; the error of linear interpolation,
+// (dr^2 / 8) |f''| / f, is largest at the shortest range (4e-5 at 5 cm with min_range 0).
+class RangeSigma {
+ public:
+  explicit RangeSigma(const DepthCameraConfig& c) : lo_(c.min_range_m), hi_(c.max_range_m) {
+    step_ = (hi_ - lo_) / (kSamples - 1);
+    for (int i = 0; i < kSamples; ++i) {
+      const double r = std::max(lo_ + i * step_, 1e-9);
+      sigma_[size_t(i)] = c.noise_sigma_1m_m * std::pow(r, c.noise_range_exponent);
+    }
+  }
+  // range in [min_range, max_range] (the caller drops the others).
+  double operator()(double range) const {
+    const double x = std::clamp((range - lo_) / step_, 0.0, double(kSamples - 1));
+    const int i = std::min(int(x), kSamples - 2);
+    const double f = x - i;
+    return sigma_[size_t(i)] * (1.0 - f) + sigma_[size_t(i) + 1] * f;
+  }
+
+ private:
+  static constexpr int kSamples = 4096;
+  double lo_, hi_, step_;
+  std::array<double, kSamples> sigma_{};
+};
 
 // Length of the camera-frame ray direction ((u-cx)/fx, (v-cy)/fy, 1).
 double ray_length(const CameraIntrinsics& k, int col, int row) {
@@ -53,7 +81,9 @@ struct RgbdCamera::Impl {
         depth_e(make_extrinsics(c.depth.mount)),
         grey_k(make_intrinsics(c.grey.image)),
         grey_e(make_extrinsics(c.grey.mount)),
-        exposure_s(c.grey.exposure_initial_s) {}
+        exposure_s(c.grey.exposure_initial_s),
+        depth_sigma(c.depth),
+        workers(c.threads) {}
 
   DepthFrame render_depth(const RigidBodyState& body, double t_s);
   void depth_rows(const CameraPose& cam, const PixelNoise& noise, int row0, int row1,
@@ -77,7 +107,9 @@ struct RgbdCamera::Impl {
   CameraIntrinsics grey_k;
   CameraExtrinsics grey_e;
   double exposure_s;
+  RangeSigma depth_sigma;
   uint64_t depth_frames = 0, grey_frames = 0;
+  mutable RowWorkers workers;  // splits every row pass; output independent of the count
 };
 
 DepthFrame RgbdCamera::Impl::render_depth(const RigidBodyState& body, double t_s) {
@@ -88,7 +120,7 @@ DepthFrame RgbdCamera::Impl::render_depth(const RigidBodyState& body, double t_s
   frame.intrinsics = depth_k;
   frame.extrinsics = depth_e;
   frame.depth_m.assign(size_t(depth_k.width) * depth_k.height, 0.0f);
-  for_row_blocks(depth_k.height, config.threads, [&](int row0, int row1) {
+  workers.run(depth_k.height, [&](int row0, int row1) {
     depth_rows(cam, noise, row0, row1, frame.depth_m.data());
   });
   return frame;
@@ -100,7 +132,10 @@ void RgbdCamera::Impl::depth_rows(const CameraPose& cam, const PixelNoise& noise
                                   int row1, float* depth_m) const {
   const DepthCameraConfig& c = config.depth;
   const int w = depth_k.width;
-  std::vector<RayHit> hits(size_t(row1 - row0) * w);
+  // Per-thread scratch kept across frames: a fresh 2.5 MB vector per frame cost its zeroing and
+  // page faults (~6% of the render).
+  thread_local std::vector<RayHit> hits;
+  hits.resize(std::max(hits.size(), size_t(row1 - row0) * w));
   // t is z-depth and range = t |d| >= t, so t_max = max_range keeps every ray that can be valid.
   scene.cast_pinhole_rows(cam.p_world_cam, cam.R_world_cam, depth_k, row0, row1, c.max_range_m,
                           hits.data());
@@ -112,7 +147,7 @@ void RgbdCamera::Impl::depth_rows(const CameraPose& cam, const PixelNoise& noise
       const double range = h.t * len;
       if (range < c.min_range_m || range > c.max_range_m) continue;
       const size_t pixel = size_t(row) * w + col;
-      const double sigma = c.noise_sigma_1m_m * std::pow(range, c.noise_range_exponent);
+      const double sigma = depth_sigma(range);
       const double measured = range + sigma * noise.normal(pixel);
       depth_m[pixel] = float(std::max(measured, 0.0) / len);
     }
@@ -136,7 +171,8 @@ double RgbdCamera::Impl::led_lux(const RayHit& h, const Vec3& d_world, double ra
 void RgbdCamera::Impl::shade_rows(const CameraPose& cam, int row0, int row1, float weight,
                                   float* radiance) const {
   const int w = grey_k.width;
-  std::vector<RayHit> hits(size_t(kShadeChunkRows) * w);
+  thread_local std::vector<RayHit> hits;  // per-thread scratch kept across frames
+  hits.resize(std::max(hits.size(), size_t(kShadeChunkRows) * w));
   for (int chunk0 = row0; chunk0 < row1; chunk0 += kShadeChunkRows) {
     const int chunk1 = std::min(row1, chunk0 + kShadeChunkRows);
     scene.cast_pinhole_rows(cam.p_world_cam, cam.R_world_cam, grey_k, chunk0, chunk1, kSkyRayLength,
@@ -195,7 +231,7 @@ std::vector<float> RgbdCamera::Impl::integrate_exposure(const PoseAtTime& pose_a
   for (int k = 0; k < subframes; ++k) {
     const double t_k = t_s + exposure * ((k + 0.5) / subframes - 0.5);
     const CameraPose cam = camera_pose(pose_at(t_k), grey_e);
-    for_row_blocks(grey_k.height, config.threads, [&](int row0, int row1) {
+    workers.run(grey_k.height, [&](int row0, int row1) {
       shade_rows(cam, row0, row1, 1.0f / float(subframes), radiance.data());
     });
   }
@@ -214,7 +250,7 @@ GreyFrame RgbdCamera::Impl::render_grey(const PoseAtTime& pose_at, double t_s) {
   frame.pixels.assign(size_t(w) * h, 0);
   std::vector<double> row_sums(size_t(h), 0.0);
   const PixelNoise noise(seed, kGreyStream, grey_frames++);
-  for_row_blocks(h, config.threads, [&](int row0, int row1) {
+  workers.run(h, [&](int row0, int row1) {
     expose_rows(radiance, noise, exposure, row0, row1, frame.pixels.data(), row_sums.data());
   });
   // Summed in row order so the mean (and the next exposure) is independent of the thread split.
