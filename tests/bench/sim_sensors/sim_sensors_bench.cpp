@@ -1,6 +1,8 @@
-// Render cost of the simulated RGB-D camera in the `straight` world: depth (320x240) and grey
-// (640x480) frames outside (start pose, facing the entrance) and 1.5 m inside the tunnel, grey with
-// and without motion blur. Reports CPU time per frame; run with --benchmark_min_time=... as needed.
+// Render cost of the simulated RGB-D camera in the `straight` world: depth and grey frames at the
+// default 320x240 outside (start pose, facing the entrance) and 1.5 m inside the tunnel, grey with
+// and without motion blur, on one row thread and on two (camera.threads, 2 by default: the
+// threads:1 rows are the single-thread baseline). "Time" is the wall time per frame, "CPU" the
+// calling thread's; run with --benchmark_min_time=... as needed.
 #include <benchmark/benchmark.h>
 
 #include "vehicle/sim/sensors/rgbd_camera.h"

@@ -63,5 +63,30 @@ TEST(PixelNoise, StandardNormalStatisticsAndIndependentStreams) {
   EXPECT_NE(noise.normal(17), PixelNoise(43, 1, 0).normal(17));
 }
 
+// The depth camera's per-pixel normal (polar method): moments and tails of a standard normal, and
+// neighbouring pixels uncorrelated.
+TEST(PixelNoise, PolarNormalHasTheMomentsAndTailsOfAStandardNormal) {
+  const PixelNoise noise(7, 1, 3);
+  const int n = 400000;
+  double sum = 0, sum2 = 0, sum4 = 0, lag = 0, previous = 0;
+  int beyond_2 = 0, beyond_3 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = noise.normal(uint64_t(i));
+    sum += x;
+    sum2 += x * x;
+    sum4 += x * x * x * x;
+    lag += x * previous;
+    previous = x;
+    beyond_2 += std::abs(x) > 2.0;
+    beyond_3 += std::abs(x) > 3.0;
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.006);
+  EXPECT_NEAR(sum2 / n, 1.0, 0.01);
+  EXPECT_NEAR(sum4 / n, 3.0, 0.06);  // kurtosis: a bounded or flattened noise would miss it
+  EXPECT_NEAR(lag / n, 0.0, 0.006);
+  EXPECT_NEAR(double(beyond_2) / n, 0.0455, 0.0015);
+  EXPECT_NEAR(double(beyond_3) / n, 0.0027, 0.0004);
+}
+
 }  // namespace
 }  // namespace tunnelfly::sim

@@ -56,11 +56,17 @@ std::string device_config() {
                               "' is not one of sse2, sse4.2, avx, avx2, avx512");
 }
 
-RayHit to_hit(const RTCRayHit& rh) {
+RayHit to_depth_hit(const RTCRayHit& rh) {
   RayHit h;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
   h.t = rh.ray.tfar;
   h.triangle = int(rh.hit.primID);
+  return h;
+}
+
+RayHit to_hit(const RTCRayHit& rh) {
+  RayHit h = to_depth_hit(rh);
+  if (!h.hit()) return h;
   h.u = rh.hit.u;
   h.v = rh.hit.v;
   Eigen::Vector3f n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
@@ -134,7 +140,7 @@ RayHit RayScene::cast(const Vec3& origin_world, const Vec3& direction_world, dou
 
 void RayScene::cast_pinhole_rows(const Vec3& p_world_cam, const Mat3& R_world_cam,
                                  const CameraIntrinsics& k, int row_begin, int row_end,
-                                 double t_max, RayHit* hits) const {
+                                 double t_max, RayHit* hits, Fill fill) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -151,7 +157,11 @@ void RayScene::cast_pinhole_rows(const Vec3& p_world_cam, const Mat3& R_world_ca
       init_ray(p_world_cam, R_world_cam * d_cam, t_max, &stream[i]);
     }
     rtcIntersect1M(impl_->scene, &context, stream.data(), unsigned(count), sizeof(RTCRayHit));
-    for (int i = 0; i < count; ++i) hits[first + i] = to_hit(stream[i]);
+    if (fill == Fill::kDepthOnly) {
+      for (int i = 0; i < count; ++i) hits[first + i] = to_depth_hit(stream[i]);
+    } else {
+      for (int i = 0; i < count; ++i) hits[first + i] = to_hit(stream[i]);
+    }
   }
 }
 

@@ -36,9 +36,12 @@ class RayScene {
   // Pinhole rays through pixel centres (u, v integer) of rows [row_begin, row_end): the
   // camera-frame direction is ((u-cx)/fx, (v-cy)/fy, 1), so a hit's t is its z-depth. hits holds
   // (row_end-row_begin)*width entries, row-major. Safe to call from several threads at once.
+  // With Fill::kDepthOnly only t and triangle are filled (a depth image needs no normal or
+  // barycentrics, and normalising the normal was a tenth of the depth render).
+  enum class Fill { kSurface, kDepthOnly };
   void cast_pinhole_rows(const Vec3& p_world_cam, const Mat3& R_world_cam,
                          const CameraIntrinsics& k, int row_begin, int row_end, double t_max,
-                         RayHit* hits) const;
+                         RayHit* hits, Fill fill = Fill::kSurface) const;
 
  private:
   struct Impl;

@@ -64,6 +64,16 @@ double ray_length(const CameraIntrinsics& k, int col, int row) {
   return std::sqrt(x * x + y * y + 1.0);
 }
 
+// ray_length() of every pixel, row-major: read per depth pixel and frame instead of recomputed.
+std::vector<double> ray_lengths(const CameraIntrinsics& k) {
+  std::vector<double> out(size_t(k.width) * k.height);
+  for (int row = 0; row < k.height; ++row) {
+    for (int col = 0; col < k.width; ++col)
+      out[size_t(row) * k.width + col] = ray_length(k, col, row);
+  }
+  return out;
+}
+
 const RgbdCameraConfig& validated(const RgbdCameraConfig& c) {
   validate(c);
   return c;
@@ -83,6 +93,7 @@ struct RgbdCamera::Impl {
         grey_e(make_extrinsics(c.grey.mount)),
         exposure_s(c.grey.exposure_initial_s),
         depth_sigma(c.depth),
+        depth_ray_length(ray_lengths(depth_k)),
         workers(c.threads) {}
 
   DepthFrame render_depth(const RigidBodyState& body, double t_s);
@@ -108,6 +119,7 @@ struct RgbdCamera::Impl {
   CameraExtrinsics grey_e;
   double exposure_s;
   RangeSigma depth_sigma;
+  std::vector<double> depth_ray_length;  // |direction| per depth pixel, row-major
   uint64_t depth_frames = 0, grey_frames = 0;
   mutable RowWorkers workers;  // splits every row pass; output independent of the count
 };
@@ -138,15 +150,15 @@ void RgbdCamera::Impl::depth_rows(const CameraPose& cam, const PixelNoise& noise
   hits.resize(std::max(hits.size(), size_t(row1 - row0) * w));
   // t is z-depth and range = t |d| >= t, so t_max = max_range keeps every ray that can be valid.
   scene.cast_pinhole_rows(cam.p_world_cam, cam.R_world_cam, depth_k, row0, row1, c.max_range_m,
-                          hits.data());
+                          hits.data(), RayScene::Fill::kDepthOnly);
   for (int row = row0; row < row1; ++row) {
     for (int col = 0; col < w; ++col) {
       const RayHit& h = hits[size_t(row - row0) * w + col];
       if (!h.hit()) continue;
-      const double len = ray_length(depth_k, col, row);
+      const size_t pixel = size_t(row) * w + col;
+      const double len = depth_ray_length[pixel];
       const double range = h.t * len;
       if (range < c.min_range_m || range > c.max_range_m) continue;
-      const size_t pixel = size_t(row) * w + col;
       const double sigma = depth_sigma(range);
       const double measured = range + sigma * noise.normal(pixel);
       depth_m[pixel] = float(std::max(measured, 0.0) / len);
