@@ -45,6 +45,20 @@ void BM_Grey(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(camera.render_grey({s}, 0.0));
 }
 
+// A tracked frame: depth and blurred grey of the same instant, as the onboard stack fetches them.
+// shared = 0 is the baseline without the grey frame reusing the depth pass's rays: the grey camera
+// mounted 1 um off the depth camera, so their rays differ and nothing is shared.
+void BM_TrackedFrame(benchmark::State& state) {
+  RgbdCameraConfig c = config(3, int(state.range(2)));
+  if (state.range(1) == 0) c.grey.mount.x_m += 1e-6;
+  RgbdCamera camera(straight_world(), c, 1);
+  const RigidBodyState s = pose(state.range(0) != 0);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(camera.render_depth(s, 0.0));
+    benchmark::DoNotOptimize(camera.render_grey({s}, 0.0));
+  }
+}
+
 void BM_Construct(benchmark::State& state) {
   for (auto _ : state) {
     RgbdCamera camera(straight_world(), config(1, 1), 1);
@@ -67,6 +81,14 @@ BENCHMARK(BM_Grey)
     ->Args({1, 1, 1})
     ->Args({1, 3, 1})
     ->Args({1, 3, 2})
+    ->Unit(benchmark::kMillisecond);
+// Args: {inside, shared, threads}
+BENCHMARK(BM_TrackedFrame)
+    ->ArgNames({"inside", "shared", "threads"})
+    ->Args({1, 0, 1})
+    ->Args({1, 1, 1})
+    ->Args({1, 0, 2})
+    ->Args({1, 1, 2})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Construct)->Unit(benchmark::kMillisecond);
 

@@ -74,6 +74,15 @@ std::vector<double> ray_lengths(const CameraIntrinsics& k) {
   return out;
 }
 
+bool same_rays(const CameraIntrinsics& a, const CameraIntrinsics& b) {
+  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy &&
+         a.cx == b.cx && a.cy == b.cy;
+}
+
+bool same_pose(const CameraPose& a, const CameraPose& b) {
+  return a.p_world_cam == b.p_world_cam && a.R_world_cam == b.R_world_cam;
+}
+
 const RgbdCameraConfig& validated(const RgbdCameraConfig& c) {
   validate(c);
   return c;
@@ -94,15 +103,21 @@ struct RgbdCamera::Impl {
         exposure_s(c.grey.exposure_initial_s),
         depth_sigma(c.depth),
         depth_ray_length(ray_lengths(depth_k)),
+        share_depth_rays(same_rays(depth_k, grey_k) && depth_e.p_body_cam == grey_e.p_body_cam &&
+                         depth_e.R_body_cam == grey_e.R_body_cam && c.grey.blur_subframes % 2 == 1),
         workers(c.threads) {}
 
   DepthFrame render_depth(const RigidBodyState& body, double t_s);
   void depth_rows(const CameraPose& cam, const PixelNoise& noise, int row0, int row1,
-                  float* depth_m) const;
+                  RayHit* shared_hits, float* depth_m) const;
+  const RayHit* cast_depth_rows(const CameraPose& cam, int row0, int row1,
+                                RayHit* shared_hits) const;
   GreyFrame render_grey(const PoseAtTime& pose_at, double t_s);
   std::vector<float> integrate_exposure(const PoseAtTime& pose_at, double t_s,
                                         double exposure) const;
   void shade_rows(const CameraPose& cam, int row0, int row1, float weight, float* radiance) const;
+  void shade_hits(const CameraPose& cam, const RayHit* hits, int row0, int row1, float weight,
+                  float* radiance) const;
   double shade(const CameraPose& cam, const RayHit& h, int col, int row) const;
   void expose_rows(const std::vector<float>& radiance, const PixelNoise& noise, double exposure,
                    int row0, int row1, uint8_t* pixels, double* row_sums) const;
@@ -120,6 +135,17 @@ struct RgbdCamera::Impl {
   double exposure_s;
   RangeSigma depth_sigma;
   std::vector<double> depth_ray_length;  // |direction| per depth pixel, row-major
+  // With the default cameras (same intrinsics and mount) and an odd number of blur sub-frames, the
+  // middle sub-frame of a grey frame (at t_s exactly) casts the very rays the depth frame of the
+  // same instant cast: the depth pass keeps its hits, surfaces included, and the grey frame
+  // shades them instead of casting a third time. Used once, then dropped.
+  bool share_depth_rays;
+  struct DepthPass {
+    bool valid = false;
+    CameraPose cam;
+    std::vector<RayHit> hits;  // row-major, the whole frame
+  };
+  DepthPass depth_pass;
   uint64_t depth_frames = 0, grey_frames = 0;
   mutable RowWorkers workers;  // splits every row pass; output independent of the count
 };
@@ -132,25 +158,24 @@ DepthFrame RgbdCamera::Impl::render_depth(const RigidBodyState& body, double t_s
   frame.intrinsics = depth_k;
   frame.extrinsics = depth_e;
   frame.depth_m.assign(size_t(depth_k.width) * depth_k.height, 0.0f);
+  depth_pass.valid = false;
+  if (share_depth_rays) depth_pass.hits.resize(size_t(depth_k.width) * depth_k.height);
+  RayHit* shared_hits = share_depth_rays ? depth_pass.hits.data() : nullptr;
   workers.run(depth_k.height, [&](int row0, int row1) {
-    depth_rows(cam, noise, row0, row1, frame.depth_m.data());
+    depth_rows(cam, noise, row0, row1, shared_hits, frame.depth_m.data());
   });
+  depth_pass.valid = share_depth_rays;
+  depth_pass.cam = cam;
   return frame;
 }
 
 // The LiDAR measures range along the ray; invalid (0) outside [min_range, max_range]. Noise is
 // Gaussian in range with sigma(r) = sigma_1m * (r / 1 m)^exponent; the frame stores z-depth.
 void RgbdCamera::Impl::depth_rows(const CameraPose& cam, const PixelNoise& noise, int row0,
-                                  int row1, float* depth_m) const {
+                                  int row1, RayHit* shared_hits, float* depth_m) const {
   const DepthCameraConfig& c = config.depth;
   const int w = depth_k.width;
-  // Per-thread scratch kept across frames: a fresh 2.5 MB vector per frame cost its zeroing and
-  // page faults (~6% of the render).
-  thread_local std::vector<RayHit> hits;
-  hits.resize(std::max(hits.size(), size_t(row1 - row0) * w));
-  // t is z-depth and range = t |d| >= t, so t_max = max_range keeps every ray that can be valid.
-  scene.cast_pinhole_rows(cam.p_world_cam, cam.R_world_cam, depth_k, row0, row1, c.max_range_m,
-                          hits.data(), RayScene::Fill::kDepthOnly);
+  const RayHit* hits = cast_depth_rows(cam, row0, row1, shared_hits);
   for (int row = row0; row < row1; ++row) {
     for (int col = 0; col < w; ++col) {
       const RayHit& h = hits[size_t(row - row0) * w + col];
@@ -164,6 +189,28 @@ void RgbdCamera::Impl::depth_rows(const CameraPose& cam, const PixelNoise& noise
       depth_m[pixel] = float(std::max(measured, 0.0) / len);
     }
   }
+}
+
+// The hits of rows [row0, row1), row-major from row0: into the shared depth pass (whole frame,
+// with surfaces,
+// out to the grey camera's sky distance; the range check drops what the sensor cannot see) or
+// into per-thread scratch kept across frames (a fresh 2.5 MB vector per frame cost its zeroing and
+// page faults, ~6 % of the render). t is z-depth and range = t |d| >= t, so t_max = max_range
+// keeps every ray that can be valid.
+const RayHit* RgbdCamera::Impl::cast_depth_rows(const CameraPose& cam, int row0, int row1,
+                                                RayHit* shared_hits) const {
+  const int w = depth_k.width;
+  if (shared_hits != nullptr) {
+    RayHit* out = shared_hits + size_t(row0) * w;
+    scene.cast_pinhole_rows(cam.p_world_cam, cam.R_world_cam, depth_k, row0, row1, kSkyRayLength,
+                            out);
+    return out;
+  }
+  thread_local std::vector<RayHit> hits;
+  hits.resize(std::max(hits.size(), size_t(row1 - row0) * w));
+  scene.cast_pinhole_rows(cam.p_world_cam, cam.R_world_cam, depth_k, row0, row1,
+                          config.depth.max_range_m, hits.data(), RayScene::Fill::kDepthOnly);
+  return hits.data();
 }
 
 // LED at the camera, on its optical axis: E = I cos(incidence) cos(off-axis)^n / d^2. The ray
@@ -189,11 +236,18 @@ void RgbdCamera::Impl::shade_rows(const CameraPose& cam, int row0, int row1, flo
     const int chunk1 = std::min(row1, chunk0 + kShadeChunkRows);
     scene.cast_pinhole_rows(cam.p_world_cam, cam.R_world_cam, grey_k, chunk0, chunk1, kSkyRayLength,
                             hits.data());
-    for (int row = chunk0; row < chunk1; ++row) {
-      for (int col = 0; col < w; ++col) {
-        const RayHit& h = hits[size_t(row - chunk0) * w + col];
-        radiance[size_t(row) * w + col] += weight * float(shade(cam, h, col, row));
-      }
+    shade_hits(cam, hits.data(), chunk0, chunk1, weight, radiance);
+  }
+}
+
+// Adds weight x the radiance of rows [row0, row1) seen along `hits` (row-major from row0).
+void RgbdCamera::Impl::shade_hits(const CameraPose& cam, const RayHit* hits, int row0, int row1,
+                                  float weight, float* radiance) const {
+  const int w = grey_k.width;
+  for (int row = row0; row < row1; ++row) {
+    for (int col = 0; col < w; ++col) {
+      const RayHit& h = hits[size_t(row - row0) * w + col];
+      radiance[size_t(row) * w + col] += weight * float(shade(cam, h, col, row));
     }
   }
 }
@@ -243,9 +297,16 @@ std::vector<float> RgbdCamera::Impl::integrate_exposure(const PoseAtTime& pose_a
   for (int k = 0; k < subframes; ++k) {
     const double t_k = t_s + exposure * ((k + 0.5) / subframes - 0.5);
     const CameraPose cam = camera_pose(pose_at(t_k), grey_e);
-    workers.run(grey_k.height, [&](int row0, int row1) {
-      shade_rows(cam, row0, row1, 1.0f / float(subframes), radiance.data());
-    });
+    const float weight = 1.0f / float(subframes);
+    if (depth_pass.valid && 2 * k + 1 == subframes && same_pose(cam, depth_pass.cam)) {
+      workers.run(grey_k.height, [&](int row0, int row1) {
+        shade_hits(cam, depth_pass.hits.data() + size_t(row0) * grey_k.width, row0, row1, weight,
+                   radiance.data());
+      });
+      continue;
+    }
+    workers.run(grey_k.height,
+                [&](int row0, int row1) { shade_rows(cam, row0, row1, weight, radiance.data()); });
   }
   return radiance;
 }
@@ -254,6 +315,7 @@ GreyFrame RgbdCamera::Impl::render_grey(const PoseAtTime& pose_at, double t_s) {
   const int w = grey_k.width, h = grey_k.height;
   const double exposure = exposure_s;
   const std::vector<float> radiance = integrate_exposure(pose_at, t_s, exposure);
+  depth_pass.valid = false;
   GreyFrame frame;
   frame.t_s = t_s;
   frame.intrinsics = grey_k;
