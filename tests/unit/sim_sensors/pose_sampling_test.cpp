@@ -63,9 +63,9 @@ TEST(PixelNoise, StandardNormalStatisticsAndIndependentStreams) {
   EXPECT_NE(noise.normal(17), PixelNoise(43, 1, 0).normal(17));
 }
 
-// The depth camera's per-pixel normal (polar method): moments and tails of a standard normal, and
-// neighbouring pixels uncorrelated.
-TEST(PixelNoise, PolarNormalHasTheMomentsAndTailsOfAStandardNormal) {
+// The depth camera's per-pixel normal: moments and tails of a standard normal, and neighbouring
+// pixels uncorrelated.
+TEST(PixelNoise, NormalHasTheMomentsAndTailsOfAStandardNormal) {
   const PixelNoise noise(7, 1, 3);
   const int n = 400000;
   double sum = 0, sum2 = 0, sum4 = 0, lag = 0, previous = 0;

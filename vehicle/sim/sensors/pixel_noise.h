@@ -40,21 +40,15 @@ class PixelNoise {
     return (sum - 2.0 * 65535.0) * kScale;
   }
 
-  // A standard normal for a pixel by Marsaglia's polar method: points of the square [-1, 1)^2 are
-  // drawn (the k-th from (key, pixel, k)) until one falls inside the unit disc (pi/4 of them, so
-  // 1.27 draws on average). Exact like Box-Muller but without its cosine, which was a sixth of the
-  // depth render. After 64 misses in a row (probability 1e-43) it returns 0.
+  // The first of normals(): the same value without the sine the second needs. (Marsaglia's
+  // polar method would skip the cosine, a sixth of the depth render, but draws new noise: flown in
+  // issue 13 it moved 2 of 10 flights at 2.0 m/s into the wall, docs/performance.md.)
   double normal(uint64_t pixel) const {
-    constexpr uint64_t kDomain = 1ull << 62;  // apart from normals() and approx_normal()
-    for (uint64_t k = 0; k < 64; ++k) {
-      const uint64_t a = mix64(key_ ^ (kDomain | (pixel * 128 + 2 * k)));
-      const uint64_t b = mix64(key_ ^ (kDomain | (pixel * 128 + 2 * k + 1)));
-      const double x = double(a >> 11) * 0x1.0p-52 - 1.0;
-      const double y = double(b >> 11) * 0x1.0p-52 - 1.0;
-      const double s = x * x + y * y;
-      if (s > 0.0 && s < 1.0) return x * std::sqrt(-2.0 * std::log(s) / s);
-    }
-    return 0.0;
+    const uint64_t a = mix64(key_ ^ (2 * pixel));
+    const uint64_t b = mix64(key_ ^ (2 * pixel + 1));
+    const double u0 = (double(a >> 11) + 0.5) * 0x1.0p-53;
+    const double u1 = double(b >> 11) * 0x1.0p-53;
+    return std::sqrt(-2.0 * std::log(u0)) * std::cos(2.0 * M_PI * u1);
   }
 
  private:
