@@ -158,7 +158,7 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 // Levenberg-Marquardt on F = sum r^2: the step solves (J^T J + D / radius) dx = -J^T r, D the
 // clamped diagonal of J^T J; the radius grows after good steps and shrinks after bad ones. Ends
 // on a relative decrease below function_tolerance, a vanishing gradient or step, the iteration cap
-// or the wall-clock safety cap; run() is false only when no usable point was reached.
+// or the wall-clock safety cap; run() is false only when the cost is not finite.
 class LevenbergMarquardt {
  public:
   LevenbergMarquardt(const Residuals& residuals, const OptimizerConfig& config, int degree,
@@ -193,7 +193,9 @@ class LevenbergMarquardt {
       }
       radius_ /= shrink_;
       shrink_ *= 2.0;
-      if (radius_ < kMinRadius) return finish(false, "damping exhausted without a decrease");
+      // As Ceres' minimum trust region radius: converged as far as steps go; the point reached is
+      // kept (optimize() still refuses it if it raised the cost).
+      if (radius_ < kMinRadius) return finish(true, "damping exhausted: no step lowers the cost");
     }
   }
 

@@ -10,6 +10,7 @@
 # PIN=0 runs everything on CPU 0 (taskset -c 0): the one-core figure. BASE_BIN=path flies that
 # vehicle binary as the baseline instead of building REV.
 set -euo pipefail
+export LC_ALL=C  # printf %f and sort -g read '.' decimals
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)"
 rev="${1:-b868b2b}"
 runs="${2:-3}"
@@ -31,33 +32,41 @@ if [[ -z "${BASE_BIN:-}" &&
   echo "$rev" > "$here/build-baseline/rev"
 fi
 
-# One mission's summary fields: realtime_factor outcome replan_p99_ms mapping_p50_ms.
+tmp_base=$(mktemp) tmp_new=$(mktemp)
+trap 'rm -f "$tmp_base" "$tmp_new"' EXIT
+
+# One mission's summary fields: realtime_factor outcome replan_p99_ms mapping_p50_ms. A failed
+# flight exits 1 with its summary printed: that outcome is what this script is for, so it is kept.
 fly() {
-  "${pin[@]}" "$1" --world "$2" --speed 1.0 --seed "$3" --auto-confirm --no-dds 2>/dev/null |
-    tail -n 1 | python3 -c '
+  local out
+  out=$(${pin[@]+"${pin[@]}"} "$1" --world "$2" --speed 1.0 --seed "$3" --auto-confirm --no-dds \
+    2>/dev/null) || true
+  tail -n 1 <<<"$out" | python3 -c '
 import json, sys
-d = json.loads(sys.stdin.read())
-print(d["realtime_factor"], d["outcome"], d["replan_ms"]["p99"], d["mapping_ms"]["p50"])'
+try:
+    d = json.loads(sys.stdin.read())
+    print(d["realtime_factor"], d["outcome"], d["replan_ms"]["p99"], d["mapping_ms"]["p50"])
+except (ValueError, KeyError):
+    print("nan no_summary nan nan")'
 }
 
 median() { sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
 
 printf '%-9s %-26s %-26s %s\n' world "baseline $rev" "this tree" "ratio (this/baseline)"
 for w in $worlds; do
-  : > /tmp/mvb_base.$$
-  : > /tmp/mvb_new.$$
+  : > "$tmp_base"
+  : > "$tmp_new"
   for seed in $(seq 1 "$runs"); do
-    fly "$base_bin" "$w" "$seed" >> /tmp/mvb_base.$$
-    fly "$new_bin" "$w" "$seed" >> /tmp/mvb_new.$$
+    fly "$base_bin" "$w" "$seed" >> "$tmp_base"
+    fly "$new_bin" "$w" "$seed" >> "$tmp_new"
   done
-  rb=$(cut -d' ' -f1 /tmp/mvb_base.$$ | median)
-  rn=$(cut -d' ' -f1 /tmp/mvb_new.$$ | median)
-  ob=$(cut -d' ' -f2 /tmp/mvb_base.$$ | sort | uniq -c | tr -s ' ' | tr '\n' ',')
-  on=$(cut -d' ' -f2 /tmp/mvb_new.$$ | sort | uniq -c | tr -s ' ' | tr '\n' ',')
+  rb=$(cut -d' ' -f1 "$tmp_base" | median)
+  rn=$(cut -d' ' -f1 "$tmp_new" | median)
+  ob=$(cut -d' ' -f2 "$tmp_base" | sort | uniq -c | tr -s ' ' | tr '\n' ',')
+  on=$(cut -d' ' -f2 "$tmp_new" | sort | uniq -c | tr -s ' ' | tr '\n' ',')
   printf '%-9s RTF %5.2fx (%-12s) RTF %5.2fx (%-12s) %.2fx\n' "$w" "$rb" "$ob" "$rn" "$on" \
-    "$(python3 -c "print($rn / $rb)")"
+    "$(python3 -c "print($rn / $rb if $rb > 0 else float('nan'))")"
   printf '%-9s replan p99 %s ms, mapping p50 %s ms (medians)  |  replan p99 %s ms, mapping p50 %s ms\n' "" \
-    "$(cut -d' ' -f3 /tmp/mvb_base.$$ | median)" "$(cut -d' ' -f4 /tmp/mvb_base.$$ | median)" \
-    "$(cut -d' ' -f3 /tmp/mvb_new.$$ | median)" "$(cut -d' ' -f4 /tmp/mvb_new.$$ | median)"
+    "$(cut -d' ' -f3 "$tmp_base" | median)" "$(cut -d' ' -f4 "$tmp_base" | median)" \
+    "$(cut -d' ' -f3 "$tmp_new" | median)" "$(cut -d' ' -f4 "$tmp_new" | median)"
 done
-rm -f /tmp/mvb_base.$$ /tmp/mvb_new.$$

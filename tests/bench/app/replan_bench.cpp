@@ -109,6 +109,7 @@ void bench_world(const std::string& name, int reps) {
   Samples now, was;
   int now_failed = 0, was_failed = 0, plans = 0;
   double gap = 0.0;
+  int not_compared = 0;  // places where either side made no optimised spline
   for (const RigidBodyState& s : states) {
     mapper.insert(camera.render_depth(s, s.t_s), s.p_world_body, s.q_world_body);
     const sim::SectionQuery q = world.section(s.p_world_body);
@@ -118,7 +119,9 @@ void bench_world(const std::string& name, int reps) {
       const ThreeQueryField three(mapper.distance_field());
       const auto a = time_plans(planner, s, D, mapper.distance_field(), reps, &now, &now_failed);
       const auto b = time_plans(baseline, s, D, three, reps, &was, &was_failed);
-      gap = std::max(gap, spline_gap(a, b));
+      const double g = spline_gap(a, b);
+      if (g < 0.0) ++not_compared;
+      gap = std::max(gap, g);
       plans += reps;
     }
   }
@@ -136,9 +139,12 @@ void bench_world(const std::string& name, int reps) {
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 100;
-  const char* worlds = argc > 2 ? argv[2] : "";
+  // Optional comma-separated world names (exact), e.g. "straight,vent_1"; default all six.
+  const std::string worlds = argc > 2 ? "," + std::string(argv[2]) + "," : "";
   for (const char* w : {"straight", "curved_1", "curved_2", "curved_3", "vent_1", "vent_2"}) {
-    if (*worlds == '\0' || std::string(worlds).find(w) != std::string::npos) bench_world(w, reps);
+    if (worlds.empty() || worlds.find("," + std::string(w) + ",") != std::string::npos) {
+      bench_world(w, reps);
+    }
   }
   return 0;
 }

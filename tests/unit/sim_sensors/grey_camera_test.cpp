@@ -220,19 +220,29 @@ TEST(GreyCamera, SameSeedSameImagesAnyThreadCount) {
 
 // The middle blur sub-frame shades the depth pass's rays when depth was rendered at the same
 // instant: the image must be the one the camera casts for itself.
+// The default cameras, and an odd size split over 3 row threads (the depth pass and the grey
+// chunks then group rays into Embree's streams differently).
 TEST(GreyCamera, ReusingTheDepthRaysChangesNoPixel) {
   const World& world = straight_world();
-  RgbdCamera with_depth(world, RgbdCameraConfig{}, 5), alone(world, RgbdCameraConfig{}, 5);
-  RigidBodyState s = body_at(world.axis_point(1.0));
-  s.v_world = Vec3(1.0, 0.1, 0);
-  s.w_body = Vec3(0, 0, 0.4);
-  for (int i = 0; i < 3; ++i) {
-    s.t_s = i / 30.0;
-    with_depth.render_depth(s, s.t_s);
-    const GreyFrame a = with_depth.render_grey({s}, s.t_s);
-    const GreyFrame b = alone.render_grey({s}, s.t_s);
-    EXPECT_EQ(a.pixels, b.pixels) << i;
-    EXPECT_EQ(a.exposure_s, b.exposure_s) << i;
+  RgbdCameraConfig odd;
+  odd.threads = 3;
+  for (PinholeConfig* image : {&odd.depth.image, &odd.grey.image}) {
+    image->width = 161;
+    image->height = 121;
+  }
+  for (const RgbdCameraConfig& config : {RgbdCameraConfig{}, odd}) {
+    RgbdCamera with_depth(world, config, 5), alone(world, config, 5);
+    RigidBodyState s = body_at(world.axis_point(1.0));
+    s.v_world = Vec3(1.0, 0.1, 0);
+    s.w_body = Vec3(0, 0, 0.4);
+    for (int i = 0; i < 3; ++i) {
+      s.t_s = i / 30.0;
+      with_depth.render_depth(s, s.t_s);
+      const GreyFrame a = with_depth.render_grey({s}, s.t_s);
+      const GreyFrame b = alone.render_grey({s}, s.t_s);
+      EXPECT_EQ(a.pixels, b.pixels) << config.grey.image.width << " " << i;
+      EXPECT_EQ(a.exposure_s, b.exposure_s) << i;
+    }
   }
 }
 

@@ -1,7 +1,6 @@
 #include "vehicle/sim/sensors/rgbd_camera.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -31,31 +30,40 @@ double beam_power(double c, double n) {
 }
 
 // sigma(r) = sigma_1m * (r / 1 m)^exponent tabulated over [min_range, max_range] and read by linear
-// interpolation: std::pow was ~5 % of a whole mission's CPU (once per depth pixel). With 4096
-// samples over 0.25-9 m the table is within 1.5e-6 of sigma (relative) at the default exponent
-// 0.8 and within 2e-5 at the largest allowed, 2; the error of linear interpolation,
-// (dr^2 / 8) |f''| / f, is largest at the shortest range (4e-5 at 5 cm with min_range 0).
+// interpolation: std::pow was ~5 % of a whole mission's CPU (once per depth pixel). At least 4096
+// samples, at most 2.14 mm apart (the spacing of 4096 over the default 0.25-9 m): the relative
+// error of linear interpolation, (dr^2 / 8) |f''| / f = dr^2 e |e - 1| / (8 r^2), is then at
+// most 1.5e-6 with the defaults, and from 5 cm up at most 4e-5 at exponent 0.8 and 5e-4 at the
+// largest, 2.
 class RangeSigma {
  public:
-  explicit RangeSigma(const DepthCameraConfig& c) : lo_(c.min_range_m), hi_(c.max_range_m) {
-    step_ = (hi_ - lo_) / (kSamples - 1);
-    for (int i = 0; i < kSamples; ++i) {
-      const double r = std::max(lo_ + i * step_, 1e-9);
-      sigma_[size_t(i)] = c.noise_sigma_1m_m * std::pow(r, c.noise_range_exponent);
+  explicit RangeSigma(const DepthCameraConfig& c)
+      : lo_(c.min_range_m),
+        step_((c.max_range_m - c.min_range_m) / (samples(c) - 1)),
+        sigma_(size_t(samples(c))) {
+    for (size_t i = 0; i < sigma_.size(); ++i) {
+      const double r = std::max(lo_ + double(i) * step_, 1e-9);
+      sigma_[i] = c.noise_sigma_1m_m * std::pow(r, c.noise_range_exponent);
     }
   }
   // range in [min_range, max_range] (the caller drops the others).
   double operator()(double range) const {
-    const double x = std::clamp((range - lo_) / step_, 0.0, double(kSamples - 1));
-    const int i = std::min(int(x), kSamples - 2);
+    const int last = int(sigma_.size()) - 1;
+    const double x = std::clamp((range - lo_) / step_, 0.0, double(last));
+    const int i = std::min(int(x), last - 1);
     const double f = x - i;
     return sigma_[size_t(i)] * (1.0 - f) + sigma_[size_t(i) + 1] * f;
   }
 
  private:
-  static constexpr int kSamples = 4096;
-  double lo_, hi_, step_;
-  std::array<double, kSamples> sigma_{};
+  static int samples(const DepthCameraConfig& c) {
+    constexpr double kMaxSpacingM = (9.0 - 0.25) / 4095.0;
+    // (-1e-6: the defaults give 4095 intervals exactly, whatever the last bit of the division)
+    return std::max(4096,
+                    int(std::ceil((c.max_range_m - c.min_range_m) / kMaxSpacingM - 1e-6)) + 1);
+  }
+  double lo_, step_;
+  std::vector<double> sigma_;
 };
 
 // Length of the camera-frame ray direction ((u-cx)/fx, (v-cy)/fy, 1).

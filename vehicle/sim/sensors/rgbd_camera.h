@@ -2,7 +2,9 @@
 // A simulated RealSense-L515-like RGB-D camera ray-cast against the World mesh: a LiDAR depth
 // camera (z-depth, minimum range, range-dependent noise) and a grey camera lit by an onboard LED
 // and ambient light, with auto exposure, shot + read noise and motion blur across the exposure.
-// Deterministic for a seed and the same call sequence, whatever camera.threads is.
+// Deterministic for a seed and the same call sequence, whatever camera.threads is. One caller at a
+// time: the frames share the camera's row threads and its last depth pass (whose rays the next
+// grey frame of the same instant reuses).
 #include <cstdint>
 #include <memory>
 #include <vector>

@@ -7,16 +7,24 @@ namespace tunnelfly::sim {
 RowWorkers::RowWorkers(int threads) {
   const int n = std::max(1, threads);
   helpers_.reserve(static_cast<size_t>(n - 1));
-  for (int i = 1; i < n; ++i) helpers_.emplace_back([this, i] { helper_loop(i); });
+  try {
+    for (int i = 1; i < n; ++i) helpers_.emplace_back([this, i] { helper_loop(i); });
+  } catch (...) {
+    stop_helpers();  // joinable threads must not be destroyed
+    throw;
+  }
 }
 
-RowWorkers::~RowWorkers() {
+RowWorkers::~RowWorkers() { stop_helpers(); }
+
+void RowWorkers::stop_helpers() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
   }
   start_.notify_all();
   for (std::thread& t : helpers_) t.join();
+  helpers_.clear();
 }
 
 void RowWorkers::run_block(int index, int blocks) {

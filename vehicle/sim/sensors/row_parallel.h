@@ -30,6 +30,7 @@ class RowWorkers {
 
  private:
   void helper_loop(int index);
+  void stop_helpers();
   void run_block(int index, int blocks);
 
   std::vector<std::thread> helpers_;
