@@ -41,8 +41,8 @@ class PixelNoise {
   }
 
   // The first of normals(): the same value without the sine the second needs. (Marsaglia's
-  // polar method would skip the cosine, a sixth of the depth render, but draws new noise: flown in
-  // issue 13 it moved 2 of 10 flights at 2.0 m/s into the wall, docs/performance.md.)
+  // polar method would skip the cosine, a sixth of the depth render, but draws new noise, so it
+  // needs the robustness matrices of its own; docs/performance.md, "Tried and reverted".)
   double normal(uint64_t pixel) const {
     const uint64_t a = mix64(key_ ^ (2 * pixel));
     const uint64_t b = mix64(key_ ^ (2 * pixel + 1));
