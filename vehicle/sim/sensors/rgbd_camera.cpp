@@ -29,43 +29,6 @@ double beam_power(double c, double n) {
   return std::pow(c, n);
 }
 
-// sigma(r) = sigma_1m * (r / 1 m)^exponent tabulated over [min_range, max_range] and read by linear
-// interpolation: std::pow was ~5 % of a whole mission's CPU (once per depth pixel). At least 4096
-// samples, at most 2.14 mm apart (the spacing of 4096 over the default 0.25-9 m): the relative
-// error of linear interpolation, (dr^2 / 8) |f''| / f = dr^2 e |e - 1| / (8 r^2), is then at
-// most 1.5e-6 with the defaults, and from 5 cm up at most 4e-5 at exponent 0.8 and 5e-4 at the
-// largest, 2.
-class RangeSigma {
- public:
-  explicit RangeSigma(const DepthCameraConfig& c)
-      : lo_(c.min_range_m),
-        step_((c.max_range_m - c.min_range_m) / (samples(c) - 1)),
-        sigma_(size_t(samples(c))) {
-    for (size_t i = 0; i < sigma_.size(); ++i) {
-      const double r = std::max(lo_ + double(i) * step_, 1e-9);
-      sigma_[i] = c.noise_sigma_1m_m * std::pow(r, c.noise_range_exponent);
-    }
-  }
-  // range in [min_range, max_range] (the caller drops the others).
-  double operator()(double range) const {
-    const int last = int(sigma_.size()) - 1;
-    const double x = std::clamp((range - lo_) / step_, 0.0, double(last));
-    const int i = std::min(int(x), last - 1);
-    const double f = x - i;
-    return sigma_[size_t(i)] * (1.0 - f) + sigma_[size_t(i) + 1] * f;
-  }
-
- private:
-  static int samples(const DepthCameraConfig& c) {
-    constexpr double kMaxSpacingM = (9.0 - 0.25) / 4095.0;
-    // (-1e-6: the defaults give 4095 intervals exactly, whatever the last bit of the division)
-    return std::max(4096,
-                    int(std::ceil((c.max_range_m - c.min_range_m) / kMaxSpacingM - 1e-6)) + 1);
-  }
-  double lo_, step_;
-  std::vector<double> sigma_;
-};
-
 // Length of the camera-frame ray direction ((u-cx)/fx, (v-cy)/fy, 1).
 double ray_length(const CameraIntrinsics& k, int col, int row) {
   const double x = (col - k.cx) / k.fx, y = (row - k.cy) / k.fy;
@@ -109,7 +72,6 @@ struct RgbdCamera::Impl {
         grey_k(make_intrinsics(c.grey.image)),
         grey_e(make_extrinsics(c.grey.mount)),
         exposure_s(c.grey.exposure_initial_s),
-        depth_sigma(c.depth),
         depth_ray_length(ray_lengths(depth_k)),
         share_depth_rays(same_rays(depth_k, grey_k) && depth_e.p_body_cam == grey_e.p_body_cam &&
                          depth_e.R_body_cam == grey_e.R_body_cam && c.grey.blur_subframes % 2 == 1),
@@ -141,7 +103,6 @@ struct RgbdCamera::Impl {
   CameraIntrinsics grey_k;
   CameraExtrinsics grey_e;
   double exposure_s;
-  RangeSigma depth_sigma;
   std::vector<double> depth_ray_length;  // |direction| per depth pixel, row-major
   // With the default cameras (same intrinsics and mount) and an odd number of blur sub-frames, the
   // middle sub-frame of a grey frame (at t_s exactly) casts the very rays the depth frame of the
@@ -192,7 +153,9 @@ void RgbdCamera::Impl::depth_rows(const CameraPose& cam, const PixelNoise& noise
       const double len = depth_ray_length[pixel];
       const double range = h.t * len;
       if (range < c.min_range_m || range > c.max_range_m) continue;
-      const double sigma = depth_sigma(range);
+      // std::pow is ~5 % of a mission's CPU; a 4096-sample table of sigma (1.5e-6 relative error)
+      // was tried in issue 13 and flipped float-fragile flights (docs/performance.md), so not yet.
+      const double sigma = c.noise_sigma_1m_m * std::pow(range, c.noise_range_exponent);
       const double measured = range + sigma * noise.normal(pixel);
       depth_m[pixel] = float(std::max(measured, 0.0) / len);
     }
