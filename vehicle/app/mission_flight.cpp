@@ -249,6 +249,7 @@ MissionResult MissionFlight::result() const {
   r.module_wall_s = onboard.module_wall_s;
   r.module_wall_s["physics"] = vehicle_.physics_wall_s();
   r.mapping_ms = onboard.mapping_ms;
+  r.mapping_stage_ms = onboard.mapping_stage_ms;
   r.min_tracked_features = onboard.min_tracked_features;
   if (estimate_samples_ > 0) {
     r.estimate_rmse_m = std::sqrt(estimate_sq_sum_ / static_cast<double>(estimate_samples_));

@@ -51,7 +51,8 @@ struct MissionResult {
   int replans = 0;
   double replan_ms_p50 = 0.0, replan_ms_p99 = 0.0, replan_ms_max = 0.0;
   onboard::CostStats mapping_ms;
-  double tunnel_time_s = 0.0;  // IN_TUNNEL entry to EXIT
+  std::map<std::string, onboard::CostStats> mapping_stage_ms;  // lift, filter, octomap, edf
+  double tunnel_time_s = 0.0;                                  // IN_TUNNEL entry to EXIT
   int min_tracked_features = -1;
   // The onboard estimate against the truth at the control rate, from the first healthy estimate:
   // position RMSE, the error at the end, and the true path flown meanwhile (drift = end / path).

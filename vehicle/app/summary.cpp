@@ -43,6 +43,10 @@ std::string mission_summary_json(const std::string& world, const MissionOptions&
   j["replans"] = r.replans;
   j["replan_ms"] = {{"p50", r.replan_ms_p50}, {"p99", r.replan_ms_p99}, {"max", r.replan_ms_max}};
   j["mapping_ms"] = {{"p50", r.mapping_ms.percentile(0.5)}, {"p99", r.mapping_ms.percentile(0.99)}};
+  for (const auto& [stage, cost] : r.mapping_stage_ms) {
+    j["mapping_ms"]["stages"][stage] = {{"p50", cost.percentile(0.5)},
+                                        {"p99", cost.percentile(0.99)}};
+  }
   j["tunnel_time_s"] = r.tunnel_time_s;
   j["min_tracked_features"] = r.min_tracked_features;
   if (std::isfinite(r.estimate_rmse_m)) {

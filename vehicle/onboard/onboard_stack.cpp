@@ -137,6 +137,10 @@ void OnboardStack::track_features(const GreyFrame& grey, const DepthFrame& depth
 void OnboardStack::collect_mapping_costs() {
   for (const mapping::MapperTimings& t : mapping_.take_timings()) {
     stats_.mapping_ms.add(t.total_time.cpu_ms);
+    stats_.mapping_stage_ms["lift"].add(t.lift_time.cpu_ms);
+    stats_.mapping_stage_ms["filter"].add(t.filter_time.cpu_ms);
+    stats_.mapping_stage_ms["octomap"].add(t.octomap_time.cpu_ms);
+    stats_.mapping_stage_ms["edf"].add(t.edf_time.cpu_ms);
     stats_.module_wall_s["mapping_cpu"] += t.total_time.cpu_ms * 1e-3;
     stats_.module_wall_s["mapping_worker_wall"] += t.total_time.wall_ms * 1e-3;
   }

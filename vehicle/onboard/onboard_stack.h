@@ -33,7 +33,9 @@ struct OnboardStats {
   // Main-thread wall time per module [s], except mapping_cpu and mapping_worker_wall (the mapping
   // worker's thread CPU and wall time per insert) and mapping_wait (main thread blocked on it).
   std::map<std::string, double> module_wall_s;
-  CostStats mapping_ms;           // mapping worker CPU per inserted frame [ms]
+  CostStats mapping_ms;  // mapping worker CPU per inserted frame [ms]
+  // The same per stage (lift, filter, octomap, edf): where a frame's cost goes in a real flight.
+  std::map<std::string, CostStats> mapping_stage_ms;
   int min_tracked_features = -1;  // over IN_TUNNEL and EXIT; -1 if never measured there
   int depth_frames_rejected = 0;  // not mapped: too rough to be a surface (depth_quality.h)
 };
