@@ -21,3 +21,9 @@ add_test(NAME dashboard_e2e COMMAND ${TUNNELFLY_NODE} ${CMAKE_CURRENT_SOURCE_DIR
 set_tests_properties(dashboard_e2e PROPERTIES
   LABELS integration TIMEOUT 420 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED e2e_npm
   ENVIRONMENT "TUNNELFLY_SOURCE_DIR=${PROJECT_SOURCE_DIR};TUNNELFLY_BINARY_DIR=${PROJECT_BINARY_DIR};E2E_NODE_MODULES=${e2e_npm}/node_modules")
+
+# The sweep's experiment page (static SVG + HTML written by tunnelfly-sweep) in the same browser.
+add_test(NAME sweep_plots_e2e COMMAND ${TUNNELFLY_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_plots.e2e.mjs)
+set_tests_properties(sweep_plots_e2e PROPERTIES
+  LABELS integration TIMEOUT 180 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED e2e_npm
+  ENVIRONMENT "TUNNELFLY_BINARY_DIR=${PROJECT_BINARY_DIR};E2E_NODE_MODULES=${e2e_npm}/node_modules")

@@ -15,3 +15,9 @@ add_dependencies(vehicle_cli_test tunnelfly-vehicle tunnelfly-sweep tunnelfly-wo
 tunnelfly_gtest(static_init_hover_test LABELS integration TIMEOUT 300
   SOURCES static_init_hover_test.cpp
   LIBS tunnelfly::app)
+# Sweeps split with --shard and put together with --merge equal a single run (real processes).
+tunnelfly_gtest(sweep_shards_test LABELS integration TIMEOUT 600
+  SOURCES sweep_shards_test.cpp
+  LIBS tunnelfly::app_sweep
+  ENV "TUNNELFLY_SWEEP_BIN=$<TARGET_FILE:tunnelfly-sweep>")
+add_dependencies(sweep_shards_test tunnelfly-sweep)

@@ -4,4 +4,5 @@ tunnelfly_gtest(app_sweep_test LABELS unit
     robustness_report_test.cpp
     sweep_worlds_test.cpp
     speed_list_test.cpp
+    sweep_records_test.cpp
   LIBS tunnelfly::app_sweep)

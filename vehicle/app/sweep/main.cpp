@@ -3,12 +3,14 @@
 // (the broad-area comparison); writes every flight to CSV and prints per speed the fail rate and
 // the median RMSE per axis in the tunnel, in the open and their difference.
 // --mode mission flies whole autonomous missions over one world, a folder of worlds or generated
-// ones (the robustness sweep of docs/robustness.md) and, with --out, writes robustness.csv / robustness.md and
-// keeps each failed flight's artefacts (flight_artefacts.h). Exit status: 0 sweep ran (whatever the
-// flights' outcomes), 1 with --require-success when a flight was not a success, 2 bad input.
+// ones (the robustness sweep of docs/robustness.md) and, with --out, writes robustness.csv /
+// robustness.md and keeps each failed flight's artefacts (flight_artefacts.h). Exit status: 0 sweep
+// ran (whatever the flights' outcomes), 1 with --require-success when a flight was not a success, 2
+// bad input.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -26,8 +28,11 @@
 #include "vehicle/app/sweep/flight_artefacts.h"
 #include "vehicle/app/sweep/robustness_report.h"
 #include "vehicle/app/sweep/speed_list.h"
+#include "vehicle/app/sweep/sweep_plots.h"
+#include "vehicle/app/sweep/sweep_records.h"
 #include "vehicle/app/sweep/sweep_report.h"
 #include "vehicle/app/sweep/sweep_runner.h"
+#include "vehicle/app/sweep/sweep_shards.h"
 #include "vehicle/app/sweep/sweep_worlds.h"
 #include "vehicle/app/vehicle_config.h"
 #include "vehicle/sim/worldgen/world_generator.h"
@@ -56,6 +61,8 @@ struct CliOptions {
   std::vector<std::string> overrides;
   bool quiet = false;
   bool require_success = false;
+  std::string shard;                    // "k/N"; empty: the whole plan
+  std::vector<std::string> merge_dirs;  // --merge: no flights, the shards' rows merged
 };
 
 constexpr int kExitFlightFailed = 1;
@@ -75,11 +82,29 @@ std::string to_text(Writer&& write) {
   return s.str();
 }
 
-void print_progress(const app::SweepFlight& f, int done, int total) {
-  std::fprintf(stderr, "[%d/%d] %s %.2f m/s seed %llu: %s lat %.1f cm max lat %.1f cm (%.0fx)\n",
-               done, total, f.world.c_str(), f.speed_mps, static_cast<unsigned long long>(f.seed),
-               f.result.outcome.c_str(), 100.0 * f.result.rmse.lateral,
-               100.0 * f.result.max_lateral_error_m, f.result.realtime_factor);
+// "1h02m" / "3m05s" / "42s".
+std::string duration_text(double s) {
+  const long t = std::lround(std::max(0.0, s));
+  char buf[32];
+  if (t >= 3600) {
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, t / 60 % 60);
+  } else if (t >= 60) {
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%lds", t);
+  }
+  return buf;
+}
+
+// One line per finished flight, with the time left at the rate so far.
+void print_progress(const app::SweepFlight& f, int done, int total, double elapsed_s) {
+  const std::string eta = duration_text(elapsed_s / done * (total - done));
+  std::fprintf(
+      stderr, "[%d/%d, ETA %s] %s %.2f m/s seed %llu: %s lat %.1f cm max lat %.1f cm (%.0fx)%s%s\n",
+      done, total, eta.c_str(), f.world.c_str(), f.speed_mps,
+      static_cast<unsigned long long>(f.seed), f.result.outcome.c_str(),
+      100.0 * f.result.rmse.lateral, 100.0 * f.result.max_lateral_error_m, f.result.realtime_factor,
+      f.error.empty() ? "" : ": ", f.error.c_str());
 }
 
 std::string command_line(int argc, char** argv) {
@@ -122,6 +147,13 @@ void add_options(CLI::App& app, CliOptions& cli) {
   app.add_flag("--quiet", cli.quiet, "no per-flight progress on stderr");
   app.add_flag("--require-success", cli.require_success,
                "exit 1 if any flight is not a success (for CI)");
+  app.add_option("--shard", cli.shard,
+                 "k/N: fly every N-th flight of the plan from the k-th and write its rows and "
+                 "shard.json to --out (merge the N shards with --merge)");
+  app.add_option("--merge", cli.merge_dirs,
+                 "fly nothing: merge the shard folders given (all N of one sweep) into --out, "
+                 "with the reports a single run writes")
+      ->expected(1, -1);
 }
 
 // Mission mode flies exactly one of: --world (default straight), --worlds DIR, --generate N.
@@ -181,24 +213,76 @@ void write_generated(const app::SweepPlan& plan, const std::string& out_dir) {
   }
 }
 
-void write_speed_reports(const std::string& out_dir, const std::vector<app::SweepFlight>& flights,
-                         const std::vector<app::SpeedSummary>& rows, const std::string& table) {
-  write_file(out_dir + "/flights.csv",
-             to_text([&](std::ostream& o) { app::write_flights_csv(o, flights); }));
+// What the reports need besides the flights: the same in a single run and after a merge.
+struct ReportSetup {
+  bool mission = false;
+  std::string tunnel_world, open_world;  // reference mode's tunnel-vs-open split
+  std::string command;                   // the command line that flew the flights
+};
+
+// Prints the speed table and, with an out_dir, writes the CSV files (the text as flown), the
+// summaries, the robustness report (mission mode) and the plots. The reports read the flights
+// back from that CSV text, so a merge of shards writes what a single run writes.
+void write_reports(const std::string& out_dir, const app::SweepCsv& csv, const ReportSetup& setup) {
+  const std::vector<app::SweepFlight> flights =
+      app::from_csv(csv, out_dir.empty() ? "sweep" : out_dir);
+  const auto rows = setup.mission ? app::summarise_all(flights)
+                                  : app::summarise(flights, setup.tunnel_world, setup.open_world);
+  const std::string table = to_text([&](std::ostream& o) { app::write_summary_table(o, rows); });
+  std::cout << table << std::flush;
+  if (out_dir.empty()) return;
+  write_file(out_dir + "/flights.csv", csv.flights);
   write_file(out_dir + "/summary.csv",
              to_text([&](std::ostream& o) { app::write_summary_csv(o, rows); }));
   write_file(out_dir + "/summary.md", table);
-}
-
-void write_robustness(const std::string& out_dir, const std::vector<app::SweepFlight>& flights,
-                      const std::string& command) {
-  write_file(out_dir + "/robustness.csv",
-             to_text([&](std::ostream& o) { app::write_robustness_csv(o, flights); }));
+  app::write_sweep_plots(out_dir + "/plots", flights, setup.tunnel_world, setup.open_world);
+  if (!setup.mission) return;
+  write_file(out_dir + "/robustness.csv", csv.robustness);
   const std::string md =
-      to_text([&](std::ostream& o) { app::write_robustness_md(o, flights, command, true); });
+      to_text([&](std::ostream& o) { app::write_robustness_md(o, flights, setup.command, true); });
   write_file(out_dir + "/robustness.md", md);
   std::cout << "\n" << md << std::flush;
-  fs::remove(app::flights_log_root(out_dir));  // empty now: each flight's folder moved or deleted
+}
+
+// A shard writes its rows as flown and the manifest the merge checks them against.
+void write_shard(const std::string& out_dir, const app::SweepCsv& csv,
+                 const app::ShardManifest& manifest) {
+  write_file(out_dir + "/flights.csv", csv.flights);
+  if (manifest.mission) write_file(out_dir + "/robustness.csv", csv.robustness);
+  write_file(out_dir + "/shard.json", app::manifest_json(manifest));
+  std::cout << "shard " << manifest.shard.index << "/" << manifest.shard.count << ": "
+            << manifest.indices.size() << " of " << manifest.plan_flights << " flights written to "
+            << out_dir << "; merge the shards with --merge\n";
+}
+
+// Failed flights' artefacts and generated worlds of every shard, into the merged folder.
+void copy_shard_folders(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  for (const std::string& dir : dirs) {
+    for (const char* sub : {"failures", "worlds"}) {
+      const fs::path from = fs::path(dir) / sub;
+      if (!fs::is_directory(from)) continue;
+      fs::create_directories(fs::path(out_dir) / sub);
+      fs::copy(from, fs::path(out_dir) / sub,
+               fs::copy_options::recursive | fs::copy_options::skip_existing);
+    }
+  }
+}
+
+int run_merge(const CliOptions& cli) {
+  if (cli.out_dir.empty()) throw std::invalid_argument("--merge needs --out DIR");
+  if (!cli.shard.empty()) throw std::invalid_argument("give --shard or --merge, not both");
+  const app::MergedSweep merged = app::merge_shards(cli.merge_dirs);
+  fs::create_directories(cli.out_dir);
+  copy_shard_folders(cli.merge_dirs, cli.out_dir);
+  const app::ShardManifest& m = merged.manifest;
+  write_reports(cli.out_dir, merged.csv, {m.mission, m.tunnel_world, m.open_world, m.command});
+  const std::vector<app::SweepFlight> flights = app::from_csv(merged.csv, cli.out_dir);
+  const bool all_success = std::all_of(flights.begin(), flights.end(), app::is_success);
+  return cli.require_success && !all_success ? kExitFlightFailed : 0;
+}
+
+std::string file_text_or_empty(const std::string& path) {
+  return path.empty() ? std::string() : app::read_bounded_file(path, 16u << 20);
 }
 
 }  // namespace
@@ -223,8 +307,19 @@ int main(int argc, char** argv) {
     if (!cli.params_file.empty()) params.apply_yaml_file(cli.params_file);
     for (const auto& kv : cli.overrides) params.apply_override(kv);
 
-    const app::SweepPlan plan = make_plan(cli);
-    for (const app::SweepWorld& w : plan.mission_worlds) app::check_marker_overrides(params, w.spec);
+    if (!cli.merge_dirs.empty()) return run_merge(cli);
+    app::SweepPlan plan = make_plan(cli);
+    if (!cli.shard.empty()) {
+      const app::ShardSpec shard = app::parse_shard(cli.shard);
+      plan.shard = shard.index;
+      plan.shards = shard.count;
+      if (shard.count > 1 && cli.out_dir.empty()) {
+        throw std::invalid_argument("--shard " + cli.shard +
+                                    " needs --out DIR (the merge reads it)");
+      }
+    }
+    for (const app::SweepWorld& w : plan.mission_worlds)
+      app::check_marker_overrides(params, w.spec);
     // Dozens of missions' state logs would bury the progress lines; warnings still show.
     log::set_level(log::Level::kWarn);
     if (!cli.out_dir.empty()) fs::create_directories(cli.out_dir);
@@ -233,18 +328,33 @@ int main(int argc, char** argv) {
     std::map<std::string, const app::SweepWorld*> by_label;
     for (const app::SweepWorld& w : plan.mission_worlds) by_label[w.label] = &w;
     const app::ReplaySettings replay = replay_settings(cli);
+    const auto start = std::chrono::steady_clock::now();
     const app::SweepProgress progress = [&](const app::SweepFlight& f, int done, int total) {
-      if (!cli.quiet) print_progress(f, done, total);
+      const double elapsed_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (!cli.quiet) print_progress(f, done, total, elapsed_s);
       if (plan.mission) app::keep_or_drop_artefacts(f, *by_label.at(f.world), cli.out_dir, replay);
     };
     const std::vector<app::SweepFlight> flights = app::run_sweep(plan, config, progress);
-    const auto rows = plan.mission ? app::summarise_all(flights)
-                                   : app::summarise(flights, plan.tunnel_world, plan.open_world);
-    const std::string table = to_text([&](std::ostream& o) { app::write_summary_table(o, rows); });
-    std::cout << table << std::flush;
-    if (!cli.out_dir.empty()) write_speed_reports(cli.out_dir, flights, rows, table);
-    if (!cli.out_dir.empty() && plan.mission) {
-      write_robustness(cli.out_dir, flights, command_line(argc, argv));
+    if (plan.mission && !cli.out_dir.empty()) {
+      fs::remove(
+          app::flights_log_root(cli.out_dir));  // empty: each flight's folder moved or deleted
+    }
+    const app::SweepCsv csv = app::to_csv(flights, plan.mission);
+    const std::string command = command_line(argc, argv);
+    if (plan.shards > 1) {
+      app::ShardManifest m;
+      m.shard = {plan.shard, plan.shards};
+      m.plan_flights = app::plan_flights(plan).size();
+      for (const app::SweepFlight& f : flights) m.indices.push_back(f.plan_index);
+      m.plan = app::plan_fingerprint(plan, file_text_or_empty(cli.params_file), cli.overrides);
+      m.mission = plan.mission;
+      m.tunnel_world = plan.tunnel_world;
+      m.open_world = plan.open_world;
+      m.command = command;
+      write_shard(cli.out_dir, csv, m);
+    } else {
+      write_reports(cli.out_dir, csv, {plan.mission, plan.tunnel_world, plan.open_world, command});
     }
     const bool all_success = std::all_of(flights.begin(), flights.end(), app::is_success);
     return cli.require_success && !all_success ? kExitFlightFailed : 0;

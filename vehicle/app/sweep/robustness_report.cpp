@@ -148,6 +148,7 @@ std::vector<HistogramBin> histogram(const std::vector<double>& values, double wi
 bool is_success(const SweepFlight& f) { return f.result.outcome == "success"; }
 
 std::string failure_reason(const SweepFlight& f) {
+  if (!f.error.empty()) return f.error;
   return !f.mission.failure_reason.empty() ? f.mission.failure_reason : f.mission.abort_reason;
 }
 
@@ -156,12 +157,15 @@ std::string reason_line(const SweepFlight& f) {
   return f.result.outcome + ": " + (reason.empty() ? "(no reason given)" : reason);
 }
 
+const char* const kRobustnessCsvHeader =
+    "world,section,size_m,speed_mps,seed,outcome,state_reached,wall_contacts,"
+    "min_clearance_m,duration_s,tunnel_time_s,min_tunnel_speed_mps,governor_slowdowns,"
+    "recoveries,replans,replan_ms_p50,replan_ms_p99,entrance_error_m,"
+    "entrance_normal_error_deg,rmse_lateral_m,realtime_factor,min_tracked_features,"
+    "estimate_rmse_m,estimate_end_error_m,estimate_path_m,failure_reason";
+
 void write_robustness_csv(std::ostream& out, const std::vector<SweepFlight>& flights) {
-  out << "world,section,size_m,speed_mps,seed,outcome,state_reached,wall_contacts,"
-         "min_clearance_m,duration_s,tunnel_time_s,min_tunnel_speed_mps,governor_slowdowns,"
-         "recoveries,replans,replan_ms_p50,replan_ms_p99,entrance_error_m,"
-         "entrance_normal_error_deg,rmse_lateral_m,realtime_factor,min_tracked_features,"
-         "estimate_rmse_m,estimate_end_error_m,estimate_path_m,failure_reason\n";
+  out << kRobustnessCsvHeader << '\n';
   for (const SweepFlight& f : flights) write_csv_row(out, f);
 }
 

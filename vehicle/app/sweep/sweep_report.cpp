@@ -7,6 +7,7 @@
 #include <map>
 
 #include "common/text/number_format.h"
+#include "vehicle/app/sweep/robustness_report.h"
 
 namespace tunnelfly::app {
 namespace {
@@ -67,7 +68,7 @@ std::vector<SpeedSummary> summarise_speeds(const std::vector<SweepFlight>& fligh
 // A mission that ended aborted or stuck did not traverse: a failure like a wall contact.
 bool is_failure(const FlightResult& r) {
   return r.outcome == "contact" || r.outcome == "crash" || r.outcome == "aborted" ||
-         r.outcome == "stuck";
+         r.outcome == "stuck" || r.outcome == "error";
 }
 
 double median(std::vector<double> values) {
@@ -90,9 +91,12 @@ std::vector<SpeedSummary> summarise_all(const std::vector<SweepFlight>& flights)
       flights, [](const SweepFlight&) { return true; }, [](const SweepFlight&) { return false; });
 }
 
+const char* const kFlightsCsvHeader =
+    "world,speed_mps,seed,outcome,contacts,rmse_longitudinal_m,rmse_lateral_m,"
+    "rmse_vertical_m,max_lateral_error_m,min_clearance_m,duration_s,samples,error";
+
 void write_flights_csv(std::ostream& out, const std::vector<SweepFlight>& flights) {
-  out << "world,speed_mps,seed,outcome,contacts,rmse_longitudinal_m,rmse_lateral_m,"
-         "rmse_vertical_m,max_lateral_error_m,min_clearance_m,duration_s,samples\n";
+  out << kFlightsCsvHeader << '\n';
   for (const SweepFlight& f : flights) {
     const FlightResult& r = f.result;
     out << f.world << ',' << text::format_number("%.3f", f.speed_mps) << ',' << f.seed << ','
@@ -102,7 +106,8 @@ void write_flights_csv(std::ostream& out, const std::vector<SweepFlight>& flight
         << text::format_number("%.6f", r.rmse.vertical) << ','
         << text::format_number("%.6f", r.max_lateral_error_m) << ','
         << text::format_number("%.6f", r.min_clearance_m) << ','
-        << text::format_number("%.3f", r.duration_s) << ',' << r.rmse.samples << '\n';
+        << text::format_number("%.3f", r.duration_s) << ',' << r.rmse.samples << ','
+        << csv_quote(f.error) << '\n';
   }
 }
 

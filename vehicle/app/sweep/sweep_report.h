@@ -27,7 +27,9 @@ struct SpeedSummary {
   double fail_rate() const { return flights > 0 ? static_cast<double>(failures) / flights : 0.0; }
 };
 
-bool is_failure(const FlightResult& r);  // wall contact, crash, or a mission aborted / stuck
+// Wall contact, crash, a mission aborted / stuck, or a flight that threw ("error": the system
+// failed, so it counts against the speed like a contact).
+bool is_failure(const FlightResult& r);
 
 // One summary per speed of the tunnel world, in ascending speed.
 std::vector<SpeedSummary> summarise(const std::vector<SweepFlight>& flights,
@@ -37,6 +39,7 @@ std::vector<SpeedSummary> summarise_all(const std::vector<SweepFlight>& flights)
 
 double median(std::vector<double> values);  // 0 for an empty list
 
+extern const char* const kFlightsCsvHeader;  // flights.csv's header, without the line break
 void write_flights_csv(std::ostream& out, const std::vector<SweepFlight>& flights);
 // Markdown table (also readable in a terminal): speed, flights, fail %, median RMSE per axis in the
 // tunnel, the open, and tunnel minus open.

@@ -35,6 +35,10 @@ void validate(const SweepPlan& plan) {
   if (plan.jobs < 1) {
     throw std::invalid_argument("sweep: --jobs = " + std::to_string(plan.jobs) + " must be >= 1");
   }
+  if (plan.shards < 1 || plan.shard < 1 || plan.shard > plan.shards) {
+    throw std::invalid_argument("sweep: --shard " + std::to_string(plan.shard) + "/" +
+                                std::to_string(plan.shards) + ": must be k/N with 1 <= k <= N");
+  }
 }
 
 const char* section_name(sim::CrossSection s) {
@@ -64,11 +68,29 @@ std::vector<SweepFlight> enumerate(const SweepPlan& plan) {
   };
   if (plan.mission) {
     for (const SweepWorld& w : plan.mission_worlds) add(w.label, plan.seeds, &w.spec);
-    return flights;
+  } else {
+    add(plan.tunnel_world, plan.seeds, nullptr);
+    if (!plan.open_world.empty()) add(plan.open_world, plan.open_seeds, nullptr);
   }
-  add(plan.tunnel_world, plan.seeds, nullptr);
-  if (!plan.open_world.empty()) add(plan.open_world, plan.open_seeds, nullptr);
+  for (std::size_t i = 0; i < flights.size(); ++i) flights[i].plan_index = i;
   return flights;
+}
+
+std::vector<SweepFlight> shard_of(std::vector<SweepFlight> all, const SweepPlan& plan) {
+  std::vector<SweepFlight> mine;
+  for (SweepFlight& f : all) {
+    if (static_cast<int>(f.plan_index % plan.shards) == plan.shard - 1)
+      mine.push_back(std::move(f));
+  }
+  return mine;
+}
+
+SweepPlan resolved(const SweepPlan& plan_in) {
+  SweepPlan plan = plan_in;
+  if (plan.mission && plan.mission_worlds.empty()) {
+    plan.mission_worlds.push_back(named_world(plan.tunnel_world));
+  }
+  return plan;
 }
 
 // Each worker owns its worlds, so no query state is shared between threads. A mission world is
@@ -109,6 +131,18 @@ void fly(const SweepPlan& plan, const VehicleConfig& config, WorldCache& worlds,
   f.result = f.mission.flight;
 }
 
+// A flight that throws is the system failing on that input: its row says so and the sweep goes on.
+void fly_or_record_error(const SweepPlan& plan, const VehicleConfig& config, WorldCache& worlds,
+                         SweepFlight& f) {
+  try {
+    fly(plan, config, worlds, f);
+  } catch (const std::exception& e) {
+    f.result = FlightResult{};
+    f.result.outcome = "error";
+    f.error = e.what();
+  }
+}
+
 }  // namespace
 
 std::string flight_id(const SweepFlight& f) {
@@ -124,18 +158,17 @@ MissionOptions mission_options(const SweepFlight& f) {
   return mission;
 }
 
+std::vector<SweepFlight> plan_flights(const SweepPlan& plan) { return enumerate(resolved(plan)); }
+
 std::vector<SweepFlight> run_sweep(const SweepPlan& plan_in, const VehicleConfig& config,
                                    const SweepProgress& progress) {
   validate(plan_in);
-  SweepPlan plan = plan_in;
-  if (plan.mission && plan.mission_worlds.empty()) {
-    plan.mission_worlds.push_back(named_world(plan.tunnel_world));
-  }
+  const SweepPlan plan = resolved(plan_in);
   // Resolve every world once up front so a bad name fails before any flight runs.
   if (!plan.mission) sim::resolve_world(plan.tunnel_world);
   if (!plan.open_world.empty()) sim::resolve_world(plan.open_world);
 
-  std::vector<SweepFlight> flights = enumerate(plan);
+  std::vector<SweepFlight> flights = shard_of(enumerate(plan), plan);
   std::atomic<std::size_t> next{0};
   std::mutex report_mutex;
   int done = 0;
@@ -144,7 +177,7 @@ std::vector<SweepFlight> run_sweep(const SweepPlan& plan_in, const VehicleConfig
     WorldCache worlds(plan.mission_worlds);
     for (std::size_t i = next++; i < flights.size(); i = next++) {
       try {
-        fly(plan, config, worlds, flights[i]);
+        fly_or_record_error(plan, config, worlds, flights[i]);
         const std::lock_guard<std::mutex> lock(report_mutex);
         ++done;
         if (progress) progress(flights[i], done, static_cast<int>(flights.size()));

@@ -31,6 +31,10 @@ struct SweepPlan {
   // Mission mode: every flight logs flight.csv and map.bt into log_root/<flight_id>/ (the sweep's
   // caller keeps a failed flight's folder and deletes a successful one); empty: no logs.
   std::string log_root;
+  // Fly only shard `shard` of `shards`: the flights whose plan index i has i % shards ==
+  // shard - 1 (interleaved, so every shard gets slow and fast speeds alike). 1 of 1: all.
+  int shard = 1;
+  int shards = 1;
 };
 
 struct SweepFlight {
@@ -43,6 +47,10 @@ struct SweepFlight {
   std::string section;  // square | circle
   double size_m = 0.0;
   std::string log_dir;  // where the flight logged (empty without SweepPlan::log_root)
+  // What the flight threw (outcome "error"): a crashed flight is a row of the results, not a lost
+  // sweep.
+  std::string error;
+  std::size_t plan_index = 0;  // position in the whole plan (shards fly a subset of it)
 };
 
 // "<world>_v<speed, 2 decimals>_s<seed>": names the flight's log and artefact folders.
@@ -53,8 +61,13 @@ MissionOptions mission_options(const SweepFlight& f);
 // Called after each finished flight (serialised), with the count done so far and the total.
 using SweepProgress = std::function<void(const SweepFlight&, int done, int total)>;
 
-// Throws std::invalid_argument for an empty speed list, seeds < 1, open_seeds < 0, seed_offset < 0
-// or jobs < 1. An exception from a flight or from progress stops the sweep and is rethrown.
+// The whole plan's flights in plan order (plan_index set), before any shard selection.
+std::vector<SweepFlight> plan_flights(const SweepPlan& plan);
+
+// Throws std::invalid_argument for an empty speed list, seeds < 1, open_seeds < 0, seed_offset < 0,
+// jobs < 1 or a shard outside 1..shards. A flight that throws becomes a row with outcome "error"
+// and its message in SweepFlight::error; an exception from progress stops the sweep and is
+// rethrown. Returns the shard's flights in plan order.
 std::vector<SweepFlight> run_sweep(const SweepPlan& plan, const VehicleConfig& config,
                                    const SweepProgress& progress = {});
 
