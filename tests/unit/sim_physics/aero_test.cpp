@@ -79,6 +79,35 @@ TEST(Aero, EverythingIsZeroFarFromSurfacesInTheOpen) {
   }
 }
 
+// The world's wind: rotor drag on Dryden gusts of the stated std (vertical half), felt in the open
+// and sheltered inside the tube; still air draws nothing.
+TEST(Aero, WindGustsHaveTheirStdInTheOpenAndNoneInsideTheTube) {
+  const World open(resolve_world("open"));
+  const QuadrotorParams p;
+  const AeroParams a;
+  const auto gust_std = [&](const World& world, const Vec3& where) {
+    AeroModel model(p, a, &world, 3);
+    Vec3 sum_sq = Vec3::Zero();
+    const int n = 200000;  // 200 s: ~70 correlation times of 3 m / 1 m/s
+    for (int i = 0; i < n; ++i) {
+      const Vec3 f = model.update(at(where), hover_speeds(), kDt).f_world_gust;
+      sum_sq += f.cwiseProduct(f);
+    }
+    return Vec3((sum_sq / n).cwiseSqrt());
+  };
+  const double expected_N = p.mass_kg * a.gust_drag_per_s * 0.2;  // open.yaml: gust_std 0.2
+  const Vec3 s = gust_std(open, Vec3(3.0, 0.0, 5.0));
+  EXPECT_NEAR(s.x(), expected_N, 0.25 * expected_N);
+  EXPECT_NEAR(s.y(), expected_N, 0.25 * expected_N);
+  EXPECT_NEAR(s.z(), 0.5 * expected_N, 0.25 * 0.5 * expected_N);
+  WorldSpec windy_tunnel = resolve_world("straight");
+  windy_tunnel.wind = open.spec().wind;
+  const World tunnel(windy_tunnel);
+  EXPECT_EQ(gust_std(tunnel, tunnel.spec().centerline.front() + Vec3(3.0, 0, 0)).norm(), 0.0);
+  const World still(resolve_world("straight"));
+  EXPECT_EQ(gust_std(still, Vec3(-2.0, 0.0, 1.0)).norm(), 0.0);  // outside, but still air
+}
+
 TEST(Aero, DisabledModelIsZeroInsideTheTunnel) {
   const World straight(resolve_world("straight"));
   AeroParams a;

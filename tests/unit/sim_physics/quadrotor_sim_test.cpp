@@ -53,7 +53,9 @@ TEST(QuadrotorSim, HoverSpeedHoldsAltitudeWithoutAWorld) {
 }
 
 TEST(QuadrotorSim, HoverSpeedHoldsAltitudeFiveMetresUpInTheOpenWorld) {
-  const World open(resolve_world("open"));
+  WorldSpec still = resolve_world("open");
+  still.wind = WindSpec{};  // its gusts would move the vehicle: this is about the thrust model
+  const World open(still);
   const QuadrotorParams p;
   QuadrotorSim sim(p, AeroParams{}, &open, 1);
   sim.reset(at(Vec3(0, 0, 5)));

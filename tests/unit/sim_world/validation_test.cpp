@@ -73,6 +73,26 @@ TEST(WorldSpec, ParsesTheSchema) {
   EXPECT_NEAR(yawed.start_yaw_rad, M_PI / 2, 1e-12);
 }
 
+// wind: the world's gusts; absent means still air, and every bound is named when exceeded.
+TEST(WorldSpec, WindParsesAndOutOfRangeValuesAreRefused) {
+  auto with = [](const std::string& wind) {
+    return replaced("texture_seed: 7\n", "texture_seed: 7\nwind: " + wind + "\n");
+  };
+  EXPECT_EQ(parse_world_spec(kValid, "still.yaml").wind.gust_std_mps, 0.0);
+  const WorldSpec spec = parse_world_spec(with("{gust_std: 0.3, length: 5}"), "wind.yaml");
+  EXPECT_DOUBLE_EQ(spec.wind.gust_std_mps, 0.3);
+  EXPECT_DOUBLE_EQ(spec.wind.length_m, 5.0);
+  EXPECT_DOUBLE_EQ(spec.wind.advection_mps, 1.0);  // the default
+  EXPECT_DOUBLE_EQ(resolve_world("open").wind.gust_std_mps, 0.2);
+  expect_rejected(with("{gust_std: 6}"), {"'wind.gust_std'", "outside [0.000000, 5.000000] m/s"});
+  expect_rejected(with("{gust_std: -0.1}"), {"'wind.gust_std'"});
+  expect_rejected(with("{gust_std: 0.2, length: 0.01}"), {"'wind.length'", "[0.100000"});
+  expect_rejected(with("{gust_std: 0.2, advection: 31}"), {"'wind.advection'", "30.000000] m/s"});
+  expect_rejected(with("{gust_std: 0.2, speed: 1}"), {"speed"});
+  expect_rejected(with("{length: 3}"), {"wind.gust_std"});
+  expect_rejected(with("0.2"), {"'wind'", "map"});
+}
+
 // plain_walls: [s_start, s_end] ranges on the axis; anything else is refused, naming the range.
 TEST(WorldSpec, PlainWallRangesParseAndBadOnesAreRefused) {
   auto with = [](const std::string& ranges) {

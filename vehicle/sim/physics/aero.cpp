@@ -13,6 +13,9 @@ namespace {
 // The unsteady near-wall force draws from its own stream so the recirculation turbulence of a seed
 // stays what it was without it.
 constexpr uint64_t kWallNoiseSeedSalt = 0x9E3779B97F4A7C15ULL;
+constexpr uint64_t kGustSeedSalt = 0xC2B2AE3D27D4EB4FULL;
+// Near the ground vertical gusts are about half the horizontal ones (WindSpec).
+constexpr double kVerticalGustRatio = 0.5;
 constexpr double kMinConvectionSpeedMps = 0.1;
 
 double smoothstep01(double x) {
@@ -94,6 +97,12 @@ void declare_params(ParamSet& params, AeroParams& c) {
               "convected at the airspeed: tau = L/|v| = 0.3 s at 2 m/s in 0.6 m, a 0.5 Hz "
               "disturbance within the ~0.35 Hz position loop's reach to feel it but not "
               "reject it."});
+  params.add(&c.gust_drag_per_s,
+             {p + "gust_drag", 0.0, 5.0, "1/s",
+              "Mass-normalised linear rotor drag turning the world's wind gusts into force: "
+              "F = m * this * u_gust. 0.40 1/s is the drag behind the paper's open-air pitch of "
+              "0.041 rad per m/s (g tan 0.041); identified racing quads have 0.39-0.54 1/s "
+              "horizontally. Applied to the vertical gust too (a small overestimate there)."});
   declare_params(params, c.turbulence);
 }
 
@@ -134,11 +143,13 @@ AeroModel::AeroModel(const QuadrotorParams& quad, const AeroParams& aero, const 
       world_(world),
       seed_(seed),
       turbulence_(seed),
-      wall_noise_(seed ^ kWallNoiseSeedSalt) {}
+      wall_noise_(seed ^ kWallNoiseSeedSalt),
+      gusts_(seed ^ kGustSeedSalt) {}
 
 void AeroModel::reset() {
   turbulence_.reset(seed_);
   wall_noise_.reset(seed_ ^ kWallNoiseSeedSalt);
+  gusts_.reset(seed_ ^ kGustSeedSalt);
   last_ = AeroForces{};
 }
 
@@ -165,7 +176,24 @@ const AeroForces& AeroModel::update(const RigidBodyState& state,
   turbulence_.step(turbulence_time_scale(tp, D, v_axial), dt_s, &f_unit, &tau_unit);
   last_.f_world_turbulence = sigma_N * f_unit;
   last_.tau_body_turbulence = sigma_N * tp.torque_arm_m * tau_unit;
+  update_gusts(state, dt_s);
   return last_;
+}
+
+// Frozen turbulence (Taylor): the vehicle flies through the gust field and the mean wind carries it
+// past, so the correlation time is L over their sum. The tube shelters its inside (1 - confinement,
+// computed above). Still air (gust_std 0) draws nothing, so tunnel worlds fly as before.
+void AeroModel::update_gusts(const RigidBodyState& state, double dt_s) {
+  const WindSpec& wind = world_->spec().wind;
+  if (!(wind.gust_std_mps > 0.0)) return;
+  const double tau_s = wind.length_m / std::max(state.v_world.norm() + wind.advection_mps,
+                                                kMinConvectionSpeedMps);
+  Vec3 u_unit, unused;
+  gusts_.step(tau_s, dt_s, &u_unit, &unused);
+  const Vec3 gust_mps =
+      wind.gust_std_mps * Vec3(u_unit.x(), u_unit.y(), kVerticalGustRatio * u_unit.z());
+  last_.f_world_gust =
+      quad_.mass_kg * aero_.gust_drag_per_s * (1.0 - last_.confinement) * gust_mps;
 }
 
 std::array<double, 2> AeroModel::update_proximity(const RigidBodyState& state,

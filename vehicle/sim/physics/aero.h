@@ -8,7 +8,8 @@
 //  - its unsteady part: the airflow-driven gap suction of each side wall fluctuates (the swept wake
 //    impinging on the wall), independently per side, so it does not cancel even on the axis and
 //    grows with speed and with proximity;
-//  - recirculating-downwash turbulence (turbulence.h) scaled by the CFD disturbance table.
+//  - recirculating-downwash turbulence (turbulence.h) scaled by the CFD disturbance table;
+//  - the world's wind gusts (WindSpec, none by default) as linear rotor drag, sheltered inside.
 // Evaluated once per physics step at the step's start state and held over the step.
 #include <array>
 #include <cstdint>
@@ -34,6 +35,7 @@ struct AeroParams {
   double wall_blockage_exponent = 4.0;   // n: dynamic pressure (2) x squared blockage growth (2)
   double wall_unsteady_intensity = 0.1;  // std of each side's airflow-driven suction / its mean
   double wall_unsteady_length_over_D = 1.0;  // correlation length of the gap-flow fluctuation
+  double gust_drag_per_s = 0.40;  // mass-normalised rotor drag on the world's wind gusts [1/s]
   TurbulenceParams turbulence;
 };
 
@@ -45,6 +47,7 @@ struct AeroForces {
   Vec3 f_world_wall_steady = Vec3::Zero();    // its steady attraction, sum over rotors [N]
   Vec3 f_world_wall_unsteady = Vec3::Zero();  // its fluctuating part [N]
   Vec3 f_world_turbulence = Vec3::Zero();     // [N]
+  Vec3 f_world_gust = Vec3::Zero();           // the world's wind gusts, as rotor drag [N]
   Vec3 tau_body_turbulence = Vec3::Zero();    // [N m]
   std::array<double, 4> thrust_factor = {1.0, 1.0, 1.0, 1.0};  // ground x ceiling, per rotor
   double turbulence_intensity_N = 0.0;  // force std per axis at this instant [N]
@@ -85,12 +88,14 @@ class AeroModel {
                                          const Vec3& left_world, double v_axial);
   void update_wall_unsteady(const std::array<double, 2>& flow_suction_N, const Vec3& left_world,
                             double v_axial, double dt_s);
+  void update_gusts(const RigidBodyState& state, double dt_s);
   QuadrotorParams quad_;
   AeroParams aero_;
   const World* world_;
   uint64_t seed_;
   TurbulenceGenerator turbulence_;
   TurbulenceGenerator wall_noise_;  // own stream: channels x, y = left, right wall
+  TurbulenceGenerator gusts_;       // own stream: the wind's gust velocity, x y z
   AeroForces last_;
 };
 

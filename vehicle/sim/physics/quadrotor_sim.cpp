@@ -65,7 +65,7 @@ void QuadrotorSim::step(double dt_s, const MotorCommand& cmd) {
   for (int i = 0; i < kNumRotors; ++i) in.w_cmd[i] = clamp_command(cmd.w_rad_s[i], params_);
   const AeroForces& aero = aero_.update(state_, rotor_speeds_, dt_s);
   in.thrust_factor = aero.thrust_factor;
-  in.f_world_external = aero.f_world_proximity + aero.f_world_turbulence;
+  in.f_world_external = aero.f_world_proximity + aero.f_world_turbulence + aero.f_world_gust;
   in.tau_body_external = aero.tau_body_turbulence;
 
   const StateVector x0 = pack();

@@ -23,6 +23,16 @@ struct MarkerSpec {
   double side_m = 0.10;
 };
 
+// Gusts of the air around the tunnel (optional key wind; none by default: a tunnel in a hall).
+// The vehicle feels them as rotor drag on the gust velocity (aero.gust_drag), sheltered inside the
+// tube. Horizontal gusts have std gust_std; vertical ones half of it (near the ground vertical
+// gusts are damped: Dryden low-altitude sigma_w / sigma_u ~ 0.5 at 1 m, MIL-HDBK-1797).
+struct WindSpec {
+  double gust_std_mps = 0.0;   // std of the horizontal gust velocity [m/s]; 0: still air
+  double length_m = 3.0;       // correlation length of the gusts (frozen turbulence) [m]
+  double advection_mps = 1.0;  // mean wind carrying the gusts past a hovering vehicle [m/s]
+};
+
 // The albedo of a plain wall section: mid-grey paint.
 inline constexpr double kPlainWallAlbedo = 0.5;
 
@@ -39,6 +49,7 @@ struct WorldSpec {
   // Axis arc-length ranges [s_start, s_end] [m] whose walls are one uniform albedo (a painted or
   // smooth plastic section, nothing for a feature tracker to hold on to); optional key plain_walls.
   std::vector<std::array<double, 2>> plain_walls;
+  WindSpec wind;  // optional key wind: {gust_std [m/s], length [m], advection [m/s]}
 };
 
 // Parses and validates; throws std::invalid_argument naming the file, the key and the problem.

@@ -27,5 +27,10 @@ inline constexpr double kMinMarkerSideM = 0.02, kMaxMarkerSideM = 0.5;
 inline constexpr double kMaxAbsYawDeg = 360.0;
 inline constexpr std::size_t kMaxNameChars = 100;  // a label in logs, summaries and file names
 inline constexpr std::size_t kMaxPlainWalls = 16;  // plain_walls ranges in one world
+// Wind gusts (wind.*): 5 m/s of gust spread is a strong gale's, far past what a 1.2 kg quadrotor
+// flies in; the correlation length spans a room (0.1 m) to the low-altitude Dryden scales (1 km);
+// the advection speed a fresh breeze (30 m/s is beyond any flyable wind).
+inline constexpr double kMaxGustStdMps = 5.0, kMinGustLengthM = 0.1, kMaxGustLengthM = 1000.0,
+                        kMaxWindAdvectionMps = 30.0;
 
 }  // namespace tunnelfly::sim::limits

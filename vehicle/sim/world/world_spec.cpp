@@ -8,6 +8,7 @@
 //   start: {position: [x, y, z] [m], yaw_deg: [deg] optional (0)}
 //   texture_seed: integer >= 0, optional (1)
 //   plain_walls: list of [s_start, s_end] [m] along the axis, optional (none): untextured walls
+//   wind: {gust_std [m/s], length [m] optional (3), advection [m/s] optional (1)}, optional
 // Every number has a physical limit (world_limits.h, checked before any geometry is built); the
 // text is scanned first (common/yaml/yaml_guard.h: size cap, no aliases or duplicate keys).
 #include <yaml-cpp/yaml.h>
@@ -164,6 +165,34 @@ void read_start(const YAML::Node& node, const std::string& source, WorldSpec* sp
   }
 }
 
+double read_bounded(const YAML::Node& node, const std::string& key, double lo, double hi,
+                    const char* unit, const std::string& source) {
+  const double v = read_number(node, key, source);
+  if (!(v >= lo && v <= hi)) {
+    fail(source, key,
+         std::to_string(v) + " " + unit + " is outside [" + std::to_string(lo) + ", " +
+             std::to_string(hi) + "] " + unit);
+  }
+  return v;
+}
+
+WindSpec read_wind(const YAML::Node& node, const std::string& source) {
+  if (!node.IsMap()) fail(source, "wind", "must be a map" + at_line(node));
+  check_keys(node, {"gust_std", "length", "advection"}, "wind.", source);
+  WindSpec w;
+  w.gust_std_mps = read_bounded(require(node, "gust_std", "wind.gust_std", source),
+                                "wind.gust_std", 0.0, limits::kMaxGustStdMps, "m/s", source);
+  if (node["length"]) {
+    w.length_m = read_bounded(node["length"], "wind.length", limits::kMinGustLengthM,
+                              limits::kMaxGustLengthM, "m", source);
+  }
+  if (node["advection"]) {
+    w.advection_mps = read_bounded(node["advection"], "wind.advection", 0.0,
+                                   limits::kMaxWindAdvectionMps, "m/s", source);
+  }
+  return w;
+}
+
 // The event scan refuses aliases, merge keys, duplicate keys and oversized input before a node
 // tree is built; a centre line of kMaxCenterlinePoints points is 4 nodes a point.
 const yaml::YamlLimits& world_yaml_limits() {
@@ -185,7 +214,8 @@ WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& sour
   }
   const std::set<std::string> keys = {"name",           "cross_section", "size",
                                       "wall_thickness", "centerline",    "markers",
-                                      "start",          "texture_seed",  "plain_walls"};
+                                      "start",          "texture_seed",  "plain_walls",
+                                      "wind"};
   check_is_world(root, keys, source_name);
   check_keys(root, keys, "", source_name);
   WorldSpec spec;
@@ -212,6 +242,7 @@ WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& sour
     spec.texture_seed = static_cast<uint32_t>(seed);
   }
   if (root["plain_walls"]) spec.plain_walls = read_plain_walls(root["plain_walls"], source_name);
+  if (root["wind"]) spec.wind = read_wind(root["wind"], source_name);
   detail::validate_spec_values(spec, source_name);
   detail::validate_geometry(spec, detail::WorldGeometry(spec), source_name);
   return spec;
