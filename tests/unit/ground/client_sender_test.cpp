@@ -56,7 +56,10 @@ TEST(ClientSender, WritesInOrder) {
   ASSERT_TRUE(peer.wait_written(50));
   for (int i = 0; i < 50; ++i) EXPECT_EQ(peer.written[i], std::to_string(i));
   sender.stop();
-  EXPECT_TRUE(peer.drops.empty());
+  // A healthy peer is never dropped for a failure. stop() itself may close it: the 50th write can
+  // still be returning when wait_written() wakes, and a write in flight at stop() is ended by
+  // closing the connection (it could be stuck). That race made this test flaky under load.
+  for (const std::string& reason : peer.drops) EXPECT_EQ(reason, "closed");
 }
 
 TEST(ClientSender, StuckPeerIsDroppedAtTheBoundWithoutBlockingTheCaller) {

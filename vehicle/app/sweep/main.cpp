@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -220,6 +221,24 @@ struct ReportSetup {
   std::string command;                   // the command line that flew the flights
 };
 
+// A few worlds (the paper's curved-tunnel study: one figure per tunnel) get their own plots in
+// plots/<world>/ beside the page of all flights; a robustness sweep over hundreds does not.
+void write_world_plots(const std::string& plots_dir, const std::vector<app::SweepFlight>& flights) {
+  constexpr std::size_t kMaxWorldPlots = 12;
+  std::map<std::string, std::vector<app::SweepFlight>> by_world;
+  for (const app::SweepFlight& f : flights) by_world[f.world].push_back(f);
+  if (by_world.size() < 2 || by_world.size() > kMaxWorldPlots) return;
+  // A label names a folder here: letters, digits, '_', '-' and '.' only, and never '.' first.
+  const auto folder_safe = [](const std::string& label) {
+    return !label.empty() && label[0] != '.' && std::all_of(label.begin(), label.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+    });
+  };
+  for (const auto& [world, own] : by_world) {
+    if (folder_safe(world)) app::write_sweep_plots(plots_dir + "/" + world, own, world, "");
+  }
+}
+
 // Prints the speed table and, with an out_dir, writes the CSV files (the text as flown), the
 // summaries, the robustness report (mission mode) and the plots. The reports read the flights
 // back from that CSV text, so a merge of shards writes what a single run writes.
@@ -236,6 +255,7 @@ void write_reports(const std::string& out_dir, const app::SweepCsv& csv, const R
              to_text([&](std::ostream& o) { app::write_summary_csv(o, rows); }));
   write_file(out_dir + "/summary.md", table);
   app::write_sweep_plots(out_dir + "/plots", flights, setup.tunnel_world, setup.open_world);
+  if (setup.mission) write_world_plots(out_dir + "/plots", flights);
   if (!setup.mission) return;
   write_file(out_dir + "/robustness.csv", csv.robustness);
   const std::string md =

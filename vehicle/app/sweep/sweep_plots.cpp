@@ -297,11 +297,14 @@ std::string speed_table(const Figures& fig) {
   for (std::size_t i = 0; i < fig.rows.size(); ++i) {
     const SpeedSummary& r = fig.rows[i];
     const AxisFigures& tu = r.tunnel_median_rmse;
-    const AxisFigures op = r.open_median_rmse.value_or(AxisFigures{});
+    // Without open-air flights there is no difference to show.
+    const auto minus_open = [&](double AxisFigures::*axis) {
+      return r.open_median_rmse ? cm(tu.*axis - (*r.open_median_rmse).*axis) : std::string("-");
+    };
     t << "<tr><td>" << format_number("%.1f", r.speed_mps) << "</td><td>" << r.flights << "</td><td>"
       << format_number("%.0f", 100.0 * r.fail_rate()) << "</td><td>" << cm(tu.lateral)
-      << "</td><td>" << cm(tu.vertical) << "</td><td>" << cm(tu.lateral - op.lateral) << "</td><td>"
-      << cm(tu.vertical - op.vertical) << "</td><td>"
+      << "</td><td>" << cm(tu.vertical) << "</td><td>" << minus_open(&AxisFigures::lateral)
+      << "</td><td>" << minus_open(&AxisFigures::vertical) << "</td><td>"
       << (std::isnan(fig.features_p10[i]) ? "-" : format_number("%.0f", fig.features_p10[i]))
       << "</td></tr>\n";
   }
