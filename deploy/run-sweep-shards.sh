@@ -33,7 +33,8 @@ export -f run_shard
 export sweep shards out
 
 if command -v parallel >/dev/null; then
-  seq 1 "$shards" | parallel --will-cite -j "$jobs" --joblog "$out/joblog.tsv" run_shard {} "$@"
+  # -q: the plan's arguments reach the sweep as given (no second word splitting by a shell).
+  seq 1 "$shards" | parallel --will-cite -q -j "$jobs" --joblog "$out/joblog.tsv" run_shard {} "$@"
 else
   seq 1 "$shards" | xargs -P "$jobs" -I{} bash -c 'run_shard "$@"' _ {} "$@"
 fi

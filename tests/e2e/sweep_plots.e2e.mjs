@@ -56,6 +56,9 @@ try {
   check(await count('#fail circle.paper') === 3, "the paper's Table I marker per speed");
   const range = await page.locator('#range').innerText();
   check(/^Recommended range: (\d\.\d - \d\.\d m\/s|none)/.test(range), `range stated: "${range}"`);
+  const framed = await count('#rmse rect.selected');
+  check(range.includes('none') ? framed === 0 : framed === 3,
+        `the range is framed in every RMSE panel exactly when there is one (${framed} frames)`);
   const box = await page.locator('#rmse svg').boundingBox();
   check(box && box.width > 800 && box.height > 600, `the figure is drawn (${box && box.width}x${box && box.height})`);
   check(errors.length === 0, `no page errors (${errors.join('; ')})`);

@@ -22,6 +22,14 @@ void declare_params(ParamSet& params, TrajectoryServerConfig& c) {
              {p + "yaw_follow_speed", 0.01, 5.0, "m/s",
               "Horizontal reference speed above which yaw follows the velocity; below it the "
               "heading is ill-defined (hover, climb) and the last yaw is held."});
+  params.add(
+      &c.yaw_follow_fraction,
+      {p + "yaw_follow_fraction", 0.05, 1.0, "1",
+       "Yaw also follows above this fraction of the cruise speed when that is lower than "
+       "yaw_follow_speed: at a 0.2 m/s cruise the fixed 0.3 m/s never let the camera turn "
+       "into a bend, and the vehicle flew curved tunnels sideways into their walls (8 of 12 "
+       "flights at 0.2 m/s in curved_2 and curved_3, tunnelfly-sweep, session 15). 0.5 keeps "
+       "the 0.3 m/s threshold for cruises of 0.6 m/s and up."});
   params.add(&c.yaw_time_constant_s,
              {p + "yaw_time_constant", 0.01, 5.0, "s",
               "First-order smoothing of yaw towards the velocity heading: removes steps when the "
@@ -85,9 +93,15 @@ bool TrajectoryServer::finished(double t_s) const {
   return !trajectory_ || t_s - t_start_s_ >= trajectory_->duration();
 }
 
+double TrajectoryServer::follow_speed() const {
+  const double relative = config_.yaw_follow_fraction * cruise_speed_mps_;
+  return relative > 0.0 ? std::min(config_.yaw_follow_speed_m_s, relative)
+                        : config_.yaw_follow_speed_m_s;
+}
+
 double TrajectoryServer::target_yaw(const Vec3& v_world) const {
   const double horizontal_speed = std::hypot(v_world.x(), v_world.y());
-  if (horizontal_speed <= config_.yaw_follow_speed_m_s) return yaw_rad_;
+  if (horizontal_speed <= follow_speed()) return yaw_rad_;
   return std::atan2(v_world.y(), v_world.x());
 }
 
@@ -108,8 +122,7 @@ Vec3 TrajectoryServer::heading_velocity(double t_s, const Vec3& v_now_world) con
   // Clamped to the trajectory's end, where a stop has no heading: then the velocity now.
   const double tau = std::min(t_s - t_start_s_ + config_.yaw_preview_s, trajectory_->duration());
   const Vec3 v_ahead = trajectory_->sample(tau).v;
-  return std::hypot(v_ahead.x(), v_ahead.y()) > config_.yaw_follow_speed_m_s ? v_ahead
-                                                                              : v_now_world;
+  return std::hypot(v_ahead.x(), v_ahead.y()) > follow_speed() ? v_ahead : v_now_world;
 }
 
 ReferenceState TrajectoryServer::reference(double t_s) {

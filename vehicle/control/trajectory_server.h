@@ -15,6 +15,7 @@ namespace tunnelfly::control {
 
 struct TrajectoryServerConfig {
   double yaw_follow_speed_m_s = 0.3;  // horizontal speed above which yaw follows the velocity
+  double yaw_follow_fraction = 0.5;   // ... or above this fraction of the cruise speed, if lower
   double yaw_time_constant_s = 0.4;   // first-order smoothing of yaw towards its target
   double yaw_rate_max_rad_s = 1.0;    // rate limit on the reference yaw
   double yaw_preview_s = 0.6;         // how far ahead on the trajectory the heading is read
@@ -31,6 +32,10 @@ class TrajectoryServer {
   // Executes trajectory from time t_start_s on (trajectory time 0 = t_start_s). The yaw state
   // continues from where it is. A null trajectory throws std::invalid_argument.
   void set_trajectory(std::shared_ptr<const Trajectory> trajectory, double t_start_s);
+  // The speed the trajectories are planned for [m/s] (the operator's setpoint): a slow cruise
+  // (0.2 m/s) lowers the speed above which yaw follows the velocity to yaw_follow_fraction of it,
+  // so the camera still turns with a bend. 0 (the default): the fixed threshold alone.
+  void set_cruise_speed(double v_mps) { cruise_speed_mps_ = v_mps; }
   // Hover at p_world with the given yaw; drops the active trajectory.
   void hold(const Vec3& p_world, double yaw_rad);
 
@@ -48,6 +53,7 @@ class TrajectoryServer {
   double yaw_rad() const { return yaw_rad_; }
 
  private:
+  double follow_speed() const;  // horizontal speed above which yaw follows [m/s]
   double target_yaw(const Vec3& v_world) const;
   Vec3 heading_velocity(double t_s, const Vec3& v_now_world) const;
   double advance_yaw(double target, double dt_s);
@@ -58,6 +64,7 @@ class TrajectoryServer {
   Vec3 hold_p_world_ = Vec3::Zero();
   double yaw_rad_ = 0.0;
   double yaw_rate_rad_s_ = 0.0;  // rate applied by the last advance, repeated for dt = 0
+  double cruise_speed_mps_ = 0.0;
   double last_t_s_ = 0.0;
   bool has_last_t_ = false;
 };

@@ -240,6 +240,7 @@ void Mission::execute_trajectory(std::shared_ptr<const Trajectory> trajectory, d
   commanded_ = true;
   executing_ = trajectory;
   executing_t0_s_ = t_start_s;
+  server_.set_cruise_speed(v_des_mps_);
   server_.set_trajectory(std::move(trajectory), t_start_s);
 }
 

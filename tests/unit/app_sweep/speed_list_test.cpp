@@ -34,6 +34,14 @@ TEST(SpeedList, HugeCountsAreRefusedBeforeBuildingTheList) {
   EXPECT_NE(error_of("-1e300:1e300:1e-300").find("outside [0.05, 3]"), std::string::npos);
 }
 
+// flights.csv keeps 3 decimals and the reports group by what it reads back: finer is refused.
+TEST(SpeedList, SpeedsFinerThanAMillimetrePerSecondAreRefused) {
+  EXPECT_EQ(parse_speed_list("1.25,0.105"), (std::vector<double>{1.25, 0.105}));
+  EXPECT_NE(error_of("1.0001").find("finer than the sweep's resolution of 0.001 m/s"),
+            std::string::npos);
+  EXPECT_NE(error_of("0.1:0.2:0.0005").find("finer than"), std::string::npos);
+}
+
 TEST(SpeedList, NonNumbersAreRefused) {
   for (const char* bad : {"nan", "inf", "0x1", " 1", "1m/s", "1,,2", "0.1:2.5:0"}) {
     EXPECT_NE(error_of(bad).find("--speeds '"), std::string::npos) << bad;

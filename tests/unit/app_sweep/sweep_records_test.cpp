@@ -12,6 +12,7 @@
 #include "vehicle/app/sweep/csv_rows.h"
 #include "vehicle/app/sweep/speed_range.h"
 #include "vehicle/app/sweep/sweep_records.h"
+#include "vehicle/app/sweep/sweep_report.h"
 #include "vehicle/app/sweep/sweep_shards.h"
 
 namespace tunnelfly::app {
@@ -93,6 +94,28 @@ TEST(SweepRecords, MissionFlightsSurviveTheRoundTrip) {
   EXPECT_EQ(to_csv(back, true).flights, csv.flights);
 }
 
+TEST(SweepRecords, LabelsWithCommasAndErrorRowsSurviveTheRoundTrip) {
+  SweepFlight odd = mission_flight(1, "success");
+  odd.world = "tunnel, \"the long one\"";
+  SweepFlight crashed = mission_flight(2, "error");
+  crashed.world = odd.world;
+  crashed.error = "boom";
+  crashed.result.rmse = {NAN, NAN, NAN, 0};
+  crashed.result.min_clearance_m = crashed.result.max_lateral_error_m = NAN;
+  const SweepCsv csv = to_csv({odd, crashed}, true);
+  const std::vector<SweepFlight> back = from_csv(csv, "dir");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].world, odd.world);
+  EXPECT_TRUE(std::isnan(back[1].result.rmse.lateral));  // written empty, read back as none
+  EXPECT_EQ(to_csv(back, true).robustness, csv.robustness);
+  // The error counts as a failure of its speed; its missing figures do not enter the medians.
+  const std::vector<SpeedSummary> rows = summarise_all(back);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].failures, 1);
+  EXPECT_NEAR(rows[0].tunnel_median_rmse.lateral, 0.023456, 1e-9);
+  EXPECT_NEAR(rows[0].tunnel_min_clearance_m, 0.081, 1e-9);
+}
+
 TEST(SweepRecords, RefusesForeignOrTamperedFiles) {
   SweepCsv csv = to_csv({mission_flight(1, "success")}, true);
   SweepCsv foreign = csv;
@@ -169,6 +192,13 @@ TEST_F(MergeTest, RefusesMissingDuplicateOrForeignShards) {
   expect_refused([&] { merge_shards({one, other}); }, "is a shard of another sweep");
   std::ofstream(fs::path(one) / "shard.json") << "{\"format\": \"something else\"}";
   expect_refused([&] { merge_shards({one, other}); }, "not a tunnelfly-sweep shard manifest");
+  std::ofstream(fs::path(one) / "shard.json")
+      << "{\"format\": \"tunnelfly-sweep shard 1\", \"shard\": 1, \"shards\": 2, "
+         "\"plan_flights\": -3, \"plan\": \"p\", \"mission\": true, \"tunnel_world\": \"\", "
+         "\"open_world\": \"\", \"command\": \"\", \"indices\": []}";
+  expect_refused([&] { merge_shards({one, two}); }, "plan_flights = -3 is not a whole number in");
+  std::ofstream(fs::path(one) / "shard.json") << "{\"format\": 7}";
+  expect_refused([&] { merge_shards({one, two}); }, "not a tunnelfly-sweep shard manifest");
   fs::remove(fs::path(two) / "flights.csv");
   expect_refused([&] { merge_shards({two}); }, "flights.csv: cannot read");
 }

@@ -135,6 +135,29 @@ TEST(TrajectoryServer, SlowFlightHoldsTheLastYaw) {
   EXPECT_DOUBLE_EQ(ref.yaw_rate_rad_s, 0.0);
 }
 
+// A slow cruise still turns the camera with the path: at 0.2 m/s the fixed 0.3 m/s threshold
+// alone held the yaw through whole bends.
+TEST(TrajectoryServer, SlowCruiseStillFollowsTheHeading) {
+  const TrajectoryServerConfig config = default_config();
+  const Vec3 v(0.0, 0.2, 0.0);  // 0.2 m/s along +y, below yaw_follow_speed
+  ASSERT_LT(v.norm(), config.yaw_follow_speed_m_s);
+  TrajectoryServer fixed(config);
+  fixed.hold(Vec3::Zero(), 0.0);
+  fixed.set_trajectory(std::make_shared<Line>(Vec3::Zero(), v, 20.0), 0.0);
+  EXPECT_DOUBLE_EQ(run(fixed, 0.0, 5.0).yaw_rad, 0.0);  // no cruise speed given: held
+  TrajectoryServer slow(config);
+  slow.hold(Vec3::Zero(), 0.0);
+  slow.set_cruise_speed(0.2);
+  slow.set_trajectory(std::make_shared<Line>(Vec3::Zero(), v, 20.0), 0.0);
+  EXPECT_NEAR(run(slow, 0.0, 5.0).yaw_rad, std::numbers::pi / 2, 1e-3);
+  // Half the cruise speed is still a drift, not a heading.
+  TrajectoryServer drift(config);
+  drift.hold(Vec3::Zero(), 0.0);
+  drift.set_cruise_speed(0.2);
+  drift.set_trajectory(std::make_shared<Line>(Vec3::Zero(), 0.4 * v, 20.0), 0.0);
+  EXPECT_DOUBLE_EQ(run(drift, 0.0, 5.0).yaw_rad, 0.0);
+}
+
 TEST(TrajectoryServer, YawSmoothAtSmallHeadingChange) {
   // A small heading change is inside the rate limit: the first-order filter shapes it.
   TrajectoryServerConfig config = default_config();

@@ -114,6 +114,22 @@ std::string command_line(int argc, char** argv) {
   return line;
 }
 
+// The plan's command as a single run would be given: without --shard and --out (and their values),
+// so every shard of one sweep names the same command and the merged report names that one.
+std::string plan_command_line(int argc, char** argv) {
+  std::string line = "tunnelfly-sweep";
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--shard" || arg == "--out") {
+      ++i;
+      continue;
+    }
+    if (arg.rfind("--shard=", 0) == 0 || arg.rfind("--out=", 0) == 0) continue;
+    line += " " + arg;
+  }
+  return line;
+}
+
 void add_options(CLI::App& app, CliOptions& cli) {
   app.add_option("--world", cli.world, "tunnel world (built-in name or YAML path)");
   app.add_option("--worlds", cli.worlds_dir,
@@ -222,7 +238,7 @@ struct ReportSetup {
 };
 
 // A few worlds (the paper's curved-tunnel study: one figure per tunnel) get their own plots in
-// plots/<world>/ beside the page of all flights; a robustness sweep over hundreds does not.
+// plots/worlds/<world>/ beside the page of all flights; a sweep over hundreds does not.
 void write_world_plots(const std::string& plots_dir, const std::vector<app::SweepFlight>& flights) {
   constexpr std::size_t kMaxWorldPlots = 12;
   std::map<std::string, std::vector<app::SweepFlight>> by_world;
@@ -235,7 +251,9 @@ void write_world_plots(const std::string& plots_dir, const std::vector<app::Swee
     });
   };
   for (const auto& [world, own] : by_world) {
-    if (folder_safe(world)) app::write_sweep_plots(plots_dir + "/" + world, own, world, "");
+    if (folder_safe(world)) {
+      app::write_sweep_plots(plots_dir + "/worlds/" + world, own, world, "");
+    }
   }
 }
 
@@ -243,6 +261,10 @@ void write_world_plots(const std::string& plots_dir, const std::vector<app::Swee
 // summaries, the robustness report (mission mode) and the plots. The reports read the flights
 // back from that CSV text, so a merge of shards writes what a single run writes.
 void write_reports(const std::string& out_dir, const app::SweepCsv& csv, const ReportSetup& setup) {
+  if (!out_dir.empty()) {  // the rows first: whatever the reports make of them, they are kept
+    write_file(out_dir + "/flights.csv", csv.flights);
+    if (setup.mission) write_file(out_dir + "/robustness.csv", csv.robustness);
+  }
   const std::vector<app::SweepFlight> flights =
       app::from_csv(csv, out_dir.empty() ? "sweep" : out_dir);
   const auto rows = setup.mission ? app::summarise_all(flights)
@@ -250,14 +272,12 @@ void write_reports(const std::string& out_dir, const app::SweepCsv& csv, const R
   const std::string table = to_text([&](std::ostream& o) { app::write_summary_table(o, rows); });
   std::cout << table << std::flush;
   if (out_dir.empty()) return;
-  write_file(out_dir + "/flights.csv", csv.flights);
   write_file(out_dir + "/summary.csv",
              to_text([&](std::ostream& o) { app::write_summary_csv(o, rows); }));
   write_file(out_dir + "/summary.md", table);
   app::write_sweep_plots(out_dir + "/plots", flights, setup.tunnel_world, setup.open_world);
   if (setup.mission) write_world_plots(out_dir + "/plots", flights);
   if (!setup.mission) return;
-  write_file(out_dir + "/robustness.csv", csv.robustness);
   const std::string md =
       to_text([&](std::ostream& o) { app::write_robustness_md(o, flights, setup.command, true); });
   write_file(out_dir + "/robustness.md", md);
@@ -269,6 +289,7 @@ void write_shard(const std::string& out_dir, const app::SweepCsv& csv,
                  const app::ShardManifest& manifest) {
   write_file(out_dir + "/flights.csv", csv.flights);
   if (manifest.mission) write_file(out_dir + "/robustness.csv", csv.robustness);
+  app::from_csv(csv, out_dir);  // rows the merge could not read are refused here, not hours later
   write_file(out_dir + "/shard.json", app::manifest_json(manifest));
   std::cout << "shard " << manifest.shard.index << "/" << manifest.shard.count << ": "
             << manifest.indices.size() << " of " << manifest.plan_flights << " flights written to "
@@ -283,7 +304,8 @@ void copy_shard_folders(const std::vector<std::string>& dirs, const std::string&
       if (!fs::is_directory(from)) continue;
       fs::create_directories(fs::path(out_dir) / sub);
       fs::copy(from, fs::path(out_dir) / sub,
-               fs::copy_options::recursive | fs::copy_options::skip_existing);
+               fs::copy_options::recursive | fs::copy_options::skip_existing |
+                   fs::copy_options::skip_symlinks);  // a link could reach anywhere
     }
   }
 }
@@ -328,6 +350,7 @@ int main(int argc, char** argv) {
     for (const auto& kv : cli.overrides) params.apply_override(kv);
 
     if (!cli.merge_dirs.empty()) return run_merge(cli);
+    const std::string params_text = file_text_or_empty(cli.params_file);  // as flown
     app::SweepPlan plan = make_plan(cli);
     if (!cli.shard.empty()) {
       const app::ShardSpec shard = app::parse_shard(cli.shard);
@@ -367,11 +390,11 @@ int main(int argc, char** argv) {
       m.shard = {plan.shard, plan.shards};
       m.plan_flights = app::plan_flights(plan).size();
       for (const app::SweepFlight& f : flights) m.indices.push_back(f.plan_index);
-      m.plan = app::plan_fingerprint(plan, file_text_or_empty(cli.params_file), cli.overrides);
+      m.plan = app::plan_fingerprint(plan, params_text, cli.overrides);
       m.mission = plan.mission;
       m.tunnel_world = plan.tunnel_world;
       m.open_world = plan.open_world;
-      m.command = command;
+      m.command = plan_command_line(argc, argv);
       write_shard(cli.out_dir, csv, m);
     } else {
       write_reports(cli.out_dir, csv, {plan.mission, plan.tunnel_world, plan.open_world, command});

@@ -45,6 +45,19 @@ void check_count(double count, const std::string& spec) {
   }
 }
 
+// The sweep's files give speeds to 1 mm/s (flights.csv: 3 decimals), and reports group flights
+// by the speed read back: a finer speed would be merged with its neighbour or misnamed there.
+double to_resolution(double v, const std::string& spec) {
+  const double mm_s = std::round(v * 1000.0);
+  if (std::abs(v * 1000.0 - mm_s) > 1e-6) {
+    std::ostringstream msg;
+    msg << "--speeds '" << spec << "': speed " << v
+        << " m/s is finer than the sweep's resolution of 0.001 m/s";
+    throw std::invalid_argument(msg.str());
+  }
+  return mm_s / 1000.0;
+}
+
 std::vector<double> parse_range(const std::vector<std::string>& parts, const std::string& spec) {
   const double first = parse_number(parts[0], spec);
   const double last = parse_number(parts[1], spec);
@@ -84,7 +97,10 @@ std::vector<double> parse_speed_list(const std::string& spec) {
                                 "': expected first:last:step or a comma list");
   }
   if (speeds.empty()) throw std::invalid_argument("--speeds '" + spec + "': no speeds");
-  for (double v : speeds) check_speed(v, spec);
+  for (double& v : speeds) {
+    check_speed(v, spec);
+    v = to_resolution(v, spec);
+  }
   return speeds;
 }
 

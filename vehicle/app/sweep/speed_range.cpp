@@ -15,9 +15,12 @@ double difference(const SpeedSummary& r, double AxisFigures::*axis) {
   return r.tunnel_median_rmse.*axis - open;
 }
 
+// Over the speeds that can qualify (no failure): a speed whose flights all failed has no figures.
 double lowest(const std::vector<SpeedSummary>& rows, double AxisFigures::*axis) {
   double best = std::numeric_limits<double>::infinity();
-  for (const SpeedSummary& r : rows) best = std::min(best, difference(r, axis));
+  for (const SpeedSummary& r : rows) {
+    if (r.failures == 0 && r.flights > 0) best = std::min(best, difference(r, axis));
+  }
   return best;
 }
 

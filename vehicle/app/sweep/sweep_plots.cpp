@@ -182,6 +182,7 @@ Figures gather(const std::vector<SweepFlight>& flights, const std::string& tunne
     }
     const bool open = is_open(f);
     const RmseSummary& e = f.result.rmse;
+    if (!std::isfinite(e.longitudinal)) continue;  // an "error" row has no figures
     (open ? fig.lon.open : fig.lon.tunnel)[it->second].push_back(100.0 * e.longitudinal);
     (open ? fig.lat.open : fig.lat.tunnel)[it->second].push_back(100.0 * e.lateral);
     (open ? fig.ver.open : fig.ver.tunnel)[it->second].push_back(100.0 * e.vertical);

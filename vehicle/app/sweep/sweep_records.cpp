@@ -95,7 +95,8 @@ double or_minus_one(double v) { return std::isnan(v) ? -1.0 : v; }
 
 void add_mission(const Row& row, SweepFlight& f, const std::string& source, int line) {
   if (row.text("world") != f.world || row.text("outcome") != f.result.outcome ||
-      static_cast<uint64_t>(row.whole("seed", 0, 1LL << 53)) != f.seed) {
+      static_cast<uint64_t>(row.whole("seed", 0, 1LL << 53)) != f.seed ||
+      std::abs(row.number("speed_mps") - f.speed_mps) > 5e-4) {
     throw std::invalid_argument(source + " line " + std::to_string(line) +
                                 ": robustness.csv and flights.csv rows describe different flights");
   }

@@ -14,15 +14,27 @@ namespace {
 
 long long speed_key(double v) { return std::llround(v * 1e6); }  // groups equal speeds
 
+// A figure the flight never had (an "error" row) is NaN: written empty, left out of every median.
+std::string figure(const char* format, double v) {
+  return std::isfinite(v) ? text::format_number(format, v) : std::string();
+}
+
+void add_finite(std::vector<double>& values, double v) {
+  if (std::isfinite(v)) values.push_back(v);
+}
+
 struct AxisSamples {
   std::vector<double> lon, lat, ver;
   void add(const RmseSummary& r) {
-    lon.push_back(r.longitudinal);
-    lat.push_back(r.lateral);
-    ver.push_back(r.vertical);
+    add_finite(lon, r.longitudinal);
+    add_finite(lat, r.lateral);
+    add_finite(ver, r.vertical);
   }
   AxisFigures medians() const { return {median(lon), median(lat), median(ver)}; }
 };
+
+// Before any flight with a clearance: larger than any tunnel's.
+constexpr double kNoClearance = 1e9;
 
 struct SpeedAccumulator {
   SpeedSummary row;
@@ -38,15 +50,17 @@ std::vector<SpeedSummary> summarise_speeds(const std::vector<SweepFlight>& fligh
   for (const SweepFlight& f : flights) {
     if (!tunnel(f)) continue;
     SpeedAccumulator& acc = by_speed[speed_key(f.speed_mps)];
-    if (acc.row.flights == 0) acc.row.tunnel_min_clearance_m = f.result.min_clearance_m;
+    if (acc.row.flights == 0) acc.row.tunnel_min_clearance_m = kNoClearance;
     acc.row.speed_mps = f.speed_mps;
     ++acc.row.flights;
     if (is_failure(f.result)) ++acc.row.failures;
     if (f.result.outcome == "timeout") ++acc.row.timeouts;
     acc.tunnel.add(f.result.rmse);
-    acc.max_lateral.push_back(f.result.max_lateral_error_m);
-    acc.row.tunnel_min_clearance_m =
-        std::min(acc.row.tunnel_min_clearance_m, f.result.min_clearance_m);
+    add_finite(acc.max_lateral, f.result.max_lateral_error_m);
+    if (std::isfinite(f.result.min_clearance_m)) {
+      acc.row.tunnel_min_clearance_m =
+          std::min(acc.row.tunnel_min_clearance_m, f.result.min_clearance_m);
+    }
   }
   for (const SweepFlight& f : flights) {
     if (!open(f)) continue;
@@ -58,6 +72,7 @@ std::vector<SpeedSummary> summarise_speeds(const std::vector<SweepFlight>& fligh
     acc.row.tunnel_median_rmse = acc.tunnel.medians();
     if (!acc.open.lon.empty()) acc.row.open_median_rmse = acc.open.medians();
     acc.row.tunnel_median_max_lateral_m = median(acc.max_lateral);
+    if (acc.row.tunnel_min_clearance_m == kNoClearance) acc.row.tunnel_min_clearance_m = NAN;
     rows.push_back(acc.row);
   }
   return rows;
@@ -99,15 +114,12 @@ void write_flights_csv(std::ostream& out, const std::vector<SweepFlight>& flight
   out << kFlightsCsvHeader << '\n';
   for (const SweepFlight& f : flights) {
     const FlightResult& r = f.result;
-    out << f.world << ',' << text::format_number("%.3f", f.speed_mps) << ',' << f.seed << ','
-        << r.outcome << ',' << r.wall_contacts << ','
-        << text::format_number("%.6f", r.rmse.longitudinal) << ','
-        << text::format_number("%.6f", r.rmse.lateral) << ','
-        << text::format_number("%.6f", r.rmse.vertical) << ','
-        << text::format_number("%.6f", r.max_lateral_error_m) << ','
-        << text::format_number("%.6f", r.min_clearance_m) << ','
-        << text::format_number("%.3f", r.duration_s) << ',' << r.rmse.samples << ','
-        << csv_quote(f.error) << '\n';
+    out << csv_quote(f.world) << ',' << text::format_number("%.3f", f.speed_mps) << ',' << f.seed
+        << ',' << r.outcome << ',' << r.wall_contacts << ',' << figure("%.6f", r.rmse.longitudinal)
+        << ',' << figure("%.6f", r.rmse.lateral) << ',' << figure("%.6f", r.rmse.vertical) << ','
+        << figure("%.6f", r.max_lateral_error_m) << ',' << figure("%.6f", r.min_clearance_m) << ','
+        << figure("%.3f", r.duration_s) << ',' << r.rmse.samples << ',' << csv_quote(f.error)
+        << '\n';
   }
 }
 

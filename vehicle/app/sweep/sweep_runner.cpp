@@ -4,6 +4,7 @@
 #include <atomic>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -137,8 +138,13 @@ void fly_or_record_error(const SweepPlan& plan, const VehicleConfig& config, Wor
   try {
     fly(plan, config, worlds, f);
   } catch (const std::exception& e) {
+    constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
     f.result = FlightResult{};
     f.result.outcome = "error";
+    f.result.rmse = {kNone, kNone, kNone, 0};
+    f.result.max_lateral_error_m = f.result.min_clearance_m = f.result.duration_s = kNone;
+    f.mission = MissionResult{};
+    f.mission.flight = f.result;
     f.error = e.what();
   }
 }

@@ -17,6 +17,19 @@ namespace {
 
 constexpr std::size_t kMaxManifestBytes = 64u << 20;  // indices of 10^6 flights fit easily
 constexpr std::size_t kMaxCsvBytes = 1u << 30;
+constexpr long long kMaxPlanFlights = 1000000;  // CsvLimits::max_records: a sweep of 10^6 flights
+
+// A whole number of the manifest within [lo, hi] (read as a 64-bit integer: no silent truncation).
+long long bounded(const nlohmann::json& j, const char* key, long long lo, long long hi,
+                  const std::string& source) {
+  const nlohmann::json& v = j.at(key);
+  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
+    throw std::invalid_argument(source + ": " + key + " = " + v.dump() +
+                                " is not a whole number in " + std::to_string(lo) + ".." +
+                                std::to_string(hi));
+  }
+  return v.get<long long>();
+}
 
 int whole_in(const std::string& text, const std::string& what, int lo, int hi) {
   std::size_t used = 0;
@@ -64,10 +77,15 @@ ShardFiles read_shard(const std::string& dir) {
         read_csv(read_bounded_file(dir + "/robustness.csv", kMaxCsvBytes), dir + "/robustness.csv");
   }
   const std::size_t rows = s.manifest.indices.size();
-  if (s.flights.size() != rows + 1 || (s.manifest.mission && s.robustness.size() != rows + 1)) {
+  if (s.flights.size() != rows + 1) {
     throw std::invalid_argument(dir + ": shard.json lists " + std::to_string(rows) +
-                                " flights, the CSV files hold " +
+                                " flights, flights.csv holds " +
                                 std::to_string(s.flights.size() - 1));
+  }
+  if (s.manifest.mission && s.robustness.size() != rows + 1) {
+    throw std::invalid_argument(dir + ": shard.json lists " + std::to_string(rows) +
+                                " flights, robustness.csv holds " +
+                                std::to_string(s.robustness.size() - 1));
   }
   return s;
 }
@@ -117,14 +135,17 @@ std::string manifest_json(const ShardManifest& m) {
 
 ShardManifest parse_manifest(const std::string& text, const std::string& source) {
   const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || j.value("format", "") != "tunnelfly-sweep shard 1") {
+  const auto format = j.is_object() ? j.find("format") : j.end();
+  if (j.is_discarded() || !j.is_object() || format == j.end() ||
+      *format != "tunnelfly-sweep shard 1") {
     throw std::invalid_argument(source + ": not a tunnelfly-sweep shard manifest");
   }
   ShardManifest m;
   try {
-    m.shard.count = j.at("shards").get<int>();
-    m.shard.index = j.at("shard").get<int>();
-    m.plan_flights = j.at("plan_flights").get<std::size_t>();
+    m.shard.count = static_cast<int>(bounded(j, "shards", 1, kMaxShards, source));
+    m.shard.index = static_cast<int>(bounded(j, "shard", 1, m.shard.count, source));
+    m.plan_flights =
+        static_cast<std::size_t>(bounded(j, "plan_flights", 0, kMaxPlanFlights, source));
     m.plan = j.at("plan").get<std::string>();
     m.mission = j.at("mission").get<bool>();
     m.tunnel_world = j.at("tunnel_world").get<std::string>();
@@ -134,11 +155,9 @@ ShardManifest parse_manifest(const std::string& text, const std::string& source)
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(source + ": " + e.what());
   }
-  if (m.shard.count < 1 || m.shard.count > kMaxShards || m.shard.index < 1 ||
-      m.shard.index > m.shard.count) {
-    throw std::invalid_argument(source + ": shard " + std::to_string(m.shard.index) + " of " +
-                                std::to_string(m.shard.count) +
-                                " is not 1 <= k <= N <= " + std::to_string(kMaxShards));
+  if (m.indices.size() > m.plan_flights) {
+    throw std::invalid_argument(source + ": " + std::to_string(m.indices.size()) +
+                                " flights listed, the plan has " + std::to_string(m.plan_flights));
   }
   for (std::size_t i : m.indices) {
     if (i >= m.plan_flights || static_cast<int>(i % m.shard.count) != m.shard.index - 1) {
@@ -158,6 +177,10 @@ std::string plan_fingerprint(const SweepPlan& plan, const std::string& params_te
   for (double v : plan.speeds_mps) s << text::format_number("%.6f", v) << ';';
   s << " worlds=";
   for (const SweepWorld& w : plan.mission_worlds) s << w.label << ':' << hex(fnv1a(w.yaml)) << ';';
+  for (const std::string& name : {plan.tunnel_world, plan.open_world}) {
+    if (!plan.mission && !name.empty())
+      s << name << ':' << hex(fnv1a(named_world(name).yaml)) << ';';
+  }
   s << " params=" << hex(fnv1a(params_text)) << " overrides=";
   for (const std::string& kv : overrides) s << kv << ';';
   return s.str();
@@ -175,12 +198,19 @@ MergedSweep merge_shards(const std::vector<std::string>& dirs) {
                                   " is given twice");
     }
   }
-  const ShardManifest& first = shards.front().manifest;
-  for (int k = 1; k <= first.shard.count; ++k) {
+  for (int k = 1; k <= shards.front().manifest.shard.count; ++k) {
     if (!by_index.count(k)) {
       throw std::invalid_argument("--merge: shard " + std::to_string(k) + " of " +
-                                  std::to_string(first.shard.count) + " is missing");
+                                  std::to_string(shards.front().manifest.shard.count) +
+                                  " is missing");
     }
+  }
+  const ShardManifest& first = by_index.at(1)->manifest;  // its command names the plan
+  std::size_t listed = 0;
+  for (const ShardFiles& s : shards) listed += s.manifest.indices.size();
+  if (listed != first.plan_flights) {
+    throw std::invalid_argument("--merge: the shards list " + std::to_string(listed) +
+                                " flights, the plan has " + std::to_string(first.plan_flights));
   }
   std::vector<const CsvRecord*> flights(first.plan_flights, nullptr), more(first.plan_flights);
   for (const ShardFiles& s : shards) {

@@ -38,6 +38,7 @@ ShardManifest parse_manifest(const std::string& text, const std::string& source)
 
 // A text that differs when anything that decides the flights differs: mode, worlds (by content),
 // speeds, seeds, open-air flights and the parameter overrides (file content and --param values).
+// Not the build: shards of one plan flown by different binaries merge (give them the same build).
 std::string plan_fingerprint(const SweepPlan& plan, const std::string& params_text,
                              const std::vector<std::string>& overrides);
 
