@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -114,6 +115,11 @@ TEST(SweepRecords, LabelsWithCommasAndErrorRowsSurviveTheRoundTrip) {
   EXPECT_EQ(rows[0].failures, 1);
   EXPECT_NEAR(rows[0].tunnel_median_rmse.lateral, 0.023456, 1e-9);
   EXPECT_NEAR(rows[0].tunnel_min_clearance_m, 0.081, 1e-9);
+  // A speed whose every flight errored shows no figures rather than "nan".
+  std::ostringstream table;
+  write_summary_table(table, summarise_all({back[1]}));
+  EXPECT_EQ(table.str().find("nan"), std::string::npos) << table.str();
+  EXPECT_NE(table.str().find("| 1.5 | 1 | 100 |"), std::string::npos) << table.str();
 }
 
 TEST(SweepRecords, RefusesForeignOrTamperedFiles) {

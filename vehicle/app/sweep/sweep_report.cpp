@@ -128,7 +128,10 @@ void write_summary_table(std::ostream& out, const std::vector<SpeedSummary>& row
       << "| speed m/s | flights | fail % | tunnel lon | lat | ver | open lon | lat | ver "
          "| diff lon | lat | ver | max lat cm | min clear cm |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  auto cm = [](double m) { return text::format_number("%.1f", 100.0 * m); };
+  // A speed whose every flight errored has no figures: "-".
+  auto cm = [](double m) {
+    return std::isfinite(m) ? text::format_number("%.1f", 100.0 * m) : std::string("-");
+  };
   for (const SpeedSummary& r : rows) {
     const AxisFigures& t = r.tunnel_median_rmse;
     out << "| " << text::format_number("%.1f", r.speed_mps) << " | " << r.flights << " | "
@@ -166,8 +169,8 @@ void write_summary_csv(std::ostream& out, const std::vector<SpeedSummary>& rows)
     } else {
       out << ",,";
     }
-    out << ',' << text::format_number("%.6f", r.tunnel_median_max_lateral_m) << ','
-        << text::format_number("%.6f", r.tunnel_min_clearance_m) << '\n';
+    out << ',' << figure("%.6f", r.tunnel_median_max_lateral_m) << ','
+        << figure("%.6f", r.tunnel_min_clearance_m) << '\n';
   }
 }
 
