@@ -259,8 +259,9 @@ void write_world_plots(const std::string& plots_dir, const std::vector<app::Swee
 
 // Prints the speed table and, with an out_dir, writes the CSV files (the text as flown), the
 // summaries, the robustness report (mission mode) and the plots. The reports read the flights
-// back from that CSV text, so a merge of shards writes what a single run writes.
-void write_reports(const std::string& out_dir, const app::SweepCsv& csv, const ReportSetup& setup) {
+// back from that CSV text, so a merge of shards writes what a single run writes. Returns them.
+std::vector<app::SweepFlight> write_reports(const std::string& out_dir, const app::SweepCsv& csv,
+                                            const ReportSetup& setup) {
   if (!out_dir.empty()) {  // the rows first: whatever the reports make of them, they are kept
     write_file(out_dir + "/flights.csv", csv.flights);
     if (setup.mission) write_file(out_dir + "/robustness.csv", csv.robustness);
@@ -271,17 +272,18 @@ void write_reports(const std::string& out_dir, const app::SweepCsv& csv, const R
                                   : app::summarise(flights, setup.tunnel_world, setup.open_world);
   const std::string table = to_text([&](std::ostream& o) { app::write_summary_table(o, rows); });
   std::cout << table << std::flush;
-  if (out_dir.empty()) return;
+  if (out_dir.empty()) return flights;
   write_file(out_dir + "/summary.csv",
              to_text([&](std::ostream& o) { app::write_summary_csv(o, rows); }));
   write_file(out_dir + "/summary.md", table);
   app::write_sweep_plots(out_dir + "/plots", flights, setup.tunnel_world, setup.open_world);
   if (setup.mission) write_world_plots(out_dir + "/plots", flights);
-  if (!setup.mission) return;
+  if (!setup.mission) return flights;
   const std::string md =
       to_text([&](std::ostream& o) { app::write_robustness_md(o, flights, setup.command, true); });
   write_file(out_dir + "/robustness.md", md);
   std::cout << "\n" << md << std::flush;
+  return flights;
 }
 
 // A shard writes its rows as flown and the manifest the merge checks them against.
@@ -317,8 +319,8 @@ int run_merge(const CliOptions& cli) {
   fs::create_directories(cli.out_dir);
   copy_shard_folders(cli.merge_dirs, cli.out_dir);
   const app::ShardManifest& m = merged.manifest;
-  write_reports(cli.out_dir, merged.csv, {m.mission, m.tunnel_world, m.open_world, m.command});
-  const std::vector<app::SweepFlight> flights = app::from_csv(merged.csv, cli.out_dir);
+  const std::vector<app::SweepFlight> flights =
+      write_reports(cli.out_dir, merged.csv, {m.mission, m.tunnel_world, m.open_world, m.command});
   const bool all_success = std::all_of(flights.begin(), flights.end(), app::is_success);
   return cli.require_success && !all_success ? kExitFlightFailed : 0;
 }
